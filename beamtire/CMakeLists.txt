@@ -3,6 +3,7 @@ add_library(bt_beamtire STATIC
   beam_params.cpp
   tread_net.cpp
   beam_tyre.cpp
+  soil_contact.cpp
   element_csv.cpp
   # friction laws (h5)
   friction_params.cpp

@@ -52,6 +52,14 @@ class BeamTyre::Tangential final : public TangentialSolve {
       c.p_W = pose.p_W + arm;
       c.normal_W = t_.cand_n_[static_cast<std::size_t>(t_.cand_of_[static_cast<std::size_t>(e)])];
       c.v_W = pose.v_W + pose.omega_radps * y_C.cross(arm);
+      if (t_.soil_) {
+        const SoilContact::ElementState& st = t_.soil_state_[static_cast<std::size_t>(e)];
+        c.shear_limit_N = st.shear_limit_N;
+        c.shear_dlimit_dN = st.shear_dlimit_dN;
+        const double erz = t_.soil_->e_rz(e);
+        const double ks = erz * erz * st.dN_ds, k0 = t_.k0_eff_;
+        c.normal_k_Npm = ks > 0.0 ? k0 * ks / (k0 + ks) : 0.0;
+      }
       elems_.push_back(c);
     }
     for (int d = 0; d < 2; ++d) {
@@ -193,6 +201,18 @@ BeamTyre::BeamTyre(const BeamTyreParams& p) : p_(p), n_(0), net_((validate(p), p
 
 BeamTyre::~BeamTyre() = default;
 
+void BeamTyre::set_soil(terrain::SoilGrid* grid) {
+  if (!grid) {
+    soil_.reset();
+    soil_state_.clear();
+    soil_jac_.clear();
+    return;
+  }
+  soil_ = std::make_unique<SoilContact>(p_, *grid);
+  soil_state_.assign(static_cast<std::size_t>(n_), SoilContact::ElementState{});
+  soil_jac_.assign(4 * static_cast<std::size_t>(n_), 0.0);
+}
+
 std::size_t BeamTyre::state_bytes() const {
   std::size_t b = 0;
   for (int d = 0; d < 3; ++d)
@@ -209,6 +229,10 @@ std::size_t BeamTyre::state_bytes() const {
   b += cand_n_.capacity() * sizeof(Eigen::Vector3d) + rays_.capacity() * sizeof(contact::Ray) +
        hits_.capacity() * sizeof(contact::RayHit);
   b += (cos0_.capacity() + sin0_.capacity() + zlat_.capacity()) * sizeof(double);
+  if (soil_) {
+    b += soil_->state_bytes() + soil_state_.capacity() * sizeof(SoilContact::ElementState) +
+         soil_jac_.capacity() * sizeof(double);
+  }
   return b;
 }
 
@@ -220,9 +244,16 @@ void BeamTyre::element_out(int e, ElementOut& o) const {
   for (int d = 0; d < 3; ++d) o.u[d] = u_[d][k];
   o.tip_W = pose_.p_W + (z + o.u[1]) * ez + (p_.r_ref_m + o.u[2]) * er + o.u[0] * et;
   o.contact = contact_flag_[k] != 0;
+  o.sinkage_m = o.pressure_Pa = o.shear_disp_m = 0.0;
   if (!o.contact) {
     o.F[0] = o.F[1] = o.F[2] = 0.0;
     return;
+  }
+  if (soil_) {
+    const SoilContact::ElementState& st = soil_state_[k];
+    o.sinkage_m = st.sinkage_m;
+    o.pressure_Pa = st.pressure_Pa;
+    o.shear_disp_m = st.shear_disp_m;
   }
   const Eigen::Vector3d& n = cand_n_[static_cast<std::size_t>(cand_of_[k])];
   const double N = -f_[2][k] / std::max(0.2, std::abs(n.dot(er)));
@@ -380,6 +411,30 @@ void BeamTyre::flush_rays(const contact::Ground& ground) {
       throw std::runtime_error("beam tyre: ground returned an invalid ray hit distance");
     const int e = ray_e_[k];
     const auto ee = static_cast<std::size_t>(e);
+    if (soil_) {
+      // On soil the element bears on the vertical columns under it (soil_contact.h).
+      SoilElementGeom g;
+      g.element = e;
+      g.origin_W = rays_[k].origin_W;
+      g.e_r_W = rays_[k].dir_W;
+      Eigen::Vector3d er, et, ez;
+      frame_W(e, er, et, ez);
+      g.e_theta_W = et;
+      g.t_hit_m = h.t_m;
+      const Eigen::Vector3d arm = g.origin_W - pose_.p_W + h.t_m * er;
+      const Eigen::Vector3d v = pose_.v_W + pose_.omega_radps * ez.cross(arm);
+      g.v_z_mps = v.z();
+      g.v_t_mps = std::hypot(v.x(), v.y());
+      if (!soil_->add(g)) continue;
+      cand_of_[ee] = static_cast<int>(cand_e_.size());
+      cand_e_.push_back(e);
+      cand_t_.push_back(h.t_m);
+      cand_n_.push_back(Eigen::Vector3d::UnitZ());
+      type_r_[ee] = kSoil;
+      bound_[ee] = h.t_m - r;
+      seeds_.push_back(e / nl);
+      continue;
+    }
     cand_of_[ee] = static_cast<int>(cand_e_.size());
     cand_e_.push_back(e);
     cand_t_.push_back(h.t_m);
@@ -425,7 +480,8 @@ void BeamTyre::solve_radial(double dt_s) {
         rhs_[base + j] = cdt * u_commit_[2][base + j];
     });
   }
-  NodeSpec spec{type_r_.data(), bound_.data(), damped ? rhs_.data() : nullptr, active_r_.data()};
+  NodeSpec spec{type_r_.data(), bound_.data(), damped ? rhs_.data() : nullptr, active_r_.data(),
+                soil_.get()};
   const SolveStats st =
       net_.solve(s, win_[2], spec, u_[2].data(), f_[2].data(), p_.solve_tol_m, p_.max_sweeps);
   if (!st.converged) {
@@ -444,6 +500,7 @@ void BeamTyre::solve_radial(double dt_s) {
     if (active_r_[ee]) {
       contact_list_.push_back(e);
       contact_flag_[ee] = 1;
+      if (soil_) soil_state_[ee] = soil_->state(e, u_[2][ee]);
     }
   }
 }
@@ -474,6 +531,16 @@ void BeamTyre::sum_wrench(const RimPose& pose) {
   }
   res_.F_W = F;
   res_.M_W = M;
+  res_.sinkage_m = 0.0;
+  if (soil_) {
+    double sw = 0.0, ss = 0.0;
+    for (int e : contact_list_) {
+      const SoilContact::ElementState& st = soil_state_[static_cast<std::size_t>(e)];
+      sw += st.normal_N;
+      ss += st.normal_N * st.sinkage_m;
+    }
+    if (sw > 0.0) res_.sinkage_m = ss / sw;
+  }
   double dmax = 0.0;
   for (int e : contact_list_) dmax = std::max(dmax, -u_[2][static_cast<std::size_t>(e)]);
   res_.max_deflection_m = dmax;
@@ -524,6 +591,11 @@ void BeamTyre::sum_wrench(const RimPose& pose) {
 // dd/ddir = t n / (n.dir), ddir/dphi = y_C x dir.
 void BeamTyre::jacobian(const RimPose& pose, BeamJacobian& jac) {
   jac = BeamJacobian{};
+  if (soil_) {
+    jacobian_soil(pose, jac);
+    if (law_) law_->add_jacobian(*tangential_, jac.dQ_dq, jac.dQ_dv);
+    return;
+  }
   const Eigen::Vector3d y_C = pose.R_WC.col(1);
   const int nl = p_.n_lat, nc = p_.n_circ;
   const double kc = s_[2].k_c, kl = s_[2].k_l;
@@ -589,6 +661,84 @@ void BeamTyre::jacobian(const RimPose& pose, BeamJacobian& jac) {
   if (law_) law_->add_jacobian(*tangential_, jac.dQ_dq, jac.dQ_dv);
 }
 
+// On soil (soil_contact.h) a contact element settles where the net balances the
+// columns' reaction g(u, q) = -e_r,z N(s), s = z0 - (p_z + (r_ref + u) e_r,z). With the
+// contact set fixed, (A'_CC + diag kappa) du/dq = -dg/dq|_u, kappa = e_r,z^2 dN/ds
+// (neighbours outside the set held, as in jacobian()); then dN/dq = dN/ds ds/dq.
+void BeamTyre::jacobian_soil(const RimPose& pose, BeamJacobian& jac) {
+  const Eigen::Vector3d y_C = pose.R_WC.col(1);
+  const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  const int nl = p_.n_lat, nc = p_.n_circ;
+  const double kc = s_[2].k_c, kl = s_[2].k_l;
+  double* const X = soil_jac_.data();
+  for (int e : contact_list_) {
+    double* xe = X + 4 * static_cast<std::size_t>(e);
+    xe[0] = xe[1] = xe[2] = xe[3] = 0.0;
+  }
+  auto member = [&](std::size_t e) { return contact_flag_[e] != 0; };
+  double xmax = 0.0;
+  // A Newton Jacobian needs a few digits, not the solver tolerance.
+  for (int sweep = 0; sweep < 200; ++sweep) {
+    double change = 0.0;
+    for (int e : contact_list_) {
+      const auto ee = static_cast<std::size_t>(e);
+      const int i = e / nl, j = e % nl;
+      const SoilContact::ElementState& st = soil_state_[ee];
+      Eigen::Vector3d er, et, ez;
+      frame_W(e, er, et, ez);
+      const double erz = er.z(), etz = et.z(), rt = p_.r_ref_m + u_[2][ee];
+      const double dNds = st.dN_ds;
+      Eigen::Vector4d rhs(0.0, 0.0, -erz * dNds, -(erz * dNds * rt * etz - etz * st.normal_N));
+      const int deg = (j > 0) + (j < nl - 1);
+      const double diag = k0_eff_ + 2.0 * kc + kl * deg + erz * erz * dNds;
+      const auto ep = static_cast<std::size_t>(((i + 1) % nc) * nl + j);
+      const auto em = static_cast<std::size_t>(((i + nc - 1) % nc) * nl + j);
+      if (member(ep)) rhs += kc * Eigen::Map<const Eigen::Vector4d>(X + 4 * ep);
+      if (member(em)) rhs += kc * Eigen::Map<const Eigen::Vector4d>(X + 4 * em);
+      if (j > 0 && member(ee - 1)) rhs += kl * Eigen::Map<const Eigen::Vector4d>(X + 4 * (ee - 1));
+      if (j < nl - 1 && member(ee + 1))
+        rhs += kl * Eigen::Map<const Eigen::Vector4d>(X + 4 * (ee + 1));
+      Eigen::Map<Eigen::Vector4d> xe(X + 4 * ee);
+      const Eigen::Vector4d xn = rhs / diag;
+      change = std::max(change, (xn - xe).cwiseAbs().maxCoeff());
+      xmax = std::max(xmax, xn.cwiseAbs().maxCoeff());
+      xe = xn;
+    }
+    if (change <= 1e-9 * xmax || change == 0.0) break;
+  }
+  Eigen::Matrix4d J = Eigen::Matrix4d::Zero();
+  Eigen::Matrix4d Jv = Eigen::Matrix4d::Zero();
+  const double R = soil_->damping_Pa_s_per_m();
+  for (int e : contact_list_) {
+    const auto ee = static_cast<std::size_t>(e);
+    const SoilContact::ElementState& st = soil_state_[ee];
+    Eigen::Vector3d er, et, ez;
+    frame_W(e, er, et, ez);
+    const double erz = er.z(), etz = et.z(), rt = p_.r_ref_m + u_[2][ee];
+    const Eigen::Map<const Eigen::Vector4d> xe(X + 4 * ee);
+    Eigen::Vector4d ds = -erz * xe;
+    ds[2] -= 1.0;
+    ds[3] -= rt * etz;
+    const Eigen::Vector4d dN = st.dN_ds * ds;
+    const double yen = y_C.dot(er.cross(up)), yet = y_C.dot(et.cross(up));
+    J.row(2) += dN.transpose();
+    J.row(3) += rt * yen * dN.transpose() + st.normal_N * yen * xe.transpose();
+    J(3, 3) += st.normal_N * rt * yet;
+    if (R > 0.0 && st.loaded_area_m2 > 0.0) {
+      // Viscous pressure R (-v_z) of the rim-fixed point v = v_hub + omega y_C x arm.
+      const Eigen::Vector3d arm = zlat_[static_cast<std::size_t>(e % nl)] * y_C + rt * er;
+      const double dN_dvz = -R * st.loaded_area_m2;
+      const double dN_dw = dN_dvz * y_C.cross(arm).z();
+      Jv(2, 2) += dN_dvz;
+      Jv(2, 3) += dN_dw;
+      Jv(3, 2) += rt * yen * dN_dvz;
+      Jv(3, 3) += rt * yen * dN_dw;
+    }
+  }
+  jac.dQ_dq = J;
+  jac.dQ_dv = Jv;
+}
+
 const BeamResult& BeamTyre::evaluate(const RimPose& pose, const contact::Ground& ground,
                                      double dt_s, BeamJacobian* jac) {
   if (!pose.p_W.allFinite() || !pose.R_WC.allFinite() || !std::isfinite(pose.phi_rad)) {
@@ -598,6 +748,7 @@ const BeamResult& BeamTyre::evaluate(const RimPose& pose, const contact::Ground&
   cphi_ = std::cos(pose.phi_rad);
   sphi_ = std::sin(pose.phi_rad);
   dt_last_ = dt_s;
+  if (soil_) soil_->begin(dt_s);
   find_candidates(pose, ground);
   solve_radial(dt_s);
   if (law_) {
@@ -655,6 +806,10 @@ void BeamTyre::commit(const RimPose& pose, const contact::Ground& ground, double
     });
   }
   if (law_) law_->commit(*tangential_);
+  if (soil_) {
+    const ContactPatch& pc = res_.patch;
+    soil_->commit(contact_list_, u_[2].data(), std::min(pc.length_m, pc.width_m));
+  }
 }
 
 }  // namespace bt::beamtire

@@ -50,6 +50,7 @@
 #include <vector>
 
 #include "beamtire/beam_params.h"
+#include "beamtire/soil_contact.h"
 #include "beamtire/tangential_law.h"
 #include "beamtire/tread_net.h"
 #include "contact/ground.h"
@@ -92,6 +93,9 @@ struct BeamResult {
   int candidates = 0;      // elements whose ray meets the ground within r_ref
   int window_columns = 0;  // columns in the radial solve
   int sweeps = 0;          // line Gauss-Seidel sweeps of the radial solve
+  // On soil: normal-force weighted mean sinkage of the contact elements below the
+  // undisturbed surface (m); 0 on rigid ground.
+  double sinkage_m = 0.0;
 };
 
 // d(F_x, F_y, F_z, T_spin) / d(x, y, z, phi): world force components and torque about
@@ -118,6 +122,15 @@ class BeamTyre {
 
   // Not owned; null for frictionless contact.
   void set_tangential_law(TangentialLaw* law) { law_ = law; }
+  // Deformable soil (not owned; null: rigid ground). The ground passed to evaluate()
+  // is then the soil's undisturbed surface, used to find the candidate elements; the
+  // soil's state changes only in commit().
+  void set_soil(terrain::SoilGrid* grid);
+  const SoilContact* soil() const { return soil_.get(); }
+  // Soil state of contact element e of the last evaluation (soil only).
+  const SoilContact::ElementState& soil_state(int e) const {
+    return soil_state_[static_cast<std::size_t>(e)];
+  }
 
   // Equilibrium for a trial state; does not change committed state. dt_s = 0: static.
   const BeamResult& evaluate(const RimPose& pose, const contact::Ground& ground, double dt_s,
@@ -149,6 +162,9 @@ class BeamTyre {
     double u[3];            // (m) u_theta, u_z, u_r
     double F[3];            // (N) ground force along e_theta, e_z, e_r
     bool contact;
+    // On soil (0 elsewhere): sinkage below the undisturbed surface, normal pressure
+    // over the footprint h_c h_l, Janosi-Hanamoto shear displacement j.
+    double sinkage_m = 0.0, pressure_Pa = 0.0, shear_disp_m = 0.0;
   };
   void element_out(int e, ElementOut& o) const;
   // Radial-beam force on the rim from element e (N, along e_r): k_0 u_r + c du_r/dt.
@@ -178,6 +194,7 @@ class BeamTyre {
   void solve_radial(double dt_s);
   void sum_wrench(const RimPose& pose);
   void jacobian(const RimPose& pose, BeamJacobian& jac);
+  void jacobian_soil(const RimPose& pose, BeamJacobian& jac);
 
   BeamTyreParams p_;
   int n_;
@@ -186,6 +203,9 @@ class BeamTyre {
   int halo_[3];  // without damping
   TangentialLaw* law_ = nullptr;
   std::unique_ptr<Tangential> tangential_;
+  std::unique_ptr<SoilContact> soil_;
+  std::vector<SoilContact::ElementState> soil_state_;  // per element, contact ones valid
+  std::vector<double> soil_jac_;                       // Jacobian scratch (4 N)
 
   // Column geometry (N_c): reference angle cos/sin; lateral positions (N_l).
   std::vector<double> cos0_, sin0_, zlat_;

@@ -9,6 +9,10 @@ const char* element_csv_header() {
   return "step,t_s,i,j,x_m,y_m,z_m,u_theta_m,u_z_m,u_r_m,F_theta_N,F_z_N,F_r_N,in_contact";
 }
 
+const char* element_csv_soil_columns() {
+  return ",sinkage_m,pressure_Pa,shear_disp_m";
+}
+
 namespace {
 // Fixed point with 9 decimals (1 nm, 1 nN), trailing zeros dropped: integer
 // arithmetic only, several times faster than shortest round-trip floating formatting.
@@ -56,9 +60,10 @@ void append_element_rows(const BeamTyre& tyre, std::string& buf, long step, doub
   pe = std::to_chars(pe, prefix + sizeof prefix, t_s).ptr;
   *pe++ = ',';
   const std::size_t plen = static_cast<std::size_t>(pe - prefix);
-  constexpr std::size_t kRowMax = 64 + 2 * 12 + 9 * 26 + 4;
+  constexpr std::size_t kRowMax = 64 + 2 * 12 + 12 * 26 + 4;
 
   const int n = tyre.size(), nl = tyre.n_lat();
+  const bool soil = tyre.soil() != nullptr;
   // Rows are formatted into a fixed chunk and appended to buf in pieces: no
   // zero-filling of an over-sized buffer.
   char chunk[1 << 16];
@@ -85,6 +90,12 @@ void append_element_rows(const BeamTyre& tyre, std::string& buf, long step, doub
     }
     *p++ = ',';
     *p++ = o.contact ? '1' : '0';
+    if (soil) {
+      for (double d : {o.sinkage_m, o.pressure_Pa, o.shear_disp_m}) {
+        *p++ = ',';
+        p = put(p, end, d);
+      }
+    }
     *p++ = '\n';
     at = static_cast<std::size_t>(p - chunk);
   };

@@ -13,6 +13,8 @@ namespace bt::beamtire {
 
 // Column names with units, comma-separated, no newline.
 const char* element_csv_header();
+// Appended to the header (and each row) when the tyre runs on deformable soil.
+const char* element_csv_soil_columns();
 
 // One line per element (or per contact element when contact_only) for the state of the
 // tyre's last evaluation: world tip position, displacements, ground forces, contact.

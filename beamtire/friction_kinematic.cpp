@@ -54,7 +54,9 @@ void KinematicLaw::apply(TangentialSolve& s) {
   std::fill_n(w_.stuck.begin(), nn, 1);
   std::fill_n(w_.sliding.begin(), nn, 0);
 
-  if (cap_ && (active_[0] || active_[1])) {
+  // On soil every law is capped by the Janosi-Hanamoto strength (ContactElement).
+  const bool soil = s.element(0).on_soil();
+  if ((cap_ || soil) && (active_[0] || active_[1])) {
     const double un = std::hypot(U_[0], U_[1]);
     const double dth = U_[0] / un, dz = U_[1] / un;
     for (;;) {
@@ -62,7 +64,8 @@ void KinematicLaw::apply(TangentialSolve& s) {
       for (int k = 0; k < n; ++k) {
         const auto kk = static_cast<std::size_t>(k);
         if (!w_.stuck[kk]) continue;
-        const double cap = p_.mu * s.element(k).normal_N;
+        const ContactElement& ce = s.element(k);
+        const double cap = ce.on_soil() ? ce.shear_limit_N : p_.mu * ce.normal_N;
         if (std::hypot(w_.force[0][kk], w_.force[1][kk]) <= (1.0 + p_.cap_rel_tol) * cap) continue;
         w_.stuck[kk] = 0;
         w_.sliding[kk] = 1;

@@ -98,11 +98,14 @@ void add_sliding_load_jacobian(const TangentialSolve& s, const std::uint8_t* sli
     const double nd = c.normal_W.dot(c.e_r_W);
     if (!(std::abs(nd) > 1e-12)) continue;
     const double lever = lever_m(s, c);
+    // On soil: the Janosi-Hanamoto limit's slope and the beam-soil series stiffness.
+    const double kn = c.on_soil() ? c.normal_k_Npm : k_r_axial_Npm;
+    const double m = c.on_soil() ? c.shear_dlimit_dN : mu;
     Eigen::Vector4d dFn;
-    dFn.head<3>() = (k_r_axial_Npm / nd) * c.normal_W;
-    dFn[3] = k_r_axial_Npm * lever * c.normal_W.dot(c.e_theta_W) / nd;
-    const double at = mu * dir_theta[k] * transmit_theta[k];
-    const double az = mu * dir_z[k] * transmit_z[k];
+    dFn.head<3>() = (kn / nd) * c.normal_W;
+    dFn[3] = kn * lever * c.normal_W.dot(c.e_theta_W) / nd;
+    const double at = m * dir_theta[k] * transmit_theta[k];
+    const double az = m * dir_z[k] * transmit_z[k];
     const Eigen::Vector3d t = at * c.e_theta_W + az * c.e_z_W;
     dQ_dq.block<3, 4>(0, 0) += t * dFn.transpose();
     dQ_dq.block<1, 4>(3, 0) += (at * lever) * dFn.transpose();

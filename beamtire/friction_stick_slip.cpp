@@ -85,12 +85,13 @@ void StickSlipLaw::apply(TangentialSolve& s) {
       const ContactElement& c = s.element(k);
       const auto e = static_cast<std::size_t>(c.element);
       const double limit =
-          (has_stick_[e] && was_sliding_[e] ? p_.mu : p_.stick_limit()) * c.normal_N;
+          c.on_soil() ? c.shear_limit_N
+                      : (has_stick_[e] && was_sliding_[e] ? p_.mu : p_.stick_limit()) * c.normal_N;
       const double F = std::hypot(w_.force[0][kk], w_.force[1][kk]);
       if (F <= (1.0 + p_.cap_rel_tol) * limit) continue;
       w_.stuck[kk] = 0;
       w_.sliding[kk] = 1;
-      const double cap = p_.mu * c.normal_N;
+      const double cap = c.on_soil() ? c.shear_limit_N : p_.mu * c.normal_N;
       for (int d = 0; d < 2; ++d) {
         w_.dir[d][kk] = w_.force[d][kk] / F;
         w_.mode[d][kk] = TangentialMode::force;

@@ -46,6 +46,14 @@ struct ContactElement {
   Eigen::Vector3d e_z_W;      // lateral unit vector (spin axis)
   Eigen::Vector3d normal_W;   // ground surface normal at the contact point
   Eigen::Vector3d v_W;        // (m/s) velocity of the element's rim-fixed reference point
+  // On deformable soil: the Janosi-Hanamoto limit of the tangential force (N), which
+  // replaces the law's mu F_n both as the cap and as the sliding force, its slope
+  // against F_n, and the element's normal stiffness (N/m, beam and soil in series).
+  // Negative limit on rigid ground (the law's own Coulomb cap applies).
+  double shear_limit_N = -1.0;
+  double shear_dlimit_dN = 0.0;
+  double normal_k_Npm = 0.0;
+  bool on_soil() const { return shear_limit_N >= 0.0; }
 };
 
 // Everything the law can see and do during one evaluation.

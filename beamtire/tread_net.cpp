@@ -74,6 +74,11 @@ TreadNet::TreadNet(int n_circ, int n_lat) : nc_(n_circ), nl_(n_lat) {
   cp_.resize(n);
   dp_.resize(n);
   x_.resize(n);
+  g_.resize(n);
+  dg_.resize(n);
+  res_.resize(n);
+  xt_.resize(n);
+  trial_.resize(n);
   fixed_.resize(n);
   // Lateral modes for the free-strip solver; beyond 1024 layers the N_l^2 table is too
   // big and free runs fall back to over-relaxed line Gauss-Seidel.
@@ -99,7 +104,7 @@ bool TreadNet::column_free(int i, const NodeSpec& spec) const {
   const int base = i * nl_;
   for (int j = 0; j < nl_; ++j) {
     const std::uint8_t t = spec.type[base + j];
-    if (t == kFixed || (t == kObstacle && spec.active[base + j])) return false;
+    if (t == kFixed || t == kSoil || (t == kObstacle && spec.active[base + j])) return false;
   }
   return true;
 }
@@ -201,6 +206,9 @@ double TreadNet::relax_column(const DirectionStiffness& s, int i, const double* 
     constrained |= type[j] != kFree;
   }
   const double kl = s.k_l;
+  for (int j = 0; j < nl_; ++j) {
+    if (type[j] == kSoil) return relax_soil_column(s, i, spec, u_all);
+  }
   // Thomas algorithm on the column; rows with fixed_[j] set read x_j = value_j.
   auto solve_line = [&](bool any_fixed) {
     double cprev = 0.0, dprev = 0.0;
@@ -290,6 +298,86 @@ double TreadNet::relax_column(const DirectionStiffness& s, int i, const double* 
   return change;
 }
 
+double TreadNet::relax_soil_column(const DirectionStiffness& s, int i, const NodeSpec& spec,
+                                   double* u_all) {
+  // b_ and diag_ hold the column's right-hand side (neighbour pull + on-site force) and
+  // diagonal (set by relax_column). The residual R(x) = T x + g(x) - b is the gradient
+  // of a convex energy; Newton's step solves (T + diag g') dx = -R, halved until the
+  // residual's max norm decreases (g is only piecewise smooth).
+  const int base = i * nl_;
+  double* u = u_all + base;
+  const std::uint8_t* type = spec.type + base;
+  const double* value = spec.value + base;
+  const double kl = s.k_l;
+  auto residual = [&](const double* x, bool with_slope) {
+    double rmax = 0.0;
+    for (int j = 0; j < nl_; ++j) {
+      if (type[j] == kFixed) {
+        res_[j] = 0.0;
+        dg_[j] = 0.0;
+        continue;
+      }
+      double lat = 0.0;
+      if (j > 0) lat += x[j - 1];
+      if (j < nl_ - 1) lat += x[j + 1];
+      double g = 0.0, dg = 0.0;
+      if (type[j] == kSoil) g = spec.reaction->reaction(base + j, x[j], dg);
+      g_[j] = g;
+      if (with_slope) dg_[j] = dg;
+      res_[j] = diag_[j] * x[j] - kl * lat - b_[j] + g;
+      rmax = std::max(rmax, std::abs(res_[j]));
+    }
+    return rmax;
+  };
+  for (int j = 0; j < nl_; ++j) x_[j] = type[j] == kFixed ? value[j] : u[j];
+  double r0 = residual(x_.data(), true);
+  // Stop when a step would move no node by more than a small fraction of the solve's
+  // tolerance scale: the residual over the smallest diagonal is that step's size.
+  double dmin = diag_[0];
+  for (int j = 1; j < nl_; ++j) dmin = std::min(dmin, diag_[j]);
+  for (int it = 0; it < 60 && r0 > 0.0; ++it) {
+    // Thomas on (T + diag dg) dx = -R, fixed rows dx = 0.
+    double cprev = 0.0, dprev = 0.0;
+    for (int j = 0; j < nl_; ++j) {
+      const bool fx = type[j] == kFixed;
+      const double a = (fx || j == 0) ? 0.0 : -kl;
+      const double c = (fx || j == nl_ - 1) ? 0.0 : -kl;
+      const double d = fx ? 1.0 : diag_[j] + dg_[j];
+      const double r = fx ? 0.0 : -res_[j];
+      const double m = d - a * cprev;
+      cprev = c / m;
+      dprev = (r - a * dprev) / m;
+      cp_[j] = cprev;
+      dp_[j] = dprev;
+    }
+    double* dx = xt_.data();  // reuse as the step, then as the trial point
+    dx[nl_ - 1] = dp_[nl_ - 1];
+    for (int j = nl_ - 2; j >= 0; --j) dx[j] = dp_[j] - cp_[j] * dx[j + 1];
+    double step = 0.0;
+    for (int j = 0; j < nl_; ++j) step = std::max(step, std::abs(dx[j]));
+    std::vector<double>& trial = trial_;
+    double lambda = 1.0, r1 = r0;
+    for (int h = 0; h < 40; ++h) {
+      for (int j = 0; j < nl_; ++j) trial[j] = x_[j] + lambda * dx[j];
+      r1 = residual(trial.data(), true);
+      if (r1 < r0 || lambda * step < 1e-18) break;
+      lambda *= 0.5;
+    }
+    for (int j = 0; j < nl_; ++j) x_[j] = trial[j];
+    r0 = r1;
+    if (lambda * step < 1e-16 || r0 / dmin < 1e-16) break;
+  }
+  double change = 0.0;
+  for (int j = 0; j < nl_; ++j) {
+    change = std::max(change, std::abs(x_[j] - u[j]));
+    u[j] = x_[j];
+    // The soil's reaction is continuous in u (up to the viscous onset), so a flip of a
+    // node's contact flag is no structural change: convergence is judged on |Δu| alone.
+    if (type[j] == kSoil) spec.active[base + j] = g_[j] > 0.0;
+  }
+  return change;
+}
+
 SolveStats TreadNet::solve(const DirectionStiffness& s, const ColumnWindow& w, const NodeSpec& spec,
                            double* u, double* f, double tol_m, int max_sweeps) {
   SolveStats st;
@@ -375,6 +463,11 @@ SolveStats TreadNet::solve(const DirectionStiffness& s, const ColumnWindow& w, c
       const int base = i * nl_;
       for (int j = 0; j < nl_; ++j) {
         const std::uint8_t t = spec.type[base + j];
+        if (t == kSoil) {
+          double dg = 0.0;
+          f[base + j] = -spec.reaction->reaction(base + j, u[base + j], dg);
+          continue;
+        }
         const bool held = t == kFixed || (t == kObstacle && spec.active[base + j]);
         f[base + j] =
             held ? apply_row(s, u + base, up, un, j) - (spec.rhs ? spec.rhs[base + j] : 0.0) : 0.0;

@@ -7,6 +7,9 @@
 //  - free:      f_e = 0 (rhs_e may hold a prescribed external force),
 //  - fixed:     u_e = value_e prescribed, f_e is the reaction,
 //  - obstacle:  u_e <= value_e, f_e <= 0, (value_e - u_e) f_e = 0 (unilateral contact).
+//  - soil:      f_e = -g_e(u_e) with g_e >= 0 nondecreasing (a compliant ground: the
+//               deformable soil's reaction, NodeReaction); a column holding soil nodes
+//               is solved by damped Newton along its tridiagonal system.
 // A is constant, SPD and an M-matrix; its inverse decays like exp(-alpha |Δi|), so the
 // solve is restricted to a ColumnWindow (whole columns near the loaded ones) with u = 0
 // outside it. The truncation error is bounded by the Green's function at the halo
@@ -33,7 +36,15 @@
 
 namespace bt::beamtire {
 
-enum NodeType : std::uint8_t { kFree = 0, kFixed = 1, kObstacle = 2 };
+enum NodeType : std::uint8_t { kFree = 0, kFixed = 1, kObstacle = 2, kSoil = 3 };
+
+// The reaction of a soil node: g(u) >= 0 (N) pushing the node toward smaller u, with its
+// derivative dg/du >= 0. Called from the solver for kSoil nodes only.
+class NodeReaction {
+ public:
+  virtual ~NodeReaction() = default;
+  virtual double reaction(int e, double u_m, double& dg_du) const = 0;
+};
 
 // A union of whole columns as disjoint ring intervals, each [start, start + len)
 // (mod N_c); full_ring when it covers every column (then neighbours wrap around).
@@ -71,10 +82,11 @@ class ColumnWindow {
 
 // The node conditions and data of one direction; all arrays have N_c N_l entries.
 struct NodeSpec {
-  const std::uint8_t* type = nullptr;  // NodeType per element
-  const double* value = nullptr;       // fixed value or obstacle bound (m)
-  const double* rhs = nullptr;         // extra on-site force (N); null = 0
-  std::uint8_t* active = nullptr;      // obstacle nodes: in contact (in/out, warm start)
+  const std::uint8_t* type = nullptr;      // NodeType per element
+  const double* value = nullptr;           // fixed value or obstacle bound (m)
+  const double* rhs = nullptr;             // extra on-site force (N); null = 0
+  std::uint8_t* active = nullptr;          // obstacle and soil nodes: in contact (in/out)
+  const NodeReaction* reaction = nullptr;  // soil nodes' law (required if any kSoil)
 };
 
 struct SolveStats {
@@ -109,6 +121,8 @@ class TreadNet {
   // bounding columns (null = 0). Returns the largest |Δu|.
   double solve_free_run(const DirectionStiffness& s, int i0, int L, const double* left,
                         const double* right, const NodeSpec& spec, double* u, bool& changed);
+  // A column holding soil nodes: damped Newton on T x + g(x) = b. Returns max |Δu|.
+  double relax_soil_column(const DirectionStiffness& s, int i, const NodeSpec& spec, double* u_all);
   bool column_free(int i, const NodeSpec& spec) const;
 
   int nc_, nl_;
@@ -118,7 +132,7 @@ class TreadNet {
   std::vector<double> strip_;                  // N: mode amplitudes of a run, strip_[k * N_l + n]
   std::vector<double> tri_c_, tri_d_, tri_r_;  // N_c: Thomas scratch along a run
   // Column scratch (size N_l).
-  std::vector<double> b_, diag_, cp_, dp_, x_;
+  std::vector<double> b_, diag_, cp_, dp_, x_, g_, dg_, res_, xt_, trial_;
   std::vector<std::uint8_t> fixed_;
 };
 

@@ -6,6 +6,7 @@ add_library(bt_engine
   cli_run.cpp
   cli_mf.cpp
   ground_factory.cpp
+  soil_factory.cpp
   tyre_factory.cpp
   friction_factory.cpp
   slip_sweep.cpp

@@ -11,6 +11,7 @@
 #include "contact/heightfield_mesh.h"
 #include "contact/mesh_io.h"
 #include "contact/scene_ground.h"
+#include "engine/soil_factory.h"
 #include "terrain/grid_io.h"
 
 namespace bt::engine {
@@ -151,12 +152,20 @@ std::unique_ptr<contact::Ground> make_scene(SectionReader& ground,
 
 }  // namespace
 
-std::unique_ptr<contact::Ground> make_ground(SectionReader& ground,
-                                             const std::string& scenario_dir) {
+std::unique_ptr<contact::Ground> make_ground(SectionReader& ground, const std::string& scenario_dir,
+                                             ScenarioDocument* doc,
+                                             std::unique_ptr<terrain::SoilGrid>* soil) {
   const std::string type =
-      ground.string("type", "plane", {"plane", "heightfield", "mesh", "scene"});
+      ground.string("type", "plane", {"plane", "heightfield", "mesh", "scene", "soil"});
   std::unique_ptr<contact::Ground> g;
-  if (type == "plane") {
+  if (type == "soil") {
+    if (!doc || !soil) ground.fail("type", "deformable soil is not available here");
+    SectionReader s = doc->section("soil");
+    SoilSetup setup = make_soil(s, scenario_dir);
+    s.finish();
+    *soil = std::move(setup.grid);
+    g = std::move(setup.surface);
+  } else if (type == "plane") {
     // A level or inclined rigid plane through the point (0, 0, height_m).
     const std::string backend = ground.string("contact_backend", "analytic", {"analytic", "fcl"});
     const double height_m = ground.number("height_m", 0.0);

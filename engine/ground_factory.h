@@ -9,13 +9,18 @@
 
 #include "contact/ground.h"
 #include "engine/scenario_reader.h"
+#include "terrain/soil_grid.h"
 
 namespace bt::engine {
 
 // Reads [ground] (the caller calls finish() on it) and builds it. scenario_dir
 // resolves relative file paths. The ground uses omp_get_max_threads() threads for
 // large ray batches.
-std::unique_ptr<contact::Ground> make_ground(SectionReader& ground,
-                                             const std::string& scenario_dir);
+// type = "soil" reads the top-level [soil] section of `doc` (engine/soil_factory.h),
+// returns its undisturbed surface and hands the soil state to *soil; without doc and
+// soil that type is refused.
+std::unique_ptr<contact::Ground> make_ground(SectionReader& ground, const std::string& scenario_dir,
+                                             ScenarioDocument* doc = nullptr,
+                                             std::unique_ptr<terrain::SoilGrid>* soil = nullptr);
 
 }  // namespace bt::engine

@@ -42,7 +42,7 @@ void PartialFile::commit() {
 const char* HubCsvWriter::header() {
   return "step,t_s,x_m,y_m,z_m,phi_rad,vx_mps,vy_mps,vz_mps,omega_radps,slip,slip_angle_rad,"
          "Fx_N,Fy_N,Fz_N,Mx_Nm,My_Nm,Mz_Nm,FxW_N,FyW_N,FzW_N,MxW_Nm,MyW_Nm,MzW_Nm,"
-         "loaded_radius_m,contact,newton_iterations\n";
+         "loaded_radius_m,contact,newton_iterations,sinkage_m\n";
 }
 
 HubCsvWriter::HubCsvWriter(const std::string& path) : file_(path) {
@@ -56,12 +56,12 @@ void HubCsvWriter::row(const Simulation& sim) {
   std::fprintf(file_.get(),
                "%ld,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,"
                "%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,"
-               "%.10g,%d,%d\n",
+               "%.10g,%d,%d,%.10g\n",
                sim.step_index(), sim.t(), r.p_W.x(), r.p_W.y(), r.p_W.z(), r.phi_rad, r.v_W.x(),
                r.v_W.y(), r.v_W.z(), r.omega_radps, o.slip, o.slip_angle_rad, o.F_H.x(), o.F_H.y(),
                o.F_H.z(), o.M_H.x(), o.M_H.y(), o.M_H.z(), o.F_W.x(), o.F_W.y(), o.F_W.z(),
                o.M_W.x(), o.M_W.y(), o.M_W.z(), o.loaded_radius_m, o.in_contact ? 1 : 0,
-               sim.last_report().iterations);
+               sim.last_report().iterations, o.sinkage_m);
 }
 
 ElementsCsvWriter::ElementsCsvWriter(const std::string& path, const ElementRows& rows,

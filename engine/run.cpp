@@ -33,7 +33,7 @@ std::string utc_now() {
 // Removes the outputs of an earlier run in the same directory, so no stale file can be
 // mistaken for this run's result.
 void remove_stale(const fs::path& dir) {
-  for (const char* name : {kHubCsv, kElementsCsv, kRunJson, kResolvedToml}) {
+  for (const char* name : {kHubCsv, kElementsCsv, kRunJson, kResolvedToml, kSoilFinalAsc}) {
     std::error_code ec;
     fs::remove(dir / name, ec);
     fs::remove(dir / (std::string(name) + ".partial"), ec);
@@ -45,6 +45,7 @@ void track_peaks(RunPeaks& p, const TyreOutput& o) {
   p.Fx_absmax_N = std::max(p.Fx_absmax_N, std::abs(o.F_H.x()));
   p.Fy_absmax_N = std::max(p.Fy_absmax_N, std::abs(o.F_H.y()));
   p.Mz_absmax_Nm = std::max(p.Mz_absmax_Nm, std::abs(o.M_H.z()));
+  p.sinkage_max_m = std::max(p.sinkage_max_m, o.sinkage_m);
 }
 
 struct RunRecord {
@@ -97,6 +98,18 @@ toml::table run_json(const RunRecord& r) {
     nt.insert("not_converged_steps", c.newton_failures);
     nt.insert("tyre_evaluations", c.tyre_evaluations);
     t.insert("newton", std::move(nt));
+    if (const terrain::SoilGrid* soil = s.soil()) {
+      toml::table so;
+      so.insert("touched_cells", static_cast<std::int64_t>(soil->touched_cells()));
+      so.insert("state_bytes", static_cast<std::int64_t>(soil->bytes()));
+      so.insert("bytes_per_touched_cell", soil->touched_cells() > 0
+                                              ? static_cast<double>(soil->bytes()) /
+                                                    static_cast<double>(soil->touched_cells())
+                                              : 0.0);
+      so.insert("final_sinkage_m", s.tyre_output().sinkage_m);
+      so.insert("max_sinkage_m", r.res->peaks.sinkage_max_m);
+      t.insert("soil", std::move(so));
+    }
   }
   toml::table pk;
   pk.insert("Fz_max_N", res.peaks.Fz_max_N);
@@ -121,13 +134,20 @@ void print_summary(std::ostream& out, const RunResult& res, const Simulation& si
       << (res.wall_s > 0.0 ? res.simulated_s / res.wall_s : 0.0) << " (simulated / wall)\n";
   out << "  peak forces: Fz " << res.peaks.Fz_max_N << " N, |Fx| " << res.peaks.Fx_absmax_N
       << " N, |Fy| " << res.peaks.Fy_absmax_N << " N, |Mz| " << res.peaks.Mz_absmax_Nm << " N m\n";
+  if (sim.soil()) {
+    out << "  soil: peak sinkage " << res.peaks.sinkage_max_m << " m, final "
+        << sim.tyre_output().sinkage_m << " m; " << sim.soil()->touched_cells()
+        << " columns touched\n";
+  }
   out << "  Newton: "
       << (res.steps > 0 ? static_cast<double>(c.newton_iterations) / static_cast<double>(res.steps)
                         : 0.0)
       << " iterations per step on average, at most " << c.newton_iterations_max << "\n";
   out << "  outputs in " << res.out_dir << "/: " << kHubCsv
-      << (sim.output_params().elements ? std::string(", ") + kElementsCsv : std::string()) << ", "
-      << kRunJson << ", " << kResolvedToml << "\n";
+      << (sim.output_params().elements ? std::string(", ") + kElementsCsv : std::string())
+      << (sim.soil() && sim.soil()->touched_cells() > 0 ? std::string(", ") + kSoilFinalAsc
+                                                        : std::string())
+      << ", " << kRunJson << ", " << kResolvedToml << "\n";
 }
 
 }  // namespace
@@ -227,6 +247,16 @@ RunResult run_scenario(ScenarioDocument& doc, const RunOptions& opt, std::ostrea
     if (elements) {
       elements->commit();
       rec.outputs.push_back(kElementsCsv);
+    }
+    if (const terrain::SoilGrid* soil = sim->soil()) {
+      // The rut (current surface over the touched columns, 2 columns of margin).
+      const std::string asc = soil->esri_ascii(2);
+      if (!asc.empty()) {
+        PartialFile f((dir / kSoilFinalAsc).string());
+        f.write(asc);
+        f.commit();
+        rec.outputs.push_back(kSoilFinalAsc);
+      }
     }
     write_toml_file((dir / kResolvedToml).string(), doc.resolved());
     rec.outputs.push_back(kResolvedToml);

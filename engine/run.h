@@ -19,10 +19,11 @@ struct RunOptions {
 };
 
 struct RunPeaks {
-  double Fz_max_N = 0.0;      // largest vertical load F_z (TYDEX W)
-  double Fx_absmax_N = 0.0;   // largest |F_x|
-  double Fy_absmax_N = 0.0;   // largest |F_y|
-  double Mz_absmax_Nm = 0.0;  // largest |M_z|
+  double Fz_max_N = 0.0;       // largest vertical load F_z (TYDEX W)
+  double Fx_absmax_N = 0.0;    // largest |F_x|
+  double Fy_absmax_N = 0.0;    // largest |F_y|
+  double Mz_absmax_Nm = 0.0;   // largest |M_z|
+  double sinkage_max_m = 0.0;  // largest mean sinkage on soil
 };
 
 struct RunResult {
@@ -45,5 +46,6 @@ inline constexpr const char* kHubCsv = "hub.csv";
 inline constexpr const char* kElementsCsv = "elements.csv";
 inline constexpr const char* kRunJson = "run.json";
 inline constexpr const char* kResolvedToml = "scenario.toml";
+inline constexpr const char* kSoilFinalAsc = "soil_final.asc";  // on soil only
 
 }  // namespace bt::engine

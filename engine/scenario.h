@@ -39,7 +39,7 @@ IntegratorSettings read_integrator(SectionReader& s);
 OutputParams read_output(SectionReader& s, double duration_s);
 
 // The top-level sections the engine knows.
-inline const char* const kSections[] = {"scenario", "integrator", "rig",
-                                        "tyre",     "ground",     "output"};
+inline const char* const kSections[] = {"scenario", "integrator", "rig",   "tyre",
+                                        "ground",   "soil",       "output"};
 
 }  // namespace bt::engine

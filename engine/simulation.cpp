@@ -44,13 +44,14 @@ Simulation::Simulation(ScenarioDocument& doc, const SimulationOptions& opt) {
   rig_params.finite_difference_jacobian = integrator_.finite_difference_jacobian;
 
   SectionReader gr = doc.section("ground");
-  ground_ = make_ground(gr, opt.scenario_dir);
+  ground_ = make_ground(gr, opt.scenario_dir, &doc, &soil_);
   gr.finish();
   TyreBuildContext ctx;
   ctx.scenario_dir = opt.scenario_dir;
   ctx.dt_s = scenario_.dt_s;
   ctx.threads = opt.threads > 0 ? opt.threads : omp_get_max_threads();
   ctx.document = &doc;
+  ctx.soil = soil_.get();
   SectionReader ty = doc.section("tyre");
   tyre_ = make_tyre(ty, ctx);
   ty.finish();

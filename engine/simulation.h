@@ -20,6 +20,7 @@
 #include "engine/scenario_reader.h"
 #include "engine/tyre_model.h"
 #include "integrators/newmark.h"
+#include "terrain/soil_grid.h"
 
 namespace bt::engine {
 
@@ -79,6 +80,8 @@ class Simulation {
   const RigParams& rig_params() const { return rig_->params(); }
   const TyreModel& tyre() const { return *tyre_; }
   const contact::Ground& ground() const { return *ground_; }
+  // The deformable soil, or null on rigid ground.
+  const terrain::SoilGrid* soil() const { return soil_.get(); }
   // The initial hub height (after settling when [rig] settle = true).
   double initial_height_m() const { return z0_; }
   StageTimes times() const;
@@ -91,6 +94,7 @@ class Simulation {
   IntegratorSettings integrator_;
   OutputParams output_;
   std::unique_ptr<contact::Ground> ground_;
+  std::unique_ptr<terrain::SoilGrid> soil_;  // [ground] type = "soil"; outlives tyre_
   std::unique_ptr<TyreModel> tyre_;
   std::unique_ptr<Rig> rig_;
   std::unique_ptr<integrators::NewmarkIntegrator> newmark_;

@@ -1,5 +1,6 @@
 #include "engine/slip_sweep.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -99,7 +100,8 @@ int run_slip_sweep(ScenarioDocument& doc, const SlipSweepOptions& opt, std::ostr
     SectionReader sw = doc.section("slip_sweep");
     const SweepParams P = read_sweep(sw);
     SectionReader gr = doc.section("ground");
-    std::unique_ptr<contact::Ground> ground = make_ground(gr, opt.scenario_dir);
+    std::unique_ptr<terrain::SoilGrid> soil0;
+    std::unique_ptr<contact::Ground> ground = make_ground(gr, opt.scenario_dir, &doc, &soil0);
     gr.finish();
     SectionReader o = doc.section("output");
     std::string dir = o.string("dir", "out");
@@ -112,17 +114,18 @@ int run_slip_sweep(ScenarioDocument& doc, const SlipSweepOptions& opt, std::ostr
       ctx.scenario_dir = opt.scenario_dir;
       ctx.dt_s = P.dt_s;
       ctx.document = &doc;
+      ctx.soil = soil0.get();
       SectionReader ty = doc.section("tyre");
       make_tyre(ty, ctx);
       ty.finish();
     }
-    doc.finish({"slip_sweep", "tyre", "ground", "friction", "output"});
+    doc.finish({"slip_sweep", "tyre", "ground", "soil", "friction", "output"});
 
     std::filesystem::create_directories(dir);
     const std::string path = (std::filesystem::path(dir) / "slip_sweep.csv").string();
     std::ofstream csv(path);
     if (!csv) throw std::runtime_error("cannot write " + path);
-    csv << "sweep,law,kappa,alpha_deg,Fx_N,Fy_N,Fz_N,Mz_Nm\n" << std::setprecision(10);
+    csv << "sweep,law,kappa,alpha_deg,Fx_N,Fy_N,Fz_N,Mz_Nm,sinkage_m\n" << std::setprecision(10);
 
     const double V = P.speed_mps;
     const long settle_steps = std::max(1L, std::lround(P.settle_m / (V * P.dt_s)));
@@ -136,6 +139,13 @@ int run_slip_sweep(ScenarioDocument& doc, const SlipSweepOptions& opt, std::ostr
       ctx.scenario_dir = opt.scenario_dir;
       ctx.dt_s = P.dt_s;
       ctx.document = &d;
+      // On soil every law starts on fresh soil (and each point rolls onto virgin soil).
+      std::unique_ptr<terrain::SoilGrid> soil;
+      if (soil0) {
+        SectionReader g2 = d.section("ground");
+        ground = make_ground(g2, opt.scenario_dir, &d, &soil);
+      }
+      ctx.soil = soil.get();
       SectionReader ty = d.section("tyre");
       std::unique_ptr<TyreModel> tyre = make_tyre(ty, ctx);
 
@@ -150,7 +160,7 @@ int run_slip_sweep(ScenarioDocument& doc, const SlipSweepOptions& opt, std::ostr
         rim.v_W = Eigen::Vector3d(V, 0.0, 0.0);
         rim.omega_radps = (1.0 + kappa) * V / h;
         Eigen::Vector3d F = Eigen::Vector3d::Zero();
-        double Mz = 0.0;
+        double Mz = 0.0, sink = 0.0;
         for (long k = 0; k < settle_steps; ++k) {
           StepContext sc;
           sc.dt_s = P.dt_s;
@@ -159,6 +169,19 @@ int run_slip_sweep(ScenarioDocument& doc, const SlipSweepOptions& opt, std::ostr
           rim.p_W += P.dt_s * rim.v_W;
           rim.phi_rad += P.dt_s * rim.omega_radps;
           TyreOutput to;
+          if (soil) {
+            // On soil the hub height is free: Newton on z so that the tyre carries load_N
+            // (the classic fixed-load curves of terramechanics; trial evaluations leave
+            // the soil untouched).
+            for (int it = 0; it < 20; ++it) {
+              TyreJacobian J;
+              tyre->evaluate(rim, *ground, sc, to, &J);
+              const double r = to.F_W.z() - P.load_N;
+              if (std::abs(r) <= 1e-6 * P.load_N) break;
+              const double kz = J.valid && J.dQ_dq(2, 2) < 0.0 ? J.dQ_dq(2, 2) : -1e5;
+              rim.p_W.z() -= std::clamp(r / kz, -0.005, 0.005);
+            }
+          }
           tyre->evaluate(rim, *ground, sc, to, nullptr);
           tyre->commit(rim, *ground, sc);
           if (!to.F_H.allFinite() || !std::isfinite(to.M_H.z())) {
@@ -170,11 +193,13 @@ int run_slip_sweep(ScenarioDocument& doc, const SlipSweepOptions& opt, std::ostr
           if (k >= settle_steps - avg_steps) {
             F += to.F_H;
             Mz += to.M_H.z();
+            sink += to.sinkage_m;
           }
         }
         F /= static_cast<double>(avg_steps);
         Mz /= static_cast<double>(avg_steps);
-        csv << F.x() << "," << F.y() << "," << F.z() << "," << Mz << "\n";
+        sink /= static_cast<double>(avg_steps);
+        csv << F.x() << "," << F.y() << "," << F.z() << "," << Mz << "," << sink << "\n";
         ++rows;
       };
       for (int k = 0; k < P.kappa_points; ++k) {

@@ -109,6 +109,7 @@ void BeamTyreModel::evaluate(const RimState& rim, const contact::Ground& ground,
   out.p_contact_W = r.patch.p_cop_W;
   out.loaded_radius_m = r.patch.loaded_radius_m;
   out.in_contact = r.patch.n_contact > 0;
+  out.sinkage_m = r.sinkage_m;
   // Kinematic slip at the centre of pressure (outputs only; forces come from the net).
   const Eigen::Vector3d x_H = r.R_WH.col(0), y_H = r.R_WH.col(1);
   const double Vx = rim.v_W.dot(x_H), Vy = rim.v_W.dot(y_H);
@@ -146,7 +147,9 @@ void BeamTyreModel::commit(const RimState& rim, const contact::Ground& ground,
 }
 
 std::string BeamTyreModel::csv_header() const {
-  return beamtire::element_csv_header();
+  std::string h = beamtire::element_csv_header();
+  if (tyre_.soil()) h += beamtire::element_csv_soil_columns();
+  return h;
 }
 
 void BeamTyreModel::append_csv_rows(std::string& buf, long step, double t_s,

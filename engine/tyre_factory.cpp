@@ -12,6 +12,11 @@ std::unique_ptr<TyreModel> make_tyre(SectionReader& tyre, const TyreBuildContext
   // Each model adds one branch here and reads its own keys; the list in the error
   // message below names them all.
   const std::string model = tyre.string("model", "spring");
+  if (ctx.soil && model != "beam") {
+    tyre.fail("model", "\"" + model +
+                           "\" cannot run on [ground] type = \"soil\": only the beam tyre has a "
+                           "contact patch that loads the soil columns (use model = \"beam\")");
+  }
   if (model == "spring") {
     return std::make_unique<SpringTyre>(read_spring_tyre(tyre));
   } else if (model == "magic_formula") {
@@ -23,6 +28,7 @@ std::unique_ptr<TyreModel> make_tyre(SectionReader& tyre, const TyreBuildContext
       SectionReader fr = ctx.document->section("friction");
       beam->set_friction(make_friction_law(fr, beam->tyre().params()));
     }
+    if (ctx.soil) beam->tyre().set_soil(ctx.soil);
     return beam;
   }
   tyre.fail("model", "\"" + model + "\" is not a tyre model (spring, magic_formula, beam)");

@@ -6,6 +6,7 @@
 
 #include "engine/scenario_reader.h"
 #include "engine/tyre_model.h"
+#include "terrain/soil_grid.h"
 
 namespace bt::engine {
 
@@ -20,6 +21,8 @@ struct TyreBuildContext {
   // whose resolved values land in run.json; call finish() on it when done. Null when a
   // tyre is built outside a scenario (unit tests).
   ScenarioDocument* document = nullptr;
+  // The deformable soil when [ground] type = "soil" (only the beam tyre runs on it).
+  terrain::SoilGrid* soil = nullptr;
 };
 
 // Reads [tyre] (including `model`) and builds the model. Throws ScenarioError.

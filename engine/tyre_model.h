@@ -52,6 +52,9 @@ struct TyreOutput {
   double slip_angle_rad = 0.0;   // (rad)
   double loaded_radius_m = 0.0;  // (m) hub centre to contact point
   bool in_contact = false;
+  // On deformable soil: normal-force weighted mean sinkage of the contact below the
+  // undisturbed surface (m); 0 on rigid ground.
+  double sinkage_m = 0.0;
 };
 
 // Derivatives of the generalized tyre forces Q = (F_x, F_y, F_z, T_spin) on the rim

@@ -2,5 +2,8 @@
 add_library(bt_terrain
   height_grid.cpp
   grid_io.cpp
+  soil_params.cpp
+  soil_presets.cpp
+  soil_grid.cpp
 )
 target_link_libraries(bt_terrain PUBLIC bt_options Eigen3::Eigen)

@@ -15,3 +15,8 @@ bt_add_test(beamtire_friction_scenario_tests
 bt_add_test(beamtire_scenario_tests
   SOURCES beam_scenario_test.cpp
   LIBS bt_engine)
+
+# The beam tyre on deformable soil.
+bt_add_test(beamtire_soil_tests
+  SOURCES soil_contact_test.cpp
+  LIBS bt_beamtire bt_contact bt_terrain)

@@ -116,7 +116,7 @@ TEST(FrictionScenario, SlipSweepWritesMonotoneCurves) {
   std::ifstream csv(dir + "/slip_sweep.csv");
   std::string line;
   std::getline(csv, line);
-  EXPECT_EQ(line, "sweep,law,kappa,alpha_deg,Fx_N,Fy_N,Fz_N,Mz_Nm");
+  EXPECT_EQ(line, "sweep,law,kappa,alpha_deg,Fx_N,Fy_N,Fz_N,Mz_Nm,sinkage_m");
   // law -> sweep -> (slip, Fx, Fy, Mz) rows in order
   std::map<std::string, std::map<std::string, std::vector<std::vector<double>>>> rows;
   int n = 0;
@@ -127,7 +127,8 @@ TEST(FrictionScenario, SlipSweepWritesMonotoneCurves) {
     std::getline(ls, law, ',');
     std::vector<double> v;
     while (std::getline(ls, cell, ',')) v.push_back(std::stod(cell));
-    ASSERT_EQ(v.size(), 6u);
+    ASSERT_EQ(v.size(), 7u);
+    EXPECT_EQ(v[6], 0.0);  // sinkage: rigid ground
     EXPECT_NEAR(v[4], 1500.0, 0.03 * 1500.0);  // F_z held near the load
     rows[law][sweep].push_back({sweep == "kappa" ? v[0] : v[1], v[2], v[3], v[5]});
     ++n;

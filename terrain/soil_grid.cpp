@@ -1,0 +1,113 @@
+#include "terrain/soil_grid.h"
+
+#include <charconv>
+#include <cmath>
+#include <stdexcept>
+
+namespace bt::terrain {
+namespace {
+long floor_div(long a, long b) {
+  return a >= 0 ? a / b : -((-a + b - 1) / b);
+}
+}  // namespace
+
+SoilGrid::SoilGrid(const SoilParams& p, double height_m) : p_(p), height_m_(height_m) {
+  validate(p_);
+  if (!std::isfinite(height_m)) throw std::invalid_argument("soil surface height must be finite");
+  inv_cell_ = 1.0 / p_.cell_m;
+}
+
+SoilGrid::SoilGrid(const SoilParams& p, std::shared_ptr<const HeightGrid> surface)
+    : p_(p), grid_(std::move(surface)) {
+  validate(p_);
+  if (!grid_) throw std::invalid_argument("soil surface grid is null");
+  inv_cell_ = 1.0 / p_.cell_m;
+}
+
+long SoilGrid::cell_x(double x_m) const {
+  return static_cast<long>(std::floor(x_m * inv_cell_));
+}
+long SoilGrid::cell_y(double y_m) const {
+  return static_cast<long>(std::floor(y_m * inv_cell_));
+}
+
+const SoilCell* SoilGrid::find(long ix, long iy) const {
+  const auto it = index_.find(key(floor_div(ix, kTile), floor_div(iy, kTile)));
+  if (it == index_.end()) return nullptr;
+  const Tile& t = tiles_[it->second];
+  const int k = static_cast<int>((ix - floor_div(ix, kTile) * kTile) +
+                                 kTile * (iy - floor_div(iy, kTile) * kTile));
+  if (!((t.used >> k) & 1u)) return nullptr;
+  return &t.cell[static_cast<std::size_t>(k)];
+}
+
+SoilCell& SoilGrid::touch(long ix, long iy) {
+  const long tx = floor_div(ix, kTile), ty = floor_div(iy, kTile);
+  auto [it, added] = index_.try_emplace(key(tx, ty), static_cast<std::uint32_t>(tiles_.size()));
+  if (added) tiles_.emplace_back();
+  Tile& t = tiles_[it->second];
+  const int k = static_cast<int>((ix - tx * kTile) + kTile * (iy - ty * kTile));
+  if (!((t.used >> k) & 1u)) {
+    t.used |= std::uint64_t{1} << k;
+    if (touched_ == 0) {
+      bx0_ = bx1_ = ix;
+      by0_ = by1_ = iy;
+    } else {
+      bx0_ = std::min(bx0_, ix);
+      bx1_ = std::max(bx1_, ix);
+      by0_ = std::min(by0_, iy);
+      by1_ = std::max(by1_, iy);
+    }
+    ++touched_;
+  }
+  return t.cell[static_cast<std::size_t>(k)];
+}
+
+std::size_t SoilGrid::bytes() const {
+  // Tiles plus the index: buckets and one node (key, value, next pointer, hash) per tile.
+  return tiles_.size() * sizeof(Tile) + index_.bucket_count() * sizeof(void*) +
+         index_.size() * (sizeof(std::uint64_t) + sizeof(std::uint32_t) + 2 * sizeof(void*));
+}
+
+bool SoilGrid::touched_bounds(long& ix0, long& iy0, long& ix1, long& iy1) const {
+  if (touched_ == 0) return false;
+  ix0 = bx0_;
+  iy0 = by0_;
+  ix1 = bx1_;
+  iy1 = by1_;
+  return true;
+}
+
+std::string SoilGrid::esri_ascii(int margin) const {
+  long ix0, iy0, ix1, iy1;
+  if (!touched_bounds(ix0, iy0, ix1, iy1)) return {};
+  ix0 -= margin;
+  iy0 -= margin;
+  ix1 += margin;
+  iy1 += margin;
+  const long nc = ix1 - ix0 + 1, nr = iy1 - iy0 + 1;
+  std::string out;
+  out.reserve(static_cast<std::size_t>(nc * nr) * 12 + 256);
+  char buf[64];
+  auto num = [&](double v) {
+    const auto r = std::to_chars(buf, buf + sizeof buf, v);
+    out.append(buf, r.ptr);
+  };
+  out += "ncols " + std::to_string(nc) + "\nnrows " + std::to_string(nr) + "\nxllcorner ";
+  num(static_cast<double>(ix0) * p_.cell_m);
+  out += "\nyllcorner ";
+  num(static_cast<double>(iy0) * p_.cell_m);
+  out += "\ncellsize ";
+  num(p_.cell_m);
+  out += "\nNODATA_value -9999\n";
+  for (long iy = iy1; iy >= iy0; --iy) {  // first row northmost
+    for (long ix = ix0; ix <= ix1; ++ix) {
+      if (ix != ix0) out += ' ';
+      num(surface0_m(cell_center_x(ix), cell_center_y(iy)) - plastic_sinkage_m(ix, iy));
+    }
+    out += '\n';
+  }
+  return out;
+}
+
+}  // namespace bt::terrain

@@ -1,0 +1,98 @@
+// The state of the deformable soil: vertical columns of side cell_m on a regular grid
+// over the undisturbed surface (a level plane or a HeightGrid), stored sparsely in
+// 8 x 8 tiles that are allocated when the tyre first loads a column in them, so a long
+// track costs memory only along the rut. Column (ix, iy) covers
+// [ix cell_m, (ix + 1) cell_m) x [iy cell_m, (iy + 1) cell_m) in world x, y.
+//
+// Only the tyre's commit() changes the state (Newton trial evaluations read it).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <deque>
+#include <memory>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "terrain/height_grid.h"
+#include "terrain/soil_params.h"
+
+namespace bt::terrain {
+
+struct SoilCell {
+  // Single precision keeps a column at 12 bytes; 6e-8 relative is far below any
+  // sinkage that matters (3 nm at 5 cm).
+  float plastic_sinkage_m = 0.0f;  // (m) s_p: where the unloaded column rests, below the
+                                   // undisturbed surface (the rut depth)
+  float max_sinkage_m = 0.0f;      // (m) largest sinkage reached
+  float max_pressure_Pa = 0.0f;    // (Pa) largest pressure reached
+};
+
+class SoilGrid {
+ public:
+  // Level undisturbed surface at height_m.
+  SoilGrid(const SoilParams& p, double height_m);
+  // Undisturbed surface from a heightfield (clamped beyond its extent).
+  SoilGrid(const SoilParams& p, std::shared_ptr<const HeightGrid> surface);
+
+  const SoilParams& params() const { return p_; }
+  double cell_m() const { return p_.cell_m; }
+
+  // Undisturbed surface height at (x, y).
+  double surface0_m(double x_m, double y_m) const {
+    return grid_ ? grid_->height(x_m, y_m) : height_m_;
+  }
+  bool level() const { return !grid_; }
+
+  long cell_x(double x_m) const;
+  long cell_y(double y_m) const;
+  double cell_center_x(long ix) const { return (static_cast<double>(ix) + 0.5) * p_.cell_m; }
+  double cell_center_y(long iy) const { return (static_cast<double>(iy) + 0.5) * p_.cell_m; }
+
+  // The column's state, or null if it was never loaded (virgin: s_p = 0).
+  const SoilCell* find(long ix, long iy) const;
+  double plastic_sinkage_m(long ix, long iy) const {
+    const SoilCell* c = find(ix, iy);
+    return c ? static_cast<double>(c->plastic_sinkage_m) : 0.0;
+  }
+  // The column's state, allocating its tile if needed.
+  SoilCell& touch(long ix, long iy);
+
+  std::size_t touched_cells() const { return touched_; }
+  std::size_t tiles() const { return tiles_.size(); }
+  // Heap bytes held by the state (tiles, their index).
+  std::size_t bytes() const;
+  // Bounding box of the touched columns (false when none).
+  bool touched_bounds(long& ix0, long& iy0, long& ix1, long& iy1) const;
+
+  // The current surface (undisturbed height minus plastic sinkage, at the column
+  // centres) over the touched columns plus `margin` columns, as an ESRI ASCII grid:
+  // readable back as the undisturbed surface of another soil run, and by GIS tools.
+  // Empty string when nothing was touched.
+  std::string esri_ascii(int margin) const;
+
+  // Normal-force weighted statistics kept by the tyre (for outputs).
+  static constexpr int kTile = 8;
+
+ private:
+  struct Tile {
+    std::array<SoilCell, kTile * kTile> cell{};
+    std::uint64_t used = 0;  // bit per touched column
+  };
+  static std::uint64_t key(long tx, long ty) {
+    return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(tx)) << 32) |
+           static_cast<std::uint32_t>(ty);
+  }
+
+  SoilParams p_;
+  double height_m_ = 0.0;
+  std::shared_ptr<const HeightGrid> grid_;
+  double inv_cell_ = 1.0;
+  std::unordered_map<std::uint64_t, std::uint32_t> index_;
+  std::deque<Tile> tiles_;  // stable, no capacity doubling
+  std::size_t touched_ = 0;
+  long bx0_ = 0, by0_ = 0, bx1_ = -1, by1_ = -1;
+};
+
+}  // namespace bt::terrain

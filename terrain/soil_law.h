@@ -1,0 +1,57 @@
+// The normal pressure of one soil column (docs/soil.md), as in Chrono's SCM (Krenn &
+// Hirzinger 2009): with s the sinkage below the undisturbed surface and s_p the
+// column's plastic sinkage (where an unloaded column rests),
+//
+//     p(s) = max(0, min(K_e (s - s_p), k s^n)),   k = k_c / b + k_phi,
+//
+// the elastic trial K_e (s - s_p) capped by the Bekker-Wong yield pressure k s^n. On
+// virgin soil (s_p = 0) loading follows k s^n (exactly, once K_e s exceeds k s^n:
+// below a sinkage (K_e / k)^(1/(n-1)) for n < 1, ~1e-7 m for real soils); unloading and
+// reloading below the largest sinkage reached run along the elastic line of slope K_e,
+// which meets the virgin curve again at that largest sinkage (s_p is moved there). The
+// plastic sinkage left after unloading is the rut.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+
+namespace bt::terrain {
+
+struct ColumnPressure {
+  double p_Pa = 0.0;     // pressure
+  double dp_ds = 0.0;    // (Pa/m) slope with respect to the sinkage
+  bool plastic = false;  // on the Bekker (yield) branch: loading moves s_p down
+};
+
+// k: Bekker stiffness (N/m^(n+2)); ke: K_e (Pa/m).
+inline ColumnPressure column_pressure(double s_m, double s_plastic_m, double k, double n,
+                                      double ke) {
+  ColumnPressure c;
+  if (!(s_m > s_plastic_m)) return c;
+  const double elastic = ke * (s_m - s_plastic_m);
+  const double sn = std::pow(s_m, n);
+  const double yield = k * sn;
+  if (yield < elastic) {
+    c.p_Pa = yield;
+    c.dp_ds = n * yield / s_m;
+    c.plastic = true;
+  } else {
+    c.p_Pa = elastic;
+    c.dp_ds = ke;
+  }
+  return c;
+}
+
+// Plastic sinkage after a column was loaded to sinkage s on the yield branch with
+// pressure p: the elastic line through (s, p) meets p = 0 there.
+inline double plastic_sinkage_after(double s_m, double p_Pa, double ke) {
+  return s_m - p_Pa / ke;
+}
+
+// Janosi-Hanamoto shear stress limit (Pa) at pressure p after shear displacement j.
+inline double janosi_shear_Pa(double p_Pa, double j_m, double cohesion_Pa, double tan_phi,
+                              double janosi_k_m) {
+  return (cohesion_Pa + p_Pa * tan_phi) * (1.0 - std::exp(-std::abs(j_m) / janosi_k_m));
+}
+
+}  // namespace bt::terrain

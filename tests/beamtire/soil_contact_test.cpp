@@ -1,0 +1,161 @@
+// The beam tyre on deformable soil (beamtire/soil_contact.h) against closed forms and
+// identities: a rigid wheel pressed into Bekker soil, the evaluate/commit contract, and
+// the Jacobian the rig's Newton iterations use.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "beamtire/beam_tyre.h"
+#include "contact/ground.h"
+#include "terrain/soil_grid.h"
+#include "terrain/soil_presets.h"
+
+namespace bt::beamtire {
+namespace {
+
+// A wheel whose tread does not deform against soil: K_r = 1e10 N/m^3 per tread area.
+BeamTyreParams rigid_wheel(int nc, int nl) {
+  BeamTyreParams p;
+  p.n_circ = nc;
+  p.n_lat = nl;
+  p.r_ref_m = 0.305;
+  p.r_rim_m = 0.2;
+  p.width_m = 0.2;
+  p.k.r_axial_Npm = 1e10 * p.h_circ_m() * p.h_lat_m();
+  return p;
+}
+
+// Bekker's statically pressed rigid wheel of radius R, width b (independent quadrature):
+// W(z0) = b * integral over the chord of k (z0 - (R - sqrt(R^2 - x^2)))^n dx.
+double pressed_load(double R, double b, double k, double n, double z0) {
+  const double L = std::sqrt(2.0 * R * z0 - z0 * z0);
+  const int m = 20000;
+  double sum = 0.0;
+  for (int i = 0; i < m; ++i) {
+    const double x = -L + (i + 0.5) * 2.0 * L / m;
+    const double z = z0 - (R - std::sqrt(R * R - x * x));
+    if (z > 0.0) sum += std::pow(z, n);
+  }
+  return b * k * sum * 2.0 * L / m;
+}
+
+RimPose pose_at(double z, double vz = 0.0) {
+  RimPose ps;
+  ps.p_W = Eigen::Vector3d(0.0, 0.0, z);
+  ps.v_W = Eigen::Vector3d(0.0, 0.0, vz);
+  return ps;
+}
+
+void press(const char* preset, double cell_m) {
+  terrain::SoilParams sp = *terrain::find_soil_preset(preset);
+  sp.damping_Pa_s_per_m = 0.0;
+  sp.cell_m = cell_m;
+  terrain::SoilGrid soil(sp, 0.0);
+  const contact::PlaneGround ground(Eigen::Vector3d::UnitZ(), 0.0);
+  const BeamTyreParams p = rigid_wheel(720, 5);
+  BeamTyre tyre(p);
+  tyre.set_soil(&soil);
+  const double dt = 1e-3;
+  double worst = 0.0;
+  for (int k = 1; k <= 60; ++k) {  // 0.5 mm per step to 30 mm, slowly (rig.z rate)
+    const double z0 = 0.5e-3 * k;
+    const double b = tyre.soil()->bekker_b_m();  // Bekker's b of this evaluation
+    const BeamResult& r = tyre.evaluate(pose_at(p.r_ref_m - z0, -0.5), ground, dt);
+    const double W = pressed_load(p.r_ref_m, p.width_m, sp.bekker_k(b), sp.n, z0);
+    if (z0 >= 10e-3 - 1e-12) {
+      EXPECT_NEAR(r.F_W.z(), W, 0.03 * W) << preset << " z0 = " << z0;
+      worst = std::max(worst, std::abs(r.F_W.z() / W - 1.0));
+      // The tread hardly deflects: the deepest element sinks by the hub's travel, and the
+      // load-weighted mean sinkage lies below it.
+      double deepest = 0.0;
+      for (int e : tyre.contact_elements())
+        deepest = std::max(deepest, tyre.soil_state(e).sinkage_m);
+      EXPECT_NEAR(deepest, z0, 0.02 * z0);
+      EXPECT_LT(r.sinkage_m, deepest);
+    }
+    tyre.commit(pose_at(p.r_ref_m - z0, -0.5), ground, dt);
+  }
+  ::testing::Test::RecordProperty(std::string("worst_rel_error_") + preset, std::to_string(worst));
+  std::printf("pressed rigid wheel on %s (cell %g m): worst |W/W_Bekker - 1| = %.4f\n", preset,
+              cell_m, worst);
+}
+
+TEST(SoilContact, RigidWheelPressedMatchesBekkerIntegral) {
+  // Columns no wider than the elements (h_c = 2.66 mm), as docs/soil.md advises.
+  press("chrono_default", 0.0025);  // k_c = 0: independent of b
+  press("lete_sand", 0.0025);       // k_c / b with the patch's smaller dimension
+}
+
+TEST(SoilContact, TrialEvaluationsLeaveTheSoilUnchanged) {
+  terrain::SoilParams sp = *terrain::find_soil_preset("chrono_default");
+  sp.cell_m = 0.01;
+  const contact::PlaneGround ground(Eigen::Vector3d::UnitZ(), 0.0);
+  BeamTyreParams p = rigid_wheel(360, 3);
+  p.k = ElementStiffness{};  // the thesis's soft tread
+  auto run = [&](bool trial) {
+    terrain::SoilGrid soil(sp, 0.0);
+    BeamTyre tyre(p);
+    tyre.set_soil(&soil);
+    RimPose a = pose_at(0.29, -0.1);
+    a.v_W.x() = 0.5;
+    a.omega_radps = 1.0;
+    RimPose b = a;
+    b.p_W.z() = 0.27;  // a deeper Newton trial
+    b.phi_rad = 0.05;
+    if (trial) tyre.evaluate(b, ground, 1e-3);
+    tyre.evaluate(a, ground, 1e-3);
+    if (trial) tyre.evaluate(b, ground, 1e-3);
+    tyre.commit(a, ground, 1e-3);
+    const double Fz = tyre.result().F_W.z();
+    return std::make_pair(soil.esri_ascii(0), Fz);
+  };
+  const auto once = run(false), probed = run(true);
+  EXPECT_FALSE(once.first.empty());
+  EXPECT_EQ(once.first, probed.first);
+  EXPECT_NEAR(once.second, probed.second, 1e-9 * std::abs(once.second));
+}
+
+TEST(SoilContact, JacobianMatchesCentralDifferences) {
+  terrain::SoilParams sp = *terrain::find_soil_preset("chrono_default");
+  sp.cell_m = 0.01;
+  sp.damping_Pa_s_per_m = 0.0;
+  const contact::PlaneGround ground(Eigen::Vector3d::UnitZ(), 0.0);
+  BeamTyreParams p = rigid_wheel(360, 3);
+  p.k = ElementStiffness{};
+  terrain::SoilGrid soil(sp, 0.0);
+  BeamTyre tyre(p);
+  tyre.set_soil(&soil);
+  // A rut first (accepted steps), then probe around the next state.
+  RimPose s = pose_at(0.285);
+  for (int k = 0; k < 20; ++k) {
+    s.p_W.x() += 5e-4;
+    s.phi_rad += 5e-4 / 0.28;
+    tyre.evaluate(s, ground, 1e-3);
+    tyre.commit(s, ground, 1e-3);
+  }
+  s.p_W.x() += 5e-4;
+  s.phi_rad += 5e-4 / 0.28;
+  BeamJacobian J;
+  tyre.evaluate(s, ground, 1e-3, &J);
+  auto Q = [&](int q, double h) {
+    RimPose t = s;
+    if (q < 3)
+      t.p_W[q] += h;
+    else
+      t.phi_rad += h;
+    const BeamResult& r = tyre.evaluate(t, ground, 1e-3);
+    Eigen::Vector4d out;
+    out << r.F_W, r.M_W.dot(t.R_WC.col(1));
+    return out;
+  };
+  for (int q : {2, 3}) {
+    const double h = q < 3 ? 1e-6 : 1e-6 / 0.28;
+    const Eigen::Vector4d fd = (Q(q, h) - Q(q, -h)) / (2 * h);
+    // Vertical stiffness and spin-torque coupling: the terms Newton relies on.
+    EXPECT_NEAR(J.dQ_dq(2, q), fd[2], 0.05 * std::abs(fd[2]) + 1.0) << "dFz/dq" << q;
+    EXPECT_NEAR(J.dQ_dq(3, q), fd[3], 0.05 * std::abs(fd[3]) + 1.0) << "dT/dq" << q;
+  }
+}
+
+}  // namespace
+}  // namespace bt::beamtire
