@@ -82,6 +82,9 @@ class Simulation {
   const contact::Ground& ground() const { return *ground_; }
   // The deformable soil, or null on rigid ground.
   const terrain::SoilGrid* soil() const { return soil_.get(); }
+  // Mutable, for benchmarks that pre-load a track (the run itself changes it only in
+  // the tyre's commit()).
+  terrain::SoilGrid* soil_for_benchmark() { return soil_.get(); }
   // The initial hub height (after settling when [rig] settle = true).
   double initial_height_m() const { return z0_; }
   StageTimes times() const;

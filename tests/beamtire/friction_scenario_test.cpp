@@ -128,7 +128,7 @@ TEST(FrictionScenario, SlipSweepWritesMonotoneCurves) {
     std::vector<double> v;
     while (std::getline(ls, cell, ',')) v.push_back(std::stod(cell));
     ASSERT_EQ(v.size(), 7u);
-    EXPECT_EQ(v[6], 0.0);  // sinkage: rigid ground
+    EXPECT_EQ(v[6], 0.0);                      // sinkage: rigid ground
     EXPECT_NEAR(v[4], 1500.0, 0.03 * 1500.0);  // F_z held near the load
     rows[law][sweep].push_back({sweep == "kappa" ? v[0] : v[1], v[2], v[3], v[5]});
     ++n;

@@ -12,3 +12,8 @@ bt_add_test(engine_cli_test
 target_compile_definitions(engine_cli_test PRIVATE
   BEAMTIRE_EXE="$<TARGET_FILE:beamtire_cli>")
 add_dependencies(engine_cli_test beamtire_cli)
+
+# Deformable soil scenarios through the engine.
+bt_add_test(engine_soil_test
+  SOURCES soil_scenario_test.cpp
+  LIBS bt_engine)
