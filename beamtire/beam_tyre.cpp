@@ -704,7 +704,7 @@ void BeamTyre::jacobian_soil(const RimPose& pose, BeamJacobian& jac) {
       xmax = std::max(xmax, xn.cwiseAbs().maxCoeff());
       xe = xn;
     }
-    if (change <= 1e-9 * xmax || change == 0.0) break;
+    if (change <= 1e-7 * xmax || change == 0.0) break;
   }
   Eigen::Matrix4d J = Eigen::Matrix4d::Zero();
   Eigen::Matrix4d Jv = Eigen::Matrix4d::Zero();
@@ -727,7 +727,10 @@ void BeamTyre::jacobian_soil(const RimPose& pose, BeamJacobian& jac) {
     if (R > 0.0 && st.loaded_area_m2 > 0.0) {
       // Viscous pressure R (-v_z) of the rim-fixed point v = v_hub + omega y_C x arm.
       const Eigen::Vector3d arm = zlat_[static_cast<std::size_t>(e % nl)] * y_C + rt * er;
-      const double dN_dvz = -R * st.loaded_area_m2;
+      // The viscous pressure loads the element through its radial beam: the share the
+      // tip passes on is k_0 / (k_0 + kappa), kappa the soil's radial stiffness.
+      const double kappa = erz * erz * st.dN_ds;
+      const double dN_dvz = -R * st.loaded_area_m2 * k0_eff_ / (k0_eff_ + kappa);
       const double dN_dw = dN_dvz * y_C.cross(arm).z();
       Jv(2, 2) += dN_dvz;
       Jv(2, 3) += dN_dw;

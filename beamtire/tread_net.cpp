@@ -335,7 +335,9 @@ double TreadNet::relax_soil_column(const DirectionStiffness& s, int i, const Nod
   // tolerance scale: the residual over the smallest diagonal is that step's size.
   double dmin = diag_[0];
   for (int j = 1; j < nl_; ++j) dmin = std::min(dmin, diag_[j]);
-  for (int it = 0; it < 60 && r0 > 0.0; ++it) {
+  // Two Newton steps per visit: the outer sweeps revisit the column anyway, and near the
+  // solution (warm start) one step is already quadratically accurate.
+  for (int it = 0; it < 2 && r0 / dmin > 1e-16; ++it) {
     // Thomas on (T + diag dg) dx = -R, fixed rows dx = 0.
     double cprev = 0.0, dprev = 0.0;
     for (int j = 0; j < nl_; ++j) {
