@@ -199,6 +199,36 @@ TEST(SoilScenario, DrawbarPullRisesWithSlipAndStaysBelowTheShearStrength) {
   }
 }
 
+TEST(SoilScenario, FinalSurfaceReadsBackAsTheNextRunsSurface) {
+  // Run 1: the drop dents the soil; run 2 drops again onto soil_final.asc as its surface
+  // (a new, virgin soil on the dented shape): it comes to rest lower than run 1 did.
+  const auto tmp = std::filesystem::temp_directory_path();
+  const std::string d1 = (tmp / "bt_soil_surface_1").string();
+  const std::string d2 = (tmp / "bt_soil_surface_2").string();
+  RunOptions opt;
+  opt.scenario_dir = std::filesystem::path(example("soil_drop.toml")).parent_path().string();
+  std::ostringstream out, err;
+  ScenarioDocument a = load("soil_drop.toml", {"scenario.duration_s=0.4"});
+  opt.out_dir = d1;
+  ASSERT_EQ(run_scenario(a, opt, out, err).exit_code, 0) << err.str();
+  ScenarioDocument b = load(
+      "soil_drop.toml", {"scenario.duration_s=0.4", "soil.surface=\"" + d1 + "/soil_final.asc\""});
+  opt.out_dir = d2;
+  ASSERT_EQ(run_scenario(b, opt, out, err).exit_code, 0) << err.str();
+  auto last_z = [](const std::string& dir) {
+    std::ifstream f(dir + "/hub.csv");
+    std::string line, last;
+    while (std::getline(f, line)) last = line;
+    std::stringstream ls(last);
+    std::string c;
+    for (int k = 0; k < 5; ++k) std::getline(ls, c, ',');
+    return std::stod(c);  // z_m
+  };
+  const terrain::HeightGrid dent = terrain::load_esri_ascii(d1 + "/soil_final.asc");
+  EXPECT_LT(dent.min_height_m(), -0.02);
+  EXPECT_LT(last_z(d2), last_z(d1) - 0.01);
+}
+
 TEST(SoilScenario, BadSoilInputNamesFileLineAndKey) {
   const std::string base = R"(
 [scenario]
