@@ -7,20 +7,6 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-// Wong Table 2.3 values converted to SI (moduli and cohesion times 1000).
-SoilPreset wong(const char* name, double n, double kc, double kphi, double c, double phi_deg) {
-  SoilParams p;
-  p.n = n;
-  p.k_c = kc;
-  p.k_phi = kphi;
-  p.cohesion_Pa = c;
-  p.friction_angle_rad = phi_deg * kDeg;
-  p.janosi_k_m = 0.025;
-  p.elastic_k_Pa_per_m = 2e8;
-  p.damping_Pa_s_per_m = 0.0;
-  return {name, "Wong (2008) Table 2.3", p};
-}
-
 SoilPreset scm(const char* name, double n, double kc, double kphi, double c, double phi_deg,
                double janosi_k, double elastic_k, double damping) {
   SoilParams p;
@@ -33,6 +19,14 @@ SoilPreset scm(const char* name, double n, double kc, double kphi, double c, dou
   p.elastic_k_Pa_per_m = elastic_k;
   p.damping_Pa_s_per_m = damping;
   return {name, "Project Chrono SCM demos", p};
+}
+
+// Wong Table 2.3 values converted to SI (moduli and cohesion times 1000); the table has
+// no K, K_e or damping: K = 0.025 m, K_e = 2e8 Pa/m, no damping.
+SoilPreset wong(const char* name, double n, double kc, double kphi, double c, double phi_deg) {
+  SoilPreset s = scm(name, n, kc, kphi, c, phi_deg, 0.025, 2e8, 0.0);
+  s.source = "Wong (2008) Table 2.3";
+  return s;
 }
 
 }  // namespace
