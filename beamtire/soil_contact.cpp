@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "terrain/soil_law.h"
 
@@ -18,7 +19,7 @@ SoilContact::SoilContact(const BeamTyreParams& p, terrain::SoilGrid& grid)
   const double cell = grid_.cell_m();
   m_c_ = std::clamp(static_cast<int>(std::ceil(h_c_ / cell - 1e-9)), 1, kMaxSamples);
   m_l_ = std::clamp(static_cast<int>(std::ceil(h_l_ / cell - 1e-9)), 1, kMaxSamples);
-  tan_phi_ = std::tan(grid_.params().friction_angle_rad);
+  tan_phi_ = std::tan(grid_.params().friction_angle_deg * std::numbers::pi / 180.0);
   b_m_ = p.width_m;
   k_ = grid_.params().bekker_k(b_m_);
   const auto n = static_cast<std::size_t>(p.n_circ * p.n_lat);

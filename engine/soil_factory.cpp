@@ -11,7 +11,6 @@
 namespace bt::engine {
 
 SoilSetup make_soil(SectionReader& s, const std::string& scenario_dir) {
-  constexpr double kDeg = std::numbers::pi / 180.0;
   const std::string preset = s.string("preset", "chrono_default");
   const std::optional<terrain::SoilParams> base = terrain::find_soil_preset(preset);
   if (!base) {
@@ -24,9 +23,9 @@ SoilSetup make_soil(SectionReader& s, const std::string& scenario_dir) {
   p.n = s.number("n", p.n, Range::positive());
   p.cohesion_Pa = s.number("cohesion_Pa", p.cohesion_Pa, Range::non_negative());
   const double phi_deg =
-      s.number("friction_angle_deg", p.friction_angle_rad / kDeg, Range::closed(0.0, 90.0));
+      s.number("friction_angle_deg", p.friction_angle_deg, Range::closed(0.0, 90.0));
   if (!(phi_deg < 90.0)) s.fail("friction_angle_deg", "must be below 90");
-  p.friction_angle_rad = phi_deg * kDeg;
+  p.friction_angle_deg = phi_deg;
   p.janosi_k_m = s.number("janosi_k_m", p.janosi_k_m, Range::positive());
   p.elastic_k_Pa_per_m = s.number("elastic_k_Pa_per_m", p.elastic_k_Pa_per_m, Range::positive());
   p.damping_Pa_s_per_m =

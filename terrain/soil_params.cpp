@@ -16,7 +16,7 @@ void validate(const SoilParams& p) {
     bad("k_phi", "and k_c cannot both be 0 (no bearing capacity)");
   if (!(std::isfinite(p.n) && p.n > 0.0)) bad("n", "must be > 0");
   if (!(std::isfinite(p.cohesion_Pa) && p.cohesion_Pa >= 0.0)) bad("cohesion_Pa", "must be >= 0");
-  if (!(p.friction_angle_rad >= 0.0 && p.friction_angle_rad < 0.5 * std::numbers::pi))
+  if (!(p.friction_angle_deg >= 0.0 && p.friction_angle_deg < 90.0))
     bad("friction_angle_deg", "must be in [0, 90)");
   if (!(std::isfinite(p.janosi_k_m) && p.janosi_k_m > 0.0)) bad("janosi_k_m", "must be > 0");
   if (!(std::isfinite(p.elastic_k_Pa_per_m) && p.elastic_k_Pa_per_m > 0.0))

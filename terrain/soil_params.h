@@ -9,15 +9,15 @@
 namespace bt::terrain {
 
 struct SoilParams {
-  double k_c = 0.0;                    // (N/m^(n+1)) Bekker cohesive modulus
-  double k_phi = 2e6;                  // (N/m^(n+2)) Bekker frictional modulus
-  double n = 1.1;                      // (-) sinkage exponent, > 0
-  double cohesion_Pa = 0.0;            // (Pa) c of the Mohr-Coulomb shear strength
-  double friction_angle_rad = 0.5236;  // (rad) internal friction angle phi, [0, pi/2)
-  double janosi_k_m = 0.01;            // (m) Janosi-Hanamoto shear deformation modulus K
-  double elastic_k_Pa_per_m = 2e8;     // (Pa/m) unloading/reloading stiffness K_e
-  double damping_Pa_s_per_m = 0.0;     // (Pa s/m) viscous pressure per sinkage rate
-  double cell_m = 0.01;                // (m) side of a soil column
+  double k_c = 0.0;                  // (N/m^(n+1)) Bekker cohesive modulus
+  double k_phi = 2e6;                // (N/m^(n+2)) Bekker frictional modulus
+  double n = 1.1;                    // (-) sinkage exponent, > 0
+  double cohesion_Pa = 0.0;          // (Pa) c of the Mohr-Coulomb shear strength
+  double friction_angle_deg = 30.0;  // (deg) internal friction angle phi, [0, 90)
+  double janosi_k_m = 0.01;          // (m) Janosi-Hanamoto shear deformation modulus K
+  double elastic_k_Pa_per_m = 2e8;   // (Pa/m) unloading/reloading stiffness K_e
+  double damping_Pa_s_per_m = 0.0;   // (Pa s/m) viscous pressure per sinkage rate
+  double cell_m = 0.01;              // (m) side of a soil column
 
   // Bekker's stiffness k = k_c / b + k_phi for a contact of smaller dimension b (m).
   double bekker_k(double b_m) const { return k_c / b_m + k_phi; }

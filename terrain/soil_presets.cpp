@@ -5,8 +5,6 @@
 namespace bt::terrain {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
-
 SoilPreset scm(const char* name, double n, double kc, double kphi, double c, double phi_deg,
                double janosi_k, double elastic_k, double damping) {
   SoilParams p;
@@ -14,7 +12,7 @@ SoilPreset scm(const char* name, double n, double kc, double kphi, double c, dou
   p.k_c = kc;
   p.k_phi = kphi;
   p.cohesion_Pa = c;
-  p.friction_angle_rad = phi_deg * kDeg;
+  p.friction_angle_deg = phi_deg;
   p.janosi_k_m = janosi_k;
   p.elastic_k_Pa_per_m = elastic_k;
   p.damping_Pa_s_per_m = damping;

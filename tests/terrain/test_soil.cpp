@@ -99,7 +99,7 @@ TEST(SoilPresets, WongTableConvertedToSI) {
   EXPECT_DOUBLE_EQ(s->k_c, 102e3);
   EXPECT_DOUBLE_EQ(s->k_phi, 5301e3);
   EXPECT_DOUBLE_EQ(s->cohesion_Pa, 1.3e3);
-  EXPECT_NEAR(s->friction_angle_rad, 31.1 * std::numbers::pi / 180.0, 1e-15);
+  EXPECT_DOUBLE_EQ(s->friction_angle_deg, 31.1);
   const auto c = find_soil_preset("chrono_soft");
   ASSERT_TRUE(c);
   EXPECT_DOUBLE_EQ(c->k_phi, 0.2e6);
