@@ -18,6 +18,13 @@ find_package(fcl 0.7 REQUIRED)           # imported target `fcl` (see fcl-notes.
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)  # reads run.json back (sweep summaries, tests)
+# MPI for `beamtire sweep` across ranks: optional, on by default when found.
+find_package(MPI COMPONENTS CXX)
+option(BEAMTIRE_MPI "Build the MPI form of `beamtire sweep` (Open MPI)" ${MPI_CXX_FOUND})
+if(BEAMTIRE_MPI AND NOT MPI_CXX_FOUND)
+  message(FATAL_ERROR "BEAMTIRE_MPI=ON but no MPI C++ found: install libopenmpi-dev openmpi-bin")
+endif()
 
 # Common compile options for every target of the project.
 add_library(bt_options INTERFACE)

@@ -20,10 +20,23 @@ add_library(bt_engine
   run.cpp
   default_scenario.cpp
   tree_format.cpp
+  sweep_file.cpp
+  sweep_case.cpp
+  sweep_run.cpp
+  cli_sweep.cpp
 )
 target_link_libraries(bt_engine PUBLIC bt_options bt_integrators bt_contact bt_terrain
                       bt_beamtire bt_magicformula tomlplusplus::tomlplusplus CLI11::CLI11
                       OpenMP::OpenMP_CXX)
+# run.json is read back by `beamtire sweep --resume` and for its summary rows.
+target_link_libraries(bt_engine PRIVATE nlohmann_json::nlohmann_json)
+
+# `mpirun -n P beamtire sweep ...` (Open MPI); the sweep runs locally without it.
+if(BEAMTIRE_MPI)
+  target_sources(bt_engine PRIVATE sweep_mpi.cpp)
+  target_link_libraries(bt_engine PUBLIC MPI::MPI_CXX)
+  target_compile_definitions(bt_engine PUBLIC BT_HAVE_MPI=1)
+endif()
 
 # The built-in default scenario is the text of examples/drop.toml, compiled in at build
 # time; while that file does not exist, examples/spring_drop.toml stands in. Adding or

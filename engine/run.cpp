@@ -104,6 +104,24 @@ toml::table run_json(const RunRecord& r) {
   pk.insert("Fy_absmax_N", res.peaks.Fy_absmax_N);
   pk.insert("Mz_absmax_Nm", res.peaks.Mz_absmax_Nm);
   t.insert("peaks", std::move(pk));
+  if (r.sim != nullptr && res.exit_code == 0) {
+    // The state at the end of a completed run (sweep summaries read it back).
+    const RimState& q = r.sim->rim();
+    const TyreOutput& o = r.sim->tyre_output();
+    toml::table fin;
+    fin.insert("t_s", r.sim->t());
+    fin.insert("x_m", q.p_W.x());
+    fin.insert("y_m", q.p_W.y());
+    fin.insert("z_m", q.p_W.z());
+    fin.insert("omega_radps", q.omega_radps);
+    fin.insert("slip", o.slip);
+    fin.insert("slip_angle_rad", o.slip_angle_rad);
+    fin.insert("Fx_N", o.F_H.x());
+    fin.insert("Fy_N", o.F_H.y());
+    fin.insert("Fz_N", o.F_H.z());
+    fin.insert("Mz_Nm", o.M_H.z());
+    t.insert("final", std::move(fin));
+  }
   t.insert("outputs", r.outputs);
   t.insert("scenario", r.doc->resolved());
   return t;

@@ -64,6 +64,7 @@ Simulation::Simulation(ScenarioDocument& doc, const SimulationOptions& opt) {
   doc.finish({std::begin(kSections), std::end(kSections)});
 
   rig_ = std::make_unique<Rig>(rig_params, *tyre_, *ground_);
+  if (opt.check_only) return;
   if (rig_params.settle) {
     try {
       z0_ = rig_->static_height();

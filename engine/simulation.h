@@ -33,6 +33,10 @@ class RunError : public std::runtime_error {
 struct SimulationOptions {
   int threads = 0;           // OpenMP threads; 0 keeps the OpenMP default
   std::string scenario_dir;  // for relative paths in [tyre] and [ground]
+  // Read and validate every section and build the models, then stop: no settling, no
+  // initial evaluation, so step() must not be called. `beamtire sweep` checks every case
+  // this way before any runs.
+  bool check_only = false;
 };
 
 struct StageTimes {

@@ -1,4 +1,3 @@
-find_package(nlohmann_json 3 REQUIRED)  # reads run.json back in the round-trip test
 
 bt_add_test(engine_test
   SOURCES scenario_reader_test.cpp spring_tyre_test.cpp rig_test.cpp rig_table_test.cpp run_test.cpp
