@@ -202,7 +202,7 @@ std::string sweep_csv_header(const SweepSpec& spec) {
     h += ',';
     h += csv_field(k);
   }
-  h += ",status,message,wall_time_s";
+  h += ",status,message,wall_time_s,worker";
   for (const std::string& k : sweep_result_columns()) {
     h += ',';
     h += k;
@@ -220,6 +220,8 @@ std::string sweep_csv_line(const SweepSpec& spec, const SweepRow& row) {
   s += csv_field(row.message);
   s += ',';
   s += number_text(row.wall_s);
+  s += ',';
+  s += csv_field(row.worker);
   for (const std::optional<double>& v : row.results) {
     s += ',';
     if (v) s += number_text(*v);

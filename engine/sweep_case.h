@@ -20,6 +20,9 @@ struct SweepRow {
   bool completed = false;
   std::string message;  // the error of a failed case
   double wall_s = 0.0;
+  // Who ran it in this invocation: "job K" (--jobs), "rank R on HOST" (MPI), "earlier"
+  // (kept by --resume). Not part of the results: it differs between equal sweeps.
+  std::string worker;
   // One per sweep_result_columns(); empty when the case failed or the value does not
   // exist (sinkage without a sinkage_m column).
   std::vector<std::optional<double>> results;

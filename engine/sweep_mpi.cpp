@@ -28,7 +28,7 @@ std::string encode(const SweepRow& r) {
     return std::string(buf, res.ptr);
   };
   std::string s = std::to_string(r.index) + kSep + (r.completed ? "1" : "0") + kSep +
-                  num(r.wall_s) + kSep + r.message;
+                  num(r.wall_s) + kSep + r.message + kSep + r.worker;
   for (const std::optional<double>& v : r.results) s += kSep + (v ? num(*v) : std::string());
   return s;
 }
@@ -42,7 +42,7 @@ SweepRow decode(const std::string& s) {
   f.push_back(s.substr(a));
   SweepRow r;
   r.results.assign(sweep_result_columns().size(), std::nullopt);
-  if (f.size() != 4 + r.results.size()) {
+  if (f.size() != 5 + r.results.size()) {
     r.index = -1;
     return r;
   }
@@ -50,33 +50,44 @@ SweepRow decode(const std::string& s) {
   r.completed = f[1] == "1";
   r.wall_s = std::strtod(f[2].c_str(), nullptr);
   r.message = f[3];
+  r.worker = f[4];
   for (std::size_t k = 0; k < r.results.size(); ++k) {
-    if (!f[4 + k].empty()) r.results[k] = std::strtod(f[4 + k].c_str(), nullptr);
+    if (!f[5 + k].empty()) r.results[k] = std::strtod(f[5 + k].c_str(), nullptr);
   }
   return r;
 }
 
-SweepRow safe_run(const SweepPlan& plan, int index, int threads) {
+std::string worker_name() {
+  int rank = 0, len = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  char host[MPI_MAX_PROCESSOR_NAME];
+  MPI_Get_processor_name(host, &len);
+  return "rank " + std::to_string(rank) + " on " + std::string(host, static_cast<std::size_t>(len));
+}
+
+SweepRow safe_run(const SweepPlan& plan, int index, int threads, const std::string& worker) {
+  SweepRow row;
   try {
-    return run_planned_case(plan, index, threads);
+    row = run_planned_case(plan, index, threads);
   } catch (const std::exception& e) {
-    SweepRow row;
     row.index = index;
     row.message = e.what();
     row.results.assign(sweep_result_columns().size(), std::nullopt);
-    return row;
   }
+  row.worker = worker;
+  return row;
 }
 
 // Ranks > 0: ask for a case, run it, send its row with the next request.
 void worker_loop(const SweepPlan& plan, int threads) {
+  const std::string me = worker_name();
   std::string msg;
   for (;;) {
     MPI_Send(msg.data(), static_cast<int>(msg.size()), MPI_CHAR, 0, kTagResult, MPI_COMM_WORLD);
     int index = -1;
     MPI_Recv(&index, 1, MPI_INT, 0, kTagCase, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
     if (index < 0) return;
-    msg = encode(safe_run(plan, index, threads));
+    msg = encode(safe_run(plan, index, threads, me));
   }
 }
 
@@ -98,9 +109,10 @@ void dispatcher_loop(SweepPlan& plan, int ranks, bool own_worker, int threads,
     plan.rows[static_cast<std::size_t>(row.index)] = std::move(row);
   };
   std::thread local;
+  const std::string me = worker_name();  // MPI calls stay on this thread
   if (own_worker) {
     local = std::thread([&]() {
-      for (int i = take(); i >= 0; i = take()) store(safe_run(plan, i, threads));
+      for (int i = take(); i >= 0; i = take()) store(safe_run(plan, i, threads, me));
     });
   }
   int active = ranks - 1;

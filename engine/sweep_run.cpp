@@ -60,6 +60,7 @@ SweepPlan plan_sweep(const SweepOptions& opt) {
     const SweepCase& c = plan.spec.cases[static_cast<std::size_t>(i)];
     if (opt.resume && sweep_case_completed(*plan.base, plan.spec, c, case_dir(plan, i))) {
       plan.rows[static_cast<std::size_t>(i)] = read_sweep_row(i, case_dir(plan, i));
+      plan.rows[static_cast<std::size_t>(i)]->worker = "earlier";
       ++plan.resumed;
     } else {
       plan.todo.push_back(i);
@@ -171,7 +172,7 @@ int run_sweep_local(const SweepOptions& opt, std::ostream& out, std::ostream& er
   SweepProgress progress(opt.progress, todo, workers, threads);
   std::atomic<int> next{0};
   std::mutex m;
-  auto work = [&]() {
+  auto work = [&](int job) {
     for (int k = next++; k < todo; k = next++) {
       const int i = plan.todo[static_cast<std::size_t>(k)];
       SweepRow row;
@@ -182,16 +183,17 @@ int run_sweep_local(const SweepOptions& opt, std::ostream& out, std::ostream& er
         row.message = e.what();
         row.results.assign(sweep_result_columns().size(), std::nullopt);
       }
+      row.worker = "job " + std::to_string(job);
       const std::lock_guard<std::mutex> lock(m);
       progress.case_done(row, sweep_case_dir_name(i, n));
       plan.rows[static_cast<std::size_t>(i)] = std::move(row);
     }
   };
   if (workers == 1) {
-    work();
+    work(0);
   } else {
     std::vector<std::thread> pool;
-    for (int w = 0; w < workers; ++w) pool.emplace_back(work);
+    for (int w = 0; w < workers; ++w) pool.emplace_back(work, w);
     for (std::thread& t : pool) t.join();
   }
   progress.finish();

@@ -11,3 +11,14 @@ bt_add_test(engine_cli_test
 target_compile_definitions(engine_cli_test PRIVATE
   BEAMTIRE_EXE="$<TARGET_FILE:beamtire_cli>")
 add_dependencies(engine_cli_test beamtire_cli)
+
+# `beamtire sweep` end to end, with mpirun when the MPI form is built.
+bt_add_test(engine_sweep_test
+  SOURCES sweep_test.cpp
+  LIBS bt_engine)
+target_compile_definitions(engine_sweep_test PRIVATE
+  BEAMTIRE_EXE="$<TARGET_FILE:beamtire_cli>")
+if(BEAMTIRE_MPI)
+  target_compile_definitions(engine_sweep_test PRIVATE BT_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+endif()
+add_dependencies(engine_sweep_test beamtire_cli)

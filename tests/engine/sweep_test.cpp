@@ -1,0 +1,310 @@
+// `beamtire sweep` end to end through the program: a 3 x 3 sweep gives the same results
+// with --jobs 1, --jobs 2 and mpirun -n 2, each case equal to the single run with the same
+// --set; a case whose time step makes Newton fail is recorded while the others complete;
+// --resume re-runs exactly the deleted cases; bad sweep files are file:line:key errors
+// and nothing runs.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path temp_dir(const std::string& name) {
+  const fs::path d =
+      fs::temp_directory_path() / ("bt_sweep_test_" + std::to_string(getpid()) + "_" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+void write(const fs::path& p, const std::string& text) {
+  std::ofstream out(p);
+  out << text;
+}
+
+std::string source(const std::string& rel) {
+  const char* env = std::getenv("BT_SOURCE_DIR");
+  return (fs::path(env != nullptr ? env : BT_SOURCE_DIR) / rel).string();
+}
+
+// Runs `prefix beamtire args`; returns the exit status, with stdout and stderr.
+int run(const std::string& args, const fs::path& dir, std::string* err = nullptr,
+        const std::string& prefix = "") {
+  const std::string cmd = prefix + std::string(BEAMTIRE_EXE) + " " + args + " >" +
+                          (dir / "stdout.txt").string() + " 2>" + (dir / "stderr.txt").string();
+  const int status = std::system(cmd.c_str());
+  if (err != nullptr) *err = slurp(dir / "stderr.txt");
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// One CSV record with RFC 4180 quoting ("a, b" and "" inside quotes).
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> out(1);
+  bool quoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted && c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+      out.back() += '"';
+      ++i;
+    } else if (c == '"') {
+      quoted = !quoted;
+    } else if (c == ',' && !quoted) {
+      out.emplace_back();
+    } else {
+      out.back() += c;
+    }
+  }
+  return out;
+}
+
+// sweep.csv as header -> column of values, rows in file order.
+struct Table {
+  std::vector<std::string> head;
+  std::vector<std::vector<std::string>> rows;
+  std::string at(std::size_t row, const std::string& col) const {
+    for (std::size_t k = 0; k < head.size(); ++k) {
+      if (head[k] == col) return rows.at(row).at(k);
+    }
+    ADD_FAILURE() << "no column " << col;
+    return {};
+  }
+  // The rows without the columns that differ between equal sweeps (wall time, worker).
+  std::vector<std::string> results() const {
+    std::vector<std::string> out;
+    for (const auto& r : rows) {
+      std::string line;
+      for (std::size_t k = 0; k < head.size(); ++k) {
+        if (head[k] == "wall_time_s" || head[k] == "worker") continue;
+        line += r.at(k) + ",";
+      }
+      out.push_back(line);
+    }
+    return out;
+  }
+};
+
+Table read_table(const fs::path& p) {
+  std::ifstream in(p);
+  Table t;
+  std::string line;
+  std::getline(in, line);
+  t.head = split(line);
+  while (std::getline(in, line)) {
+    t.rows.push_back(split(line));
+    EXPECT_EQ(t.rows.back().size(), t.head.size()) << line;
+  }
+  return t;
+}
+
+// A 3 x 3 sweep of the beam tyre pull (examples/pull.toml), shortened to 0.1 s.
+fs::path pull_sweep(const fs::path& d) {
+  write(d / "sweep.toml", "[sweep]\nbase = \"" + source("examples/pull.toml") +
+                              "\"\n"
+                              "[[sweep.axis]]\nkey = \"rig.x.velocity_mps\"\n"
+                              "values = [0.25, 0.5, 1.0]\n"
+                              "[[sweep.axis]]\nkey = \"friction.mu\"\nvalues = [0.3, 0.4, 0.5]\n");
+  return d / "sweep.toml";
+}
+const char* kShort = " --set scenario.duration_s=0.1";
+
+std::set<std::string> workers(const Table& t) {
+  std::set<std::string> w;
+  for (std::size_t r = 0; r < t.rows.size(); ++r) w.insert(t.at(r, "worker"));
+  return w;
+}
+
+TEST(Sweep, SameResultsWithOneTwoJobsAndMpiAndEqualToSingleRuns) {
+  const fs::path d = temp_dir("3x3");
+  const fs::path sweep = pull_sweep(d);
+  std::string err;
+  ASSERT_EQ(run("sweep " + sweep.string() + " --out " + (d / "j1").string() + " --jobs 1" + kShort,
+                d, &err),
+            0)
+      << err;
+  ASSERT_EQ(run("sweep " + sweep.string() + " --out " + (d / "j2").string() + " --jobs 2" + kShort,
+                d, &err),
+            0)
+      << err;
+  const Table j1 = read_table(d / "j1" / "sweep.csv");
+  const Table j2 = read_table(d / "j2" / "sweep.csv");
+  ASSERT_EQ(j1.rows.size(), 9u);
+  EXPECT_EQ(j1.results(), j2.results());
+  // Both workers of --jobs 2 ran cases (the parallel path ran).
+  EXPECT_EQ(workers(j1), std::set<std::string>{"job 0"});
+  EXPECT_EQ(workers(j2), (std::set<std::string>{"job 0", "job 1"}));
+
+  // Columns: the index, the swept values (first axis slowest), status, results.
+  const std::vector<std::string> v = {"0.25", "0.5", "1.0"}, mu = {"0.3", "0.4", "0.5"};
+  for (std::size_t r = 0; r < 9; ++r) {
+    EXPECT_EQ(j1.at(r, "case"), std::to_string(r));
+    EXPECT_EQ(j1.at(r, "rig.x.velocity_mps"), v[r / 3]);
+    EXPECT_EQ(j1.at(r, "friction.mu"), mu[r % 3]);
+    EXPECT_EQ(j1.at(r, "status"), "completed");
+    // Closed form: x prescribed at constant speed, z fixed at 0.295 m.
+    EXPECT_NEAR(std::stod(j1.at(r, "x_final_m")), std::stod(v[r / 3]) * 0.1, 1e-12);
+    EXPECT_DOUBLE_EQ(std::stod(j1.at(r, "z_final_m")), 0.295);
+    // The kinematic law's force is bounded by mu F_z: the peak |F_x| scales with mu.
+    EXPECT_LE(std::stod(j1.at(r, "Fx_absmax_N")),
+              std::stod(mu[r % 3]) * std::stod(j1.at(r, "Fz_max_N")) * (1 + 1e-9));
+    EXPECT_EQ(j1.at(r, "sinkage_mean_m"), "");  // rigid ground: no sinkage_m column
+    EXPECT_GT(std::stod(j1.at(r, "evaluations_per_step")), 1.0);
+  }
+
+  // Each case equals the single run with the same --set values.
+  for (int r : {0, 4, 8}) {
+    const std::string out = (d / ("single" + std::to_string(r))).string();
+    ASSERT_EQ(run("run " + source("examples/pull.toml") + " --out " + out + kShort +
+                      " --set rig.x.velocity_mps=" + v[r / 3] + " --set friction.mu=" + mu[r % 3],
+                  d, &err),
+              0)
+        << err;
+    const std::string name = "case_000" + std::to_string(r);
+    const std::string single = slurp(fs::path(out) / "hub.csv");
+    EXPECT_FALSE(single.empty());
+    EXPECT_EQ(slurp(d / "j1" / name / "hub.csv"), single) << name;
+    EXPECT_EQ(slurp(d / "j2" / name / "hub.csv"), single) << name;
+    // The final values in sweep.csv are those of hub.csv's last row.
+    std::stringstream lines(single);
+    std::string line, last;
+    while (std::getline(lines, line)) last = line;
+    const std::vector<std::string> cells = split(last);
+    EXPECT_NEAR(std::stod(j1.at(static_cast<std::size_t>(r), "omega_final_radps")),
+                std::stod(cells[9]), 1e-8 * (1 + std::abs(std::stod(cells[9]))));
+  }
+
+#ifdef BT_MPIEXEC
+  // The MPI form: rank 0 hands out cases; both ranks run some.
+  ASSERT_EQ(run("sweep " + sweep.string() + " --out " + (d / "mpi").string() + kShort, d, &err,
+                std::string(BT_MPIEXEC) + " -n 2 --oversubscribe --allow-run-as-root "),
+            0)
+      << err;
+  const Table mpi = read_table(d / "mpi" / "sweep.csv");
+  EXPECT_EQ(j1.results(), mpi.results());
+  std::set<std::string> ranks;
+  for (const std::string& w : workers(mpi)) ranks.insert(w.substr(0, w.find(" on ")));
+  EXPECT_EQ(ranks, (std::set<std::string>{"rank 0", "rank 1"}));
+  EXPECT_EQ(slurp(d / "mpi" / "case_0004" / "hub.csv"), slurp(d / "single4" / "hub.csv"));
+#else
+  GTEST_SKIP() << "built without MPI (BEAMTIRE_MPI=OFF): the mpirun part did not run";
+#endif
+}
+
+TEST(Sweep, FailingCaseIsRecordedAndTheOthersComplete) {
+  const fs::path d = temp_dir("fail");
+  // dt = 0.1 s is far too long for the spring tyre's drop: Newton does not converge.
+  write(d / "sweep.toml", "[sweep]\nbase = \"" + source("examples/spring_drop.toml") +
+                              "\"\n[[sweep.axis]]\nkey = \"scenario.dt_s\"\n"
+                              "values = [0.001, 0.1, 0.002]\n");
+  std::string err;
+  EXPECT_EQ(run("sweep " + (d / "sweep.toml").string() + " --out " + (d / "out").string() +
+                    " --jobs 2 --set scenario.duration_s=0.2",
+                d, &err),
+            1)
+      << err;
+  const Table t = read_table(d / "out" / "sweep.csv");
+  ASSERT_EQ(t.rows.size(), 3u);
+  EXPECT_EQ(t.at(0, "status"), "completed");
+  EXPECT_EQ(t.at(1, "status"), "failed");
+  EXPECT_EQ(t.at(2, "status"), "completed");
+  EXPECT_NE(t.at(1, "message").find("Newton iterations did not converge"), std::string::npos)
+      << t.at(1, "message");
+  EXPECT_EQ(t.at(1, "Fz_final_N"), "");
+  EXPECT_TRUE(fs::exists(d / "out" / "case_0000" / "hub.csv"));
+  EXPECT_TRUE(fs::exists(d / "out" / "case_0001" / "run.json"));
+  EXPECT_FALSE(fs::exists(d / "out" / "case_0001" / "hub.csv"));
+  EXPECT_NE(err.find("case_0001 failed"), std::string::npos) << err;
+}
+
+TEST(Sweep, ResumeRerunsExactlyTheDeletedCases) {
+  const fs::path d = temp_dir("resume");
+  const fs::path sweep = pull_sweep(d);
+  const std::string args = "sweep " + sweep.string() + " --out " + (d / "out").string() + kShort;
+  std::string err;
+  ASSERT_EQ(run(args + " --jobs 2", d, &err), 0) << err;
+  const Table first = read_table(d / "out" / "sweep.csv");
+  std::map<int, std::string> json;
+  for (int i = 0; i < 9; ++i) {
+    json[i] = slurp(d / "out" / ("case_000" + std::to_string(i)) / "run.json");
+  }
+  fs::remove_all(d / "out" / "case_0002");
+  fs::remove_all(d / "out" / "case_0006");
+  // Without --resume the folder is refused, not overwritten.
+  EXPECT_EQ(run(args, d, &err), 2);
+  EXPECT_NE(err.find("--resume"), std::string::npos) << err;
+
+  ASSERT_EQ(run(args + " --resume --jobs 2", d, &err), 0) << err;
+  const Table second = read_table(d / "out" / "sweep.csv");
+  EXPECT_EQ(first.results(), second.results());
+  for (std::size_t r = 0; r < 9; ++r) {
+    const bool rerun = r == 2 || r == 6;
+    EXPECT_EQ(second.at(r, "worker") == "earlier", !rerun) << r;
+    if (!rerun) {
+      EXPECT_EQ(slurp(d / "out" / ("case_000" + std::to_string(r)) / "run.json"),
+                json[static_cast<int>(r)]);
+    }
+  }
+  EXPECT_NE(err.find("2 cases to run"), std::string::npos) << err;
+
+  // A changed sweep (a different duration) does not resume into the same folder.
+  EXPECT_EQ(run("sweep " + sweep.string() + " --out " + (d / "out").string() +
+                    " --resume --set scenario.duration_s=0.2",
+                d, &err),
+            2);
+  EXPECT_NE(err.find("different scenario"), std::string::npos) << err;
+}
+
+struct BadCase {
+  const char* name;
+  std::string sweep;  // the [sweep] body after base
+  std::string where;  // expected "file:line: key 'k'"
+};
+
+TEST(Sweep, BadSweepFilesAreFileLineKeyErrorsAndNothingRuns) {
+  const fs::path d = temp_dir("bad");
+  write(d / "cases.csv", "friction.mu,rig.x.velocity_mps\n0.3,0.5\n-1.0,0.5\n");
+  write(d / "ragged.csv", "friction.mu\n0.3,0.5\n");
+  const std::vector<BadCase> cases = {
+      {"unknown", "[[sweep.axis]]\nkey = \"friction.muu\"\nvalues = [0.3]\n",
+       "unknown.toml:5: key 'friction.muu'"},
+      {"type", "[[sweep.axis]]\nkey = \"friction.mu\"\nvalues = [0.3,\n  \"high\"]\n",
+       "type.toml:6: key 'friction.mu'"},
+      {"empty", "[[sweep.axis]]\nkey = \"friction.mu\"\nvalues = []\n",
+       "empty.toml:5: key 'sweep.axis[0].values'"},
+      {"missing", "cases = \"nope.csv\"\n", "missing.toml:3: key 'sweep.cases'"},
+      {"range", "cases = \"cases.csv\"\n", "cases.csv:3: key 'friction.mu'"},
+      {"ragged", "cases = \"ragged.csv\"\n", "ragged.csv:2: 2 values for 1 columns"},
+      {"notarray", "[[sweep.axis]]\nkey = \"friction.mu\"\nvalues = 0.3\n",
+       "notarray.toml:5: key 'sweep.axis[0].values'"},
+      {"extra", "spread = 2\n[[sweep.axis]]\nkey = \"friction.mu\"\nvalues = [0.3]\n",
+       "extra.toml:3: unknown key 'sweep.spread'"},
+  };
+  for (const BadCase& c : cases) {
+    const fs::path file = d / (std::string(c.name) + ".toml");
+    write(file, "[sweep]\nbase = \"" + source("examples/pull.toml") + "\"\n" + c.sweep);
+    const fs::path out = d / ("out_" + std::string(c.name));
+    std::string err;
+    EXPECT_EQ(run("sweep " + file.string() + " --out " + out.string(), d, &err), 2) << c.name;
+    EXPECT_NE(err.find(c.where), std::string::npos) << c.name << ": " << err;
+    EXPECT_FALSE(fs::exists(out)) << c.name << ": something ran";
+  }
+}
+
+}  // namespace
