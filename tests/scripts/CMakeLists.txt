@@ -1,0 +1,21 @@
+# Tests of the Python scripts in scripts/. They need a Python 3 with matplotlib
+# (Debian's python3-matplotlib, installed by scripts/install-deps.sh): the first of
+# /usr/bin/python3 and the python3 on PATH that imports it.
+set(BT_PYTHON3 "")
+find_program(BT_PATH_PYTHON3 python3)
+foreach(candidate /usr/bin/python3 ${BT_PATH_PYTHON3})
+  if(NOT BT_PYTHON3 AND EXISTS ${candidate})
+    execute_process(COMMAND ${candidate} -c "import matplotlib" RESULT_VARIABLE rc
+                    OUTPUT_QUIET ERROR_QUIET)
+    if(rc EQUAL 0)
+      set(BT_PYTHON3 ${candidate})
+    endif()
+  endif()
+endforeach()
+if(BT_PYTHON3)
+  add_test(NAME scripts.plot_sweep
+           COMMAND ${BT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/plot_sweep_test.py)
+else()
+  message(WARNING "no python3 with matplotlib: scripts.plot_sweep test not added "
+                  "(install python3-matplotlib)")
+endif()
