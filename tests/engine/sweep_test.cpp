@@ -308,3 +308,38 @@ TEST(Sweep, BadSweepFilesAreFileLineKeyErrorsAndNothingRuns) {
 }
 
 }  // namespace
+
+namespace {
+
+// A longitudinal-slip sweep as docs/sweeps.md writes it: spin rate prescribed at a fixed
+// towing speed, omega = (1 + kappa) V / r, so the slip at the end is the kappa asked for.
+TEST(Sweep, LongitudinalSlipSweepGivesThePrescribedSlip) {
+  const fs::path d = temp_dir("kappa");
+  const double v = 0.5, r = 0.295;  // examples/pull.toml: towing speed, loaded radius
+  std::ostringstream csv;
+  csv.precision(17);
+  csv << "rig.phi.rate_radps\n";
+  const std::vector<double> kappa = {-0.3, -0.1, 0.0, 0.1, 0.3};
+  for (const double k : kappa) csv << (1 + k) * v / r << "\n";
+  write(d / "kappa.csv", csv.str());
+  write(d / "sweep.toml",
+        "[sweep]\nbase = \"" + source("examples/pull.toml") + "\"\ncases = \"kappa.csv\"\n");
+  std::string err;
+  ASSERT_EQ(run("sweep " + (d / "sweep.toml").string() + " --out " + (d / "out").string() +
+                    " --jobs 2 --set rig.phi.motion=rate --set scenario.duration_s=0.1",
+                d, &err),
+            0)
+      << err;
+  const Table t = read_table(d / "out" / "sweep.csv");
+  ASSERT_EQ(t.rows.size(), kappa.size());
+  for (std::size_t i = 0; i < kappa.size(); ++i) {
+    EXPECT_NEAR(std::stod(t.at(i, "slip_final")), kappa[i], 1e-6) << i;
+    // Braking slip gives a negative F_x, driving slip a positive one.
+    const double fx = std::stod(t.at(i, "Fx_final_N"));
+    if (kappa[i] != 0.0) {
+      EXPECT_EQ(fx > 0, kappa[i] > 0) << i << ": Fx " << fx;
+    }
+  }
+}
+
+}  // namespace
