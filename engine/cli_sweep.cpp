@@ -14,9 +14,10 @@
 namespace bt::engine {
 namespace {
 
-// Started by an MPI launcher with more than one process.
+// Started by an MPI launcher with more than one process (not merely inside a batch
+// allocation of several tasks, where one process may run all the --jobs).
 bool launched_as_parallel_job() {
-  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "SLURM_NTASKS"}) {
+  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE"}) {
     const char* s = std::getenv(v);
     if (s != nullptr && std::atoi(s) > 1) return true;
   }

@@ -4,6 +4,7 @@
 // --resume re-runs exactly the deleted cases; bad sweep files are file:line:key errors
 // and nothing runs.
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -343,3 +344,112 @@ TEST(Sweep, LongitudinalSlipSweepGivesThePrescribedSlip) {
 }
 
 }  // namespace
+
+#ifdef BT_MPIEXEC
+namespace {
+
+// The parent pid and command name of a process, from /proc/PID/stat.
+bool proc_stat(pid_t pid, pid_t* ppid, std::string* comm) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+  std::string line;
+  if (!std::getline(in, line)) return false;
+  const auto open = line.find('('), close = line.rfind(')');
+  if (open == std::string::npos || close == std::string::npos) return false;
+  *comm = line.substr(open + 1, close - open - 1);
+  std::stringstream rest(line.substr(close + 2));
+  std::string state;
+  rest >> state >> *ppid;
+  return true;
+}
+
+// The `beamtire` processes started under `root` (the MPI ranks), at any depth.
+std::vector<pid_t> beamtire_descendants(pid_t root) {
+  std::map<pid_t, std::pair<pid_t, std::string>> procs;
+  for (const auto& e : fs::directory_iterator("/proc")) {
+    const std::string name = e.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    pid_t ppid = 0;
+    std::string comm;
+    if (proc_stat(std::stoi(name), &ppid, &comm)) procs[std::stoi(name)] = {ppid, comm};
+  }
+  std::vector<pid_t> out;
+  for (const auto& [pid, info] : procs) {
+    if (info.second != "beamtire") continue;
+    for (pid_t p = info.first; p > 1 && procs.count(p) != 0; p = procs[p].first) {
+      if (p == root) {
+        out.push_back(pid);
+        break;
+      }
+    }
+  }
+  return out;
+}
+
+int count_run_json(const fs::path& dir) {
+  int n = 0;
+  if (!fs::exists(dir)) return 0;
+  for (const auto& e : fs::directory_iterator(dir)) n += fs::exists(e.path() / "run.json") ? 1 : 0;
+  return n;
+}
+
+// A rank killed in the middle of an MPI sweep: Open MPI ends the job, every case folder
+// with a run.json is a complete run, and --resume runs exactly the rest.
+TEST(Sweep, MpiRankThatDiesLosesNoFinishedCase) {
+  const fs::path d = temp_dir("dead_rank");
+  const fs::path sweep = pull_sweep(d);
+  const fs::path out = d / "out";
+  const pid_t mpirun = fork();
+  ASSERT_GE(mpirun, 0);
+  if (mpirun == 0) {
+    const std::string log = (d / "mpirun.log").string();
+    std::freopen(log.c_str(), "w", stdout);
+    std::freopen(log.c_str(), "a", stderr);
+    execl(BT_MPIEXEC, BT_MPIEXEC, "-n", "2", "--oversubscribe", "--allow-run-as-root", BEAMTIRE_EXE,
+          "sweep", sweep.c_str(), "--out", out.c_str(), "--set", "scenario.duration_s=3.0",
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // Wait for two finished cases, then kill one rank.
+  std::vector<pid_t> ranks;
+  for (int k = 0; k < 6000 && count_run_json(out) < 2; ++k) usleep(5000);
+  ranks = beamtire_descendants(mpirun);
+  ASSERT_FALSE(fs::exists(out / "sweep.csv")) << "the sweep ended before a rank was killed";
+  ASSERT_EQ(ranks.size(), 2u);
+  kill(std::max(ranks[0], ranks[1]), SIGKILL);
+  int status = 0;
+  for (int k = 0; k < 6000 && waitpid(mpirun, &status, WNOHANG) == 0; ++k) usleep(5000);
+  if (waitpid(mpirun, &status, WNOHANG) == 0) {
+    kill(mpirun, SIGKILL);
+    waitpid(mpirun, &status, 0);
+    FAIL() << "mpirun did not end after a rank died";
+  }
+  EXPECT_FALSE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << slurp(d / "mpirun.log");
+  EXPECT_FALSE(fs::exists(out / "sweep.csv"));
+  // Every folder with a run.json is a whole run.
+  std::set<std::string> finished;
+  for (const auto& e : fs::directory_iterator(out)) {
+    if (!fs::exists(e.path() / "run.json")) continue;
+    finished.insert(e.path().filename().string());
+    EXPECT_NE(slurp(e.path() / "run.json").find("\"status\": \"ok\""), std::string::npos);
+    EXPECT_TRUE(fs::exists(e.path() / "hub.csv")) << e.path();
+  }
+  ASSERT_GE(finished.size(), 2u);
+  ASSERT_LT(finished.size(), 9u);
+
+  std::string err;
+  ASSERT_EQ(run("sweep " + sweep.string() + " --out " + out.string() +
+                    " --resume --jobs 2 --set scenario.duration_s=3.0",
+                d, &err),
+            0)
+      << err;
+  const Table t = read_table(out / "sweep.csv");
+  ASSERT_EQ(t.rows.size(), 9u);
+  for (std::size_t r = 0; r < 9; ++r) {
+    EXPECT_EQ(t.at(r, "status"), "completed");
+    const bool kept = finished.count("case_000" + std::to_string(r)) != 0;
+    EXPECT_EQ(t.at(r, "worker") == "earlier", kept) << r;
+  }
+}
+
+}  // namespace
+#endif
