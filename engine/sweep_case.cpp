@@ -124,7 +124,11 @@ std::optional<SweepRow> read_sweep_row(int index, const std::string& case_dir) {
   }
   const auto steps = j->value("steps", 0L);
   const auto evals = number_at(*j, "newton", "tyre_evaluations");
-  const auto [sink_mean, sink_final] = sinkage(dir / kHubCsv);
+  // Sinkage only on soil (run.json has a "soil" table); rigid ground leaves it empty even
+  // if hub.csv carries a sinkage_m column of zeros.
+  const auto [sink_mean, sink_final] =
+      j->contains("soil") ? sinkage(dir / kHubCsv)
+                          : std::pair<std::optional<double>, std::optional<double>>{};
   row.results = {number_at(*j, "peaks", "Fz_max_N"),
                  number_at(*j, "peaks", "Fx_absmax_N"),
                  number_at(*j, "peaks", "Fy_absmax_N"),

@@ -8,6 +8,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -16,6 +17,8 @@
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include "engine/sweep_case.h"
 
 namespace {
 
@@ -453,3 +456,41 @@ TEST(Sweep, MpiRankThatDiesLosesNoFinishedCase) {
 
 }  // namespace
 #endif
+
+namespace {
+
+// The sinkage columns from a case folder written by hand: the mean of sinkage_m over the
+// rows in contact on soil, and nothing on rigid ground.
+TEST(SweepRow, SinkageIsTheMeanOverContactRowsOnSoilOnly) {
+  const fs::path d = temp_dir("sinkage");
+  write(d / "hub.csv",
+        "step,t_s,contact,sinkage_m\n0,0,0,0\n1,0.1,1,0.010\n2,0.2,1,0.020\n3,0.3,0,0.5\n"
+        "4,0.4,1,0.030\n");
+  const std::string common =
+      "\"status\": \"ok\", \"wall_time_s\": 0.5, \"steps\": 4, "
+      "\"newton\": {\"tyre_evaluations\": 10}, "
+      "\"final\": {\"x_m\": 1.5, \"Fz_N\": 3000.0}";
+  write(d / "run.json", "{" + common + ", \"soil\": {\"final_sinkage_m\": 0.03}}");
+  auto row = bt::engine::read_sweep_row(7, d.string());
+  ASSERT_TRUE(row.has_value());
+  EXPECT_TRUE(row->completed);
+  const auto& cols = bt::engine::sweep_result_columns();
+  auto col = [&](const std::string& name) {
+    return row->results.at(
+        static_cast<std::size_t>(std::find(cols.begin(), cols.end(), name) - cols.begin()));
+  };
+  ASSERT_TRUE(col("sinkage_mean_m").has_value());
+  EXPECT_DOUBLE_EQ(*col("sinkage_mean_m"), (0.010 + 0.020 + 0.030) / 3.0);
+  EXPECT_DOUBLE_EQ(*col("sinkage_final_m"), 0.030);
+  EXPECT_DOUBLE_EQ(*col("evaluations_per_step"), 2.5);
+  EXPECT_DOUBLE_EQ(*col("x_final_m"), 1.5);
+  EXPECT_FALSE(col("Fx_final_N").has_value());  // absent from run.json: empty, not 0
+
+  write(d / "run.json", "{" + common + "}");  // rigid ground: no soil table
+  row = bt::engine::read_sweep_row(7, d.string());
+  ASSERT_TRUE(row.has_value());
+  EXPECT_FALSE(col("sinkage_mean_m").has_value());
+  EXPECT_FALSE(col("sinkage_final_m").has_value());
+}
+
+}  // namespace
