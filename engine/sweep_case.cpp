@@ -160,7 +160,7 @@ SweepRow run_sweep_case(const ScenarioDocument& base, const SweepSpec& spec, con
   opt.scenario_dir = fs::path(spec.base_path).parent_path().string();
   RunResult res;
   try {
-    ScenarioDocument doc = sweep_case_document(base, spec, c);
+    ScenarioDocument doc = sweep_case_document(base, c);
     std::ostringstream out, err;  // the case's own summary and error stay in its run.json
     res = run_scenario(doc, opt, out, err);
   } catch (const std::exception& e) {
@@ -184,7 +184,7 @@ bool sweep_case_completed(const ScenarioDocument& base, const SweepSpec& spec, c
   const std::optional<SweepRow> row = read_sweep_row(c.index, case_dir);
   if (!row || !row->completed) return false;
   // The scenario the case would resolve to now, against the one the folder ran.
-  ScenarioDocument doc = sweep_case_document(base, spec, c);
+  ScenarioDocument doc = sweep_case_document(base, c);
   SimulationOptions so;
   so.check_only = true;
   so.scenario_dir = fs::path(spec.base_path).parent_path().string();

@@ -297,8 +297,7 @@ ScenarioDocument sweep_base_document(const SweepSpec& spec, const std::vector<st
   return doc;
 }
 
-ScenarioDocument sweep_case_document(const ScenarioDocument& base, const SweepSpec& /*spec*/,
-                                     const SweepCase& c) {
+ScenarioDocument sweep_case_document(const ScenarioDocument& base, const SweepCase& c) {
   ScenarioDocument doc = base;
   for (const std::string& s : c.sets) doc.apply_override(s);
   return doc;
@@ -310,7 +309,7 @@ void check_sweep_cases(const ScenarioDocument& base, const SweepSpec& spec) {
   so.scenario_dir = fs::path(spec.base_path).parent_path().string();
   for (const SweepCase& c : spec.cases) {
     try {
-      ScenarioDocument doc = sweep_case_document(base, spec, c);
+      ScenarioDocument doc = sweep_case_document(base, c);
       const Simulation sim(doc, so);
     } catch (const std::exception& e) {
       const std::string msg = e.what();

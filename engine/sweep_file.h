@@ -51,8 +51,7 @@ SweepSpec read_sweep_file(const std::string& path);
 ScenarioDocument sweep_base_document(const SweepSpec& spec, const std::vector<std::string>& sets);
 
 // The document of one case: a copy of the base with the case's values applied.
-ScenarioDocument sweep_case_document(const ScenarioDocument& base, const SweepSpec& spec,
-                                     const SweepCase& c);
+ScenarioDocument sweep_case_document(const ScenarioDocument& base, const SweepCase& c);
 
 // Builds every case as `beamtire run --set` would (all sections read and validated,
 // models built, nothing run) and throws ScenarioError for the first case that does not
