@@ -173,7 +173,7 @@ TEST(Sweep, SameResultsWithOneTwoJobsAndMpiAndEqualToSingleRuns) {
   }
 
   // Each case equals the single run with the same --set values.
-  for (int r : {0, 4, 8}) {
+  for (int r = 0; r < 9; ++r) {
     const std::string out = (d / ("single" + std::to_string(r))).string();
     ASSERT_EQ(run("run " + source("examples/pull.toml") + " --out " + out + kShort +
                       " --set rig.x.velocity_mps=" + v[r / 3] + " --set friction.mu=" + mu[r % 3],
@@ -205,7 +205,12 @@ TEST(Sweep, SameResultsWithOneTwoJobsAndMpiAndEqualToSingleRuns) {
   std::set<std::string> ranks;
   for (const std::string& w : workers(mpi)) ranks.insert(w.substr(0, w.find(" on ")));
   EXPECT_EQ(ranks, (std::set<std::string>{"rank 0", "rank 1"}));
-  EXPECT_EQ(slurp(d / "mpi" / "case_0004" / "hub.csv"), slurp(d / "single4" / "hub.csv"));
+  for (int r = 0; r < 9; ++r) {
+    const std::string name = "case_000" + std::to_string(r);
+    EXPECT_EQ(slurp(d / "mpi" / name / "hub.csv"),
+              slurp(d / ("single" + std::to_string(r)) / "hub.csv"))
+        << name;
+  }
 #else
   GTEST_SKIP() << "built without MPI (BEAMTIRE_MPI=OFF): the mpirun part did not run";
 #endif
