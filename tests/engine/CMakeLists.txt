@@ -1,4 +1,3 @@
-find_package(nlohmann_json 3 REQUIRED)  # reads run.json back in the round-trip test
 
 bt_add_test(engine_test
   SOURCES scenario_reader_test.cpp spring_tyre_test.cpp rig_test.cpp rig_table_test.cpp run_test.cpp
@@ -17,3 +16,14 @@ add_dependencies(engine_cli_test beamtire_cli)
 bt_add_test(engine_soil_test
   SOURCES soil_scenario_test.cpp
   LIBS bt_engine)
+
+# `beamtire sweep` end to end, with mpirun when the MPI form is built.
+bt_add_test(engine_sweep_test
+  SOURCES sweep_test.cpp
+  LIBS bt_engine)
+target_compile_definitions(engine_sweep_test PRIVATE
+  BEAMTIRE_EXE="$<TARGET_FILE:beamtire_cli>")
+if(BEAMTIRE_MPI)
+  target_compile_definitions(engine_sweep_test PRIVATE BT_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+endif()
+add_dependencies(engine_sweep_test beamtire_cli)
