@@ -218,18 +218,23 @@ void BeamTyre::element_out(int e, ElementOut& o) const {
   const auto k = static_cast<std::size_t>(e);
   const double z = zlat_[static_cast<std::size_t>(e % p_.n_lat)];
   for (int d = 0; d < 3; ++d) o.u[d] = u_[d][k];
-  o.tip_W = pose_.p_W + (z + o.u[1]) * ez + (p_.r_ref_m + o.u[2]) * er + o.u[0] * et;
+  o.u_W = o.u[0] * et + o.u[1] * ez + o.u[2] * er;
+  o.p_W = pose_.p_W + z * ez + (p_.r_ref_m + o.u[2]) * er;
+  o.tip_W = o.p_W + o.u[1] * ez + o.u[0] * et;
   o.contact = contact_flag_[k] != 0;
   if (!o.contact) {
     o.F[0] = o.F[1] = o.F[2] = 0.0;
+    o.F_W.setZero();
+    o.pressure_Pa = 0.0;
     return;
   }
   const Eigen::Vector3d& n = cand_n_[static_cast<std::size_t>(cand_of_[k])];
   const double N = -f_[2][k] / std::max(0.2, std::abs(n.dot(er)));
-  const Eigen::Vector3d F = N * n + f_[0][k] * et + f_[1][k] * ez;
-  o.F[0] = F.dot(et);
-  o.F[1] = F.dot(ez);
-  o.F[2] = F.dot(er);
+  o.F_W = N * n + f_[0][k] * et + f_[1][k] * ez;
+  o.F[0] = o.F_W.dot(et);
+  o.F[1] = o.F_W.dot(ez);
+  o.F[2] = o.F_W.dot(er);
+  o.pressure_Pa = N / (p_.h_circ_m() * p_.h_lat_m());
 }
 
 Eigen::Vector3d BeamTyre::tip_W(int e) const {

@@ -143,11 +143,18 @@ class BeamTyre {
     return f_[static_cast<int>(d)][static_cast<std::size_t>(e)];
   }
   bool in_contact(int e) const { return contact_flag_[static_cast<std::size_t>(e)] != 0; }
-  // Everything an output row needs, with one evaluation of the element frame.
+  // Everything an output row needs, with one evaluation of the element frame. F and
+  // F_W are the same vector (ground_force_W) in element and world axes; p_W is where
+  // it acts (the ray point hub + z_j y_C + (r_ref + u_r) e_r, the arm of sum_wrench),
+  // so the rows' F_W sum to the hub force and (p_W - hub) x F_W to its moment.
   struct ElementOut {
     Eigen::Vector3d tip_W;  // (m) deformed tip
     double u[3];            // (m) u_theta, u_z, u_r
     double F[3];            // (N) ground force along e_theta, e_z, e_r
+    Eigen::Vector3d u_W;    // (m) displacement u_theta e_theta + u_z e_z + u_r e_r
+    Eigen::Vector3d F_W;    // (N) ground force, world axes
+    Eigen::Vector3d p_W;    // (m) contact point (ray point; also for free elements)
+    double pressure_Pa;     // normal reaction N_e / (h_circ h_lat)
     bool contact;
   };
   void element_out(int e, ElementOut& o) const;

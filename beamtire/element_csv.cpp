@@ -6,7 +6,8 @@
 namespace bt::beamtire {
 
 const char* element_csv_header() {
-  return "step,t_s,i,j,x_m,y_m,z_m,u_theta_m,u_z_m,u_r_m,F_theta_N,F_z_N,F_r_N,in_contact";
+  return "step,t_s,i,j,x_m,y_m,z_m,u_theta_m,u_z_m,u_r_m,F_theta_N,F_z_N,F_r_N,Fx_W_N,Fy_W_N,"
+         "Fz_W_N,px_W_m,py_W_m,pz_W_m,pressure_Pa,in_contact";
 }
 
 namespace {
@@ -42,6 +43,8 @@ inline char* put(char* p, char* end, double v) {
   }
   return stop;
 }
+// Numeric columns between "i,j," and in_contact (element_csv_header()).
+constexpr int kValues = 16;
 inline char* put(char* p, char* end, long v) {
   return std::to_chars(p, end, v).ptr;
 }
@@ -56,7 +59,7 @@ void append_element_rows(const BeamTyre& tyre, std::string& buf, long step, doub
   pe = std::to_chars(pe, prefix + sizeof prefix, t_s).ptr;
   *pe++ = ',';
   const std::size_t plen = static_cast<std::size_t>(pe - prefix);
-  constexpr std::size_t kRowMax = 64 + 2 * 12 + 9 * 26 + 4;
+  constexpr std::size_t kRowMax = 64 + 2 * 12 + kValues * 26 + 4;
 
   const int n = tyre.size(), nl = tyre.n_lat();
   // Rows are formatted into a fixed chunk and appended to buf in pieces: no
@@ -77,8 +80,10 @@ void append_element_rows(const BeamTyre& tyre, std::string& buf, long step, doub
     p = put(p, end, static_cast<long>(e % nl));
     BeamTyre::ElementOut o;
     tyre.element_out(e, o);
-    const double v[9] = {o.tip_W.x(), o.tip_W.y(), o.tip_W.z(), o.u[0], o.u[1],
-                         o.u[2],      o.F[0],      o.F[1],      o.F[2]};
+    const double v[kValues] = {o.tip_W.x(), o.tip_W.y(), o.tip_W.z(), o.u[0],
+                               o.u[1],      o.u[2],      o.F[0],      o.F[1],
+                               o.F[2],      o.F_W.x(),   o.F_W.y(),   o.F_W.z(),
+                               o.p_W.x(),   o.p_W.y(),   o.p_W.z(),   o.pressure_Pa};
     for (double d : v) {
       *p++ = ',';
       p = put(p, end, d);

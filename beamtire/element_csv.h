@@ -11,7 +11,17 @@
 
 namespace bt::beamtire {
 
-// Column names with units, comma-separated, no newline.
+// Column names with units, comma-separated, no newline:
+//   step, t_s, i (around), j (across),
+//   x_m, y_m, z_m              deformed tip, world
+//   u_theta_m, u_z_m, u_r_m    displacements along the element's e_theta, e_z, e_r
+//   F_theta_N, F_z_N, F_r_N    ground force on the element along e_theta, e_z, e_r
+//   Fx_W_N, Fy_W_N, Fz_W_N     the same force vector in world axes
+//   px_W_m, py_W_m, pz_W_m     where it acts (ray point, BeamTyre::ElementOut::p_W)
+//   pressure_Pa                normal reaction over the footprint h_circ * h_lat
+//   in_contact                 0 / 1
+// The rows of one step sum to the hub wrench: sum F_W = hub.csv FxW_N..FzW_N and
+// sum (p_W - hub) x F_W = MxW_Nm..MzW_Nm.
 const char* element_csv_header();
 
 // One line per element (or per contact element when contact_only) for the state of the

@@ -12,3 +12,8 @@ bt_add_test(engine_cli_test
 target_compile_definitions(engine_cli_test PRIVATE
   BEAMTIRE_EXE="$<TARGET_FILE:beamtire_cli>")
 add_dependencies(engine_cli_test beamtire_cli)
+
+# What users get in OUT/: element forces against the hub, VTK, plots (issue 11).
+bt_add_test(engine_output_test
+  SOURCES output_force_sum_test.cpp
+  LIBS bt_engine)
