@@ -1,6 +1,7 @@
 # contact/: ground geometry and element-ground queries. The only folder that includes FCL.
 add_library(bt_contact
   plane_ground.cpp
+  display_mesh.cpp
   mesh_io.cpp
   heightfield_mesh.cpp
   heightfield_ground.cpp

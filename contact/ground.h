@@ -4,10 +4,12 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <cstddef>
 #include <limits>
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace bt::contact {
 
@@ -38,9 +40,27 @@ struct Aabb {
   Eigen::Vector3d hi_W = Eigen::Vector3d::Zero();  // (m)
 };
 
+// Triangles that show a ground (OUT/vtk/ground.vtp), outward and counter-clockwise,
+// with the index of the ground object each one belongs to. For display only: the
+// contact queries never use it.
+struct DisplayMesh {
+  std::vector<Eigen::Vector3d> vertices_m;
+  std::vector<std::array<int, 3>> triangles;
+  std::vector<int> object;  // per triangle
+};
+
 class Ground {
  public:
   virtual ~Ground() = default;
+
+  // Appends the ground's surface inside (at least) region_W to out: unbounded grounds
+  // (planes, half-spaces) as a patch covering the region, bounded objects whole,
+  // heightfields as their cells under the region. Grounds without a display surface
+  // append nothing.
+  virtual void display_mesh(const Aabb& region_W, DisplayMesh& out) const {
+    (void)region_W;
+    (void)out;
+  }
 
   // First entry of each ray into the ground: hits[k] answers rays[k].
   // Must be const and safe to call concurrently from several threads.
@@ -82,6 +102,7 @@ class PlaneGround final : public Ground {
   void cast_rays(const Ray* rays, RayHit* hits, std::size_t count) const override;
   bool may_touch(const Aabb& box_W) const override;
   std::string describe() const override;
+  void display_mesh(const Aabb& region_W, DisplayMesh& out) const override;
 
   const Eigen::Vector3d& normal_W() const { return normal_W_; }
   double offset_m() const { return offset_m_; }

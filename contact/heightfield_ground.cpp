@@ -5,6 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "contact/display_mesh.h"
 #include "contact/ray_cast.h"
 
 namespace bt::contact {
@@ -191,4 +192,10 @@ std::string HeightfieldGround::describe() const {
   return s.str();
 }
 
+}  // namespace bt::contact
+
+namespace bt::contact {
+void HeightfieldGround::display_mesh(const Aabb& region_W, DisplayMesh& out) const {
+  append_grid_surface(*grid_, region_W, 0, out);
+}
 }  // namespace bt::contact

@@ -25,6 +25,7 @@ class HeightfieldGround final : public Ground {
   void cast_rays(const Ray* rays, RayHit* hits, std::size_t count) const override;
   bool may_touch(const Aabb& box_W) const override;
   std::string describe() const override;
+  void display_mesh(const Aabb& region_W, DisplayMesh& out) const override;
 
   const terrain::HeightGrid& grid() const { return *grid_; }
   double base_z_m() const { return z_base_; }

@@ -18,6 +18,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "contact/display_mesh.h"
 #include "contact/ray_cast.h"
 
 namespace bt::contact {
@@ -74,6 +75,7 @@ struct Object {
   double offset = 0.0;
   std::vector<Eigen::Vector4d> planes;  // convex faces
   std::shared_ptr<MeshData> mesh;
+  std::shared_ptr<const TriangleMesh> hull;  // convex: its faces, for display_mesh
   std::shared_ptr<fcl::CollisionGeometryd> geom;
   std::unique_ptr<fcl::CollisionObjectd> obj;
   bool bounded = true;
@@ -405,6 +407,7 @@ SceneGround::SceneGround(const std::vector<SceneShape>& shapes) : impl_(std::mak
         ob.geom = std::make_shared<fcl::Cylinderd>(s.radius_m, s.length_m);
         break;
       case Type::convex: {
+        ob.hull = s.mesh;
         if (!s.mesh || s.mesh->triangles.size() < 4) {
           throw std::invalid_argument(L + ": a convex shape needs a closed mesh of >= 4 faces");
         }
@@ -563,6 +566,40 @@ void SceneGround::set_pose(int k, const Eigen::Isometry3d& X_WS) {
   ob.X_SW = X_WS.inverse();
   ob.refresh_aabb();
   if (ob.bounded) impl_->manager->update(ob.obj.get());
+}
+
+void SceneGround::display_mesh(const Aabb& region_W, DisplayMesh& out) const {
+  const auto& objs = impl_->objects;
+  for (std::size_t k = 0; k < objs.size(); ++k) {
+    const Object& ob = objs[k];
+    const int id = static_cast<int>(k);
+    switch (ob.type) {
+      case Type::halfspace: {
+        const Eigen::Vector3d n = ob.X_WS.linear() * ob.n;
+        append_plane_patch(n, ob.offset + n.dot(ob.X_WS.translation()), region_W, id, out);
+        break;
+      }
+      case Type::box:
+        append_mesh(box_mesh(2.0 * ob.half), ob.X_WS, id, out);
+        break;
+      case Type::sphere:
+        append_sphere(ob.radius, ob.X_WS, id, out);
+        break;
+      case Type::cylinder:
+        append_cylinder(ob.radius, 2.0 * ob.half_len, ob.X_WS, id, out);
+        break;
+      case Type::convex:
+        if (ob.hull) append_mesh(*ob.hull, ob.X_WS, id, out);
+        break;
+      case Type::mesh: {
+        TriangleMesh m;
+        m.vertices_m = ob.mesh->v;
+        m.triangles = ob.mesh->tri;
+        append_mesh(m, ob.X_WS, id, out);
+        break;
+      }
+    }
+  }
 }
 
 }  // namespace bt::contact

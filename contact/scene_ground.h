@@ -72,6 +72,7 @@ class SceneGround final : public Ground {
   void cast_rays(const Ray* rays, RayHit* hits, std::size_t count) const override;
   bool may_touch(const Aabb& box_W) const override;
   std::string describe() const override;
+  void display_mesh(const Aabb& region_W, DisplayMesh& out) const override;
 
   // Sphere of radius_m at centre_W against every object through fcl::collide (the
   // general contact for round bodies, e.g. an element tip or a rim flange). Works

@@ -16,6 +16,8 @@ add_library(bt_engine
   scenario.cpp
   simulation.cpp
   outputs.cpp
+  vtk_writer.cpp
+  vtk_series.cpp
   progress.cpp
   run.cpp
   default_scenario.cpp

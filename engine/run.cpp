@@ -4,16 +4,20 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <ctime>
 #include <filesystem>
 #include <iomanip>
 #include <memory>
 #include <ostream>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "engine/outputs.h"
 #include "engine/progress.h"
 #include "engine/simulation.h"
+#include "engine/vtk_series.h"
 
 namespace bt::engine {
 namespace {
@@ -38,6 +42,22 @@ void remove_stale(const fs::path& dir) {
     fs::remove(dir / name, ec);
     fs::remove(dir / (std::string(name) + ".partial"), ec);
   }
+  remove_stale_vtk(dir.string());
+}
+
+// "1.2 MB" style sizes for the summary.
+std::string human_bytes(double b) {
+  std::ostringstream s;
+  s << std::setprecision(3);
+  if (b < 1e3)
+    s << b << " B";
+  else if (b < 1e6)
+    s << b / 1e3 << " kB";
+  else if (b < 1e9)
+    s << b / 1e6 << " MB";
+  else
+    s << b / 1e9 << " GB";
+  return s.str();
 }
 
 void track_peaks(RunPeaks& p, const TyreOutput& o) {
@@ -55,6 +75,20 @@ struct RunRecord {
   std::string started_utc;
   double output_s = 0.0;
   toml::array outputs;
+  // What was written, in order: file (relative to OUT) and its size; a folder of files
+  // (vtk/) with their count.
+  struct Written {
+    std::string name;
+    std::uintmax_t bytes = 0;
+    long files = 1;
+  };
+  std::vector<Written> written;
+  void add(const fs::path& dir, const std::string& name) {
+    std::error_code ec;
+    const std::uintmax_t b = fs::file_size(dir / name, ec);
+    written.push_back({name, ec ? 0 : b, 1});
+    outputs.push_back(name);
+  }
 };
 
 toml::table run_json(const RunRecord& r) {
@@ -105,12 +139,15 @@ toml::table run_json(const RunRecord& r) {
   pk.insert("Mz_absmax_Nm", res.peaks.Mz_absmax_Nm);
   t.insert("peaks", std::move(pk));
   t.insert("outputs", r.outputs);
+  toml::table ob;
+  for (const auto& w : r.written) ob.insert(w.name, static_cast<std::int64_t>(w.bytes));
+  if (!r.written.empty()) t.insert("output_bytes", std::move(ob));
   t.insert("scenario", r.doc->resolved());
   return t;
 }
 
 void print_summary(std::ostream& out, const RunResult& res, const Simulation& sim,
-                   const RunOptions& opt) {
+                   const RunOptions& opt, const RunRecord& rec) {
   const SimulationCounters c = sim.counters();
   out << std::setprecision(4);
   out << "beamtire " BT_VERSION ": " << kind_name(sim.scenario().kind) << " scenario, "
@@ -125,9 +162,13 @@ void print_summary(std::ostream& out, const RunResult& res, const Simulation& si
       << (res.steps > 0 ? static_cast<double>(c.newton_iterations) / static_cast<double>(res.steps)
                         : 0.0)
       << " iterations per step on average, at most " << c.newton_iterations_max << "\n";
-  out << "  outputs in " << res.out_dir << "/: " << kHubCsv
-      << (sim.output_params().elements ? std::string(", ") + kElementsCsv : std::string()) << ", "
-      << kRunJson << ", " << kResolvedToml << "\n";
+  out << "  outputs in " << res.out_dir << "/:";
+  for (const RunRecord::Written& w : rec.written) {
+    out << (&w == &rec.written.front() ? " " : ", ") << w.name;
+    if (w.files > 1) out << " (" << w.files << " files)";
+    out << " " << human_bytes(static_cast<double>(w.bytes));
+  }
+  out << "\n";
 }
 
 }  // namespace
@@ -181,6 +222,7 @@ RunResult run_scenario(ScenarioDocument& doc, const RunOptions& opt, std::ostrea
   const fs::path dir(res.out_dir);
   std::unique_ptr<HubCsvWriter> hub;
   std::unique_ptr<ElementsCsvWriter> elements;
+  std::unique_ptr<VtkSeriesWriter> vtk;
   const OutputParams& op = sim->output_params();
   try {
     fs::create_directories(dir);
@@ -190,6 +232,7 @@ RunResult run_scenario(ScenarioDocument& doc, const RunOptions& opt, std::ostrea
       elements = std::make_unique<ElementsCsvWriter>(
           (dir / kElementsCsv).string(), *sim->tyre().element_rows(), op.elements_contact_only);
     }
+    if (op.vtk) vtk = std::make_unique<VtkSeriesWriter>(dir.string(), *sim);
   } catch (const std::exception& e) {
     res.exit_code = 2;
     res.error = std::string("output directory ") + res.out_dir + ": " + e.what();
@@ -209,6 +252,7 @@ RunResult run_scenario(ScenarioDocument& doc, const RunOptions& opt, std::ostrea
     track_peaks(res.peaks, sim->tyre_output());
     hub->row(*sim);
     if (element_step(0, 0.0)) elements->rows(0, 0.0);
+    if (vtk) vtk->write_step(*sim);
     while (!sim->done()) {
       sim->step();
       track_peaks(res.peaks, sim->tyre_output());
@@ -216,6 +260,10 @@ RunResult run_scenario(ScenarioDocument& doc, const RunOptions& opt, std::ostrea
       const auto to = Clock::now();
       if (n % op.every_n_steps == 0 || sim->done()) hub->row(*sim);
       if (element_step(n, sim->t())) elements->rows(n, sim->t());
+      if (vtk) {
+        vtk->track(*sim);
+        if (n % op.vtk_every_n_steps == 0 || sim->done()) vtk->write_step(*sim);
+      }
       rec.output_s += std::chrono::duration<double>(Clock::now() - to).count();
       bar.update(n, sim->t());
     }
@@ -223,16 +271,28 @@ RunResult run_scenario(ScenarioDocument& doc, const RunOptions& opt, std::ostrea
     res.steps = sim->step_index();
     res.simulated_s = sim->t();
     hub->commit();
-    rec.outputs.push_back(kHubCsv);
+    rec.add(dir, kHubCsv);
     if (elements) {
       elements->commit();
-      rec.outputs.push_back(kElementsCsv);
+      rec.add(dir, kElementsCsv);
+    }
+    if (vtk) {
+      const auto to = Clock::now();
+      vtk->commit(*sim);
+      rec.output_s += std::chrono::duration<double>(Clock::now() - to).count();
+      rec.add(dir, kRunPvd);
+      rec.written.push_back({std::string(kVtkDir) + "/",
+                             static_cast<std::uintmax_t>(vtk->bytes() - rec.written.back().bytes),
+                             vtk->steps_written() * (sim->tyre().element_rows() ? 2 : 1) + 1});
+      rec.outputs.push_back(std::string(kVtkDir) + "/");
     }
     write_toml_file((dir / kResolvedToml).string(), doc.resolved());
-    rec.outputs.push_back(kResolvedToml);
+    rec.add(dir, kResolvedToml);
     rec.outputs.push_back(kRunJson);
     res.wall_s = wall();
     write_json_file((dir / kRunJson).string(), run_json(rec));
+    std::error_code ec;
+    rec.written.push_back({kRunJson, fs::file_size(dir / kRunJson, ec), 1});
   } catch (const std::exception& e) {
     bar.finish();
     res.exit_code = 1;
@@ -244,13 +304,14 @@ RunResult run_scenario(ScenarioDocument& doc, const RunOptions& opt, std::ostrea
         << "beamtire: partial outputs left as " << (dir / kHubCsv).string()
         << ".partial; status in " << (dir / kRunJson).string() << "\n";
     rec.outputs = toml::array{};
+    rec.written.clear();
     try {
       write_json_file((dir / kRunJson).string(), run_json(rec));
     } catch (const std::exception&) {
     }
     return res;
   }
-  print_summary(out, res, *sim, opt);
+  print_summary(out, res, *sim, opt, rec);
   return res;
 }
 

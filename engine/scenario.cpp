@@ -51,6 +51,8 @@ OutputParams read_output(SectionReader& s, double duration_s) {
   if (o.elements_t_end_s < o.elements_t_start_s) {
     s.fail("elements_t_end_s", "is before elements_t_start_s");
   }
+  o.vtk = s.boolean("vtk", o.vtk);
+  o.vtk_every_n_steps = s.integer("vtk_every_n_steps", o.vtk_every_n_steps, 1, 1000000000);
   s.finish();
   return o;
 }

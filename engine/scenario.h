@@ -32,6 +32,8 @@ struct OutputParams {
   bool elements_contact_only = true;  // only elements touching the ground
   double elements_t_start_s = 0.0;    // (s) window of element output
   double elements_t_end_s = 0.0;      // (s) defaults to the duration
+  bool vtk = false;                   // ParaView time series: OUT/run.pvd, OUT/vtk/
+  long vtk_every_n_steps = 10;        // VTK files every n steps (and the last step)
 };
 
 ScenarioParams read_scenario_section(SectionReader& s);

@@ -154,4 +154,26 @@ void BeamTyreModel::append_csv_rows(std::string& buf, long step, double t_s,
   beamtire::append_element_rows(tyre_, buf, step, t_s, contact_only);
 }
 
+void BeamTyreModel::fill_fields(ElementFields& f) const {
+  const auto n = static_cast<std::size_t>(tyre_.size());
+  f.n_circ = tyre_.n_circ();
+  f.n_lat = tyre_.n_lat();
+  f.tip_W.resize(3 * n);
+  f.u_W.resize(3 * n);
+  f.F_W.resize(3 * n);
+  f.pressure_Pa.resize(n);
+  f.in_contact.resize(n);
+  beamtire::BeamTyre::ElementOut o;
+  for (std::size_t e = 0; e < n; ++e) {
+    tyre_.element_out(static_cast<int>(e), o);
+    for (int k = 0; k < 3; ++k) {
+      f.tip_W[3 * e + k] = static_cast<float>(o.tip_W[k]);
+      f.u_W[3 * e + k] = static_cast<float>(o.u_W[k]);
+      f.F_W[3 * e + k] = static_cast<float>(o.F_W[k]);
+    }
+    f.pressure_Pa[e] = static_cast<float>(o.pressure_Pa);
+    f.in_contact[e] = o.contact ? 1 : 0;
+  }
+}
+
 }  // namespace bt::engine

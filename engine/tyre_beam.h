@@ -38,6 +38,7 @@ class BeamTyreModel final : public TyreModel, public ElementRows {
   const ElementRows* element_rows() const override { return this; }
 
   std::string csv_header() const override;
+  void fill_fields(ElementFields& f) const override;
   void append_csv_rows(std::string& buf, long step, double t_s, bool contact_only) const override;
 
   // A friction law (issue 5) for the tangential directions; the model owns it.

@@ -6,7 +6,10 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>  // cross products of frame vectors
+#include <cstdint>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "contact/ground.h"
 
@@ -65,10 +68,26 @@ struct TyreJacobian {
   bool valid = false;
 };
 
+// The whole net's state at one step, for OUT/vtk/tyre_NNNNNN.vtp (float: display).
+// Element e = i n_lat + j sits at column i (around), layer j (across).
+struct ElementFields {
+  int n_circ = 0, n_lat = 0;
+  std::vector<float> tip_W;              // (m) deformed tip, 3 per element
+  std::vector<float> u_W;                // (m) displacement vector, world, 3 per element
+  std::vector<float> F_W;                // (N) ground force, world, 3 per element
+  std::vector<float> pressure_Pa;        // normal reaction over the element's footprint
+  std::vector<std::uint8_t> in_contact;  // 0 / 1
+  // Further per-element scalars written as point data under their names (units in
+  // the name), e.g. a deformable ground's sinkage_m.
+  std::vector<std::pair<std::string, std::vector<float>>> extra;
+};
+
 // Optional per-element results (the beam tyre): CSV rows for engine's elements.csv.
 class ElementRows {
  public:
   virtual ~ElementRows() = default;
+  // Fills f (resized to the net) with the state of the last committed step.
+  virtual void fill_fields(ElementFields& f) const = 0;
   // Column names with units, comma-separated, no newline.
   virtual std::string csv_header() const = 0;
   // Appends one line per element (or per contact element) for the last committed step.

@@ -1,0 +1,139 @@
+#include "engine/vtk_series.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+
+namespace bt::engine {
+
+namespace fs = std::filesystem;
+
+void remove_stale_vtk(const std::string& out_dir) {
+  std::error_code ec;
+  const fs::path d(out_dir);
+  fs::remove(d / kRunPvd, ec);
+  fs::remove(d / (std::string(kRunPvd) + ".partial"), ec);
+  const fs::path v = d / kVtkDir;
+  if (!fs::is_directory(v, ec)) return;
+  for (const auto& entry : fs::directory_iterator(v, ec)) {
+    const std::string name = entry.path().filename().string();
+    const bool ours = name.starts_with("tyre_") || name.starts_with("hub_") ||
+                      name.starts_with("soil_") || name.starts_with("ground.");
+    if (ours && (name.ends_with(".vtp") || name.ends_with(".vts") || name.ends_with(".partial")))
+      fs::remove(entry.path(), ec);
+  }
+}
+
+VtkSeriesWriter::VtkSeriesWriter(const std::string& out_dir, const Simulation& sim)
+    : dir_(out_dir), pvd_((fs::path(out_dir) / kRunPvd).string()) {
+  fs::create_directories(fs::path(out_dir) / kVtkDir);
+  region_.lo_W = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  region_.hi_W = -region_.lo_W;
+  if (const ElementRows* rows = sim.tyre().element_rows()) {
+    rows->fill_fields(fields_);
+    const int nc = fields_.n_circ, nl = fields_.n_lat;
+    // Quads (i, j), (i+1, j), (i+1, j+1), (i, j+1): e_theta x y_C = e_r, so they face
+    // outward. One layer: a closed line around the tyre.
+    quads_ = nl >= 2;
+    const int per = quads_ ? 4 : 2;
+    const long cells = quads_ ? static_cast<long>(nc) * (nl - 1) : nc;
+    conn_.reserve(static_cast<std::size_t>(per * cells));
+    offs_.reserve(static_cast<std::size_t>(cells));
+    for (int i = 0; i < nc; ++i) {
+      const int ip = (i + 1) % nc;
+      if (!quads_) {
+        conn_.insert(conn_.end(), {i, ip});
+      } else {
+        for (int j = 0; j + 1 < nl; ++j)
+          conn_.insert(conn_.end(), {i * nl + j, ip * nl + j, ip * nl + j + 1, i * nl + j + 1});
+      }
+    }
+    for (long c = 1; c <= cells; ++c) offs_.push_back(static_cast<std::int32_t>(per * c));
+  }
+  track(sim);
+}
+
+void VtkSeriesWriter::track(const Simulation& sim) {
+  const TyreOutput& o = sim.tyre_output();
+  for (const Eigen::Vector3d& p : {sim.rim().p_W, o.p_contact_W}) {
+    region_.lo_W = region_.lo_W.cwiseMin(p);
+    region_.hi_W = region_.hi_W.cwiseMax(p);
+  }
+  pad_m_ = std::max(pad_m_, 0.5 + o.loaded_radius_m);
+}
+
+void VtkSeriesWriter::write_step(const Simulation& sim) {
+  const long n = sim.step_index();
+  const double t = sim.t();
+  char num[32];
+  std::snprintf(num, sizeof num, "%06ld", n);
+  const fs::path vdir = fs::path(dir_) / kVtkDir;
+
+  if (const ElementRows* rows = sim.tyre().element_rows()) {
+    rows->fill_fields(fields_);
+    const std::size_t ne = fields_.pressure_Pa.size();
+    vtk::PolyData pd;
+    pd.points = {"", vtk::Type::Float32, 3, fields_.tip_W.data(), ne};
+    vtk::Cells& c = quads_ ? pd.polys : pd.lines;
+    c = {conn_.data(), offs_.data(), offs_.size()};
+    pd.point_data = {{"displacement_m", vtk::Type::Float32, 3, fields_.u_W.data(), ne},
+                     {"force_N", vtk::Type::Float32, 3, fields_.F_W.data(), ne},
+                     {"pressure_Pa", vtk::Type::Float32, 1, fields_.pressure_Pa.data(), ne},
+                     {"in_contact", vtk::Type::UInt8, 1, fields_.in_contact.data(), ne}};
+    for (const auto& [name, v] : fields_.extra)
+      pd.point_data.push_back({name, vtk::Type::Float32, 1, v.data(), v.size()});
+    const std::string file = std::string("tyre_") + num + ".vtp";
+    const std::size_t b = vtk::write_polydata((vdir / file).string(), pd);
+    bytes_ += b;
+    tyre_bytes_ += b;
+    pvd_.add(t, 0, std::string(kVtkDir) + "/" + file);
+  }
+
+  {
+    const RimState& r = sim.rim();
+    const TyreOutput& o = sim.tyre_output();
+    const double p[3] = {r.p_W.x(), r.p_W.y(), r.p_W.z()};
+    const double F[3] = {o.F_W.x(), o.F_W.y(), o.F_W.z()};
+    const double M[3] = {o.M_W.x(), o.M_W.y(), o.M_W.z()};
+    const double v[3] = {r.v_W.x(), r.v_W.y(), r.v_W.z()};
+    const double w = r.omega_radps;
+    const std::int32_t conn[1] = {0}, offs[1] = {1};
+    vtk::PolyData pd;
+    pd.points = {"", vtk::Type::Float64, 3, p, 1};
+    pd.verts = {conn, offs, 1};
+    pd.point_data = {{"force_N", vtk::Type::Float64, 3, F, 1},
+                     {"moment_Nm", vtk::Type::Float64, 3, M, 1},
+                     {"velocity_mps", vtk::Type::Float64, 3, v, 1},
+                     {"omega_radps", vtk::Type::Float64, 1, &w, 1}};
+    const std::string file = std::string("hub_") + num + ".vtp";
+    bytes_ += vtk::write_polydata((vdir / file).string(), pd);
+    pvd_.add(t, 1, std::string(kVtkDir) + "/" + file);
+  }
+  pvd_.add(t, 2, std::string(kVtkDir) + "/ground.vtp");
+  ++steps_;
+}
+
+void VtkSeriesWriter::commit(const Simulation& sim) {
+  contact::Aabb region = region_;
+  region.lo_W.array() -= pad_m_;
+  region.hi_W.array() += pad_m_;
+  contact::DisplayMesh m;
+  sim.ground().display_mesh(region, m);
+  std::vector<std::int32_t> conn, offs;
+  conn.reserve(3 * m.triangles.size());
+  for (const auto& t : m.triangles) {
+    conn.insert(conn.end(), {t[0], t[1], t[2]});
+    offs.push_back(static_cast<std::int32_t>(conn.size()));
+  }
+  std::vector<std::int32_t> object(m.object.begin(), m.object.end());
+  vtk::PolyData pd;
+  pd.points = {"", vtk::Type::Float64, 3, m.vertices_m.data(), m.vertices_m.size()};
+  pd.polys = {conn.data(), offs.data(), offs.size()};
+  pd.cell_data = {{"object", vtk::Type::Int32, 1, object.data(), object.size()}};
+  bytes_ += vtk::write_polydata((fs::path(dir_) / kVtkDir / "ground.vtp").string(), pd);
+  pvd_.commit();
+  bytes_ += pvd_.bytes();
+}
+
+}  // namespace bt::engine

@@ -1,0 +1,61 @@
+// [output] vtk = true: the run as a ParaView time series (vtk_writer.h formats).
+//   OUT/vtk/tyre_NNNNNN.vtp  the tread net at step NNNNNN (models with elements): a quad
+//                            surface over the element tips (a closed line for n_lat = 1)
+//                            with point data displacement_m, force_N (ground force,
+//                            world), pressure_Pa, in_contact and any ElementFields::extra
+//   OUT/vtk/hub_NNNNNN.vtp   the hub centre as one vertex with force_N and moment_Nm
+//                            (the tyre's wrench on the rim, world, about the hub),
+//                            velocity_mps and omega_radps
+//   OUT/vtk/ground.vtp       the rigid ground (Ground::display_mesh) over the region the
+//                            run covered, written at the end; cell data object
+//   OUT/run.pvd              the collection: every written step lists its files with
+//                            the step's time (parts 0 tyre, 1 hub, 2 ground)
+// Steps written: 0, every vtk_every_n_steps, and the last. A deformable ground's
+// surface goes in as one more part (soil_NNNNNN.vtp, e.g. from a DisplayMesh of its grid
+// with point data), listed in the same way.
+#pragma once
+
+#include <cstddef>
+#include <memory>
+#include <string>
+
+#include "contact/ground.h"
+#include "engine/simulation.h"
+#include "engine/vtk_writer.h"
+
+namespace bt::engine {
+
+inline constexpr const char* kRunPvd = "run.pvd";
+inline constexpr const char* kVtkDir = "vtk";
+
+// Removes the VTK files of an earlier run in out_dir (run.pvd, vtk/*.vtp, .partial).
+void remove_stale_vtk(const std::string& out_dir);
+
+class VtkSeriesWriter {
+ public:
+  // Creates OUT/vtk and opens OUT/run.pvd.partial. Throws std::runtime_error.
+  VtkSeriesWriter(const std::string& out_dir, const Simulation& sim);
+  // Every step: widens the region ground.vtp will cover.
+  void track(const Simulation& sim);
+  // Writes the files of the current step and lists them in the collection.
+  void write_step(const Simulation& sim);
+  // ground.vtp, then closes and renames run.pvd.
+  void commit(const Simulation& sim);
+
+  long steps_written() const { return steps_; }
+  std::size_t bytes() const { return bytes_; }            // all files, the .pvd included
+  std::size_t tyre_bytes() const { return tyre_bytes_; }  // tyre_*.vtp only
+
+ private:
+  std::string dir_;
+  vtk::PvdWriter pvd_;
+  ElementFields fields_;
+  std::vector<std::int32_t> conn_, offs_;  // the net's cells, built once
+  bool quads_ = false;
+  contact::Aabb region_;
+  double pad_m_ = 0.5;
+  long steps_ = 0;
+  std::size_t bytes_ = 0, tyre_bytes_ = 0;
+};
+
+}  // namespace bt::engine
