@@ -5,6 +5,7 @@ add_library(bt_engine
   tyre_model.cpp
   cli_run.cpp
   cli_mf.cpp
+  cli_plot.cpp
   ground_factory.cpp
   tyre_factory.cpp
   friction_factory.cpp
@@ -26,6 +27,16 @@ add_library(bt_engine
 target_link_libraries(bt_engine PUBLIC bt_options bt_integrators bt_contact bt_terrain
                       bt_beamtire bt_magicformula tomlplusplus::tomlplusplus CLI11::CLI11
                       OpenMP::OpenMP_CXX)
+
+# `beamtire plot` runs scripts/plot_results.py with Debian's python3 (where
+# python3-matplotlib installs) unless BEAMTIRE_PYTHON says otherwise.
+find_program(BT_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+find_program(BT_PYTHON3 NAMES python3)
+if(NOT BT_PYTHON3)
+  set(BT_PYTHON3 python3)
+endif()
+set_source_files_properties(cli_plot.cpp PROPERTIES COMPILE_DEFINITIONS
+  "BT_SCRIPTS_DIR=\"${PROJECT_SOURCE_DIR}/scripts\";BT_PYTHON3=\"${BT_PYTHON3}\"")
 
 # The built-in default scenario is the text of examples/drop.toml, compiled in at build
 # time; while that file does not exist, examples/spring_drop.toml stands in. Adding or

@@ -13,5 +13,7 @@ CLI::App* register_run_command(CLI::App& app, int& exit_code);
 void register_mf_commands(CLI::App& app, int& exit_code);
 // `beamtire slip-sweep` (slip_sweep.cpp).
 void register_slip_sweep_command(CLI::App& app, int& exit_code);
+// `beamtire plot OUT [--out DIR]` (cli_plot.cpp).
+void register_plot_command(CLI::App& app, int& exit_code);
 
 }  // namespace bt::engine

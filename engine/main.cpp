@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   bt::engine::register_run_command(app, exit_code);
   bt::engine::register_mf_commands(app, exit_code);
   bt::engine::register_slip_sweep_command(app, exit_code);
+  bt::engine::register_plot_command(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -4,7 +4,11 @@
 set -euo pipefail
 pkgs=(build-essential cmake pkg-config libeigen3-dev libfcl-dev libccd-dev
       libtomlplusplus-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev
-      clang-format nlohmann-json3-dev)
+      clang-format nlohmann-json3-dev
+      # Outputs: `beamtire plot` (matplotlib) and the VTK read-back tests (VTK's
+      # readers). python3-vtk9 pulls openmpi-bin without headers, and CMake's FindMPI
+      # then fails unless libopenmpi-dev is installed too.
+      python3-matplotlib python3-numpy python3-vtk9 libopenmpi-dev)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

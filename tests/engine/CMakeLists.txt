@@ -25,3 +25,7 @@ find_program(BT_PYTHON3 NAMES python3)
 add_test(NAME engine_vtk_readback
          COMMAND ${BT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/vtk_readback_test.py
                  $<TARGET_FILE:beamtire_cli> ${PROJECT_SOURCE_DIR})
+# `beamtire plot` on real example outputs (python3-matplotlib).
+add_test(NAME engine_plot
+         COMMAND ${BT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/plot_test.py
+                 $<TARGET_FILE:beamtire_cli> ${PROJECT_SOURCE_DIR})

@@ -1,0 +1,147 @@
+#!/usr/bin/env python3
+"""`beamtire plot` on real example outputs: every plot is produced, has the expected
+size in pixels and is not blank (pixel variance, share of drawn pixels).
+
+Also: soil plots from a hand-made hub.csv with sinkage_m and a soil_final.asc, a sweep
+folder handed to plot_sweep.py (and a clear error when it is missing), and exit 2 for
+a folder with nothing to plot.
+
+usage: plot_test.py BEAMTIRE_EXE SOURCE_DIR
+"""
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+
+import matplotlib.image as mpimg
+import numpy as np
+
+EXE, SRC = sys.argv[1], sys.argv[2]
+EX = os.path.join(SRC, "examples")
+failures = []
+
+
+def check(cond, msg):
+    if not cond:
+        failures.append(msg)
+        print("FAIL:", msg)
+
+
+def sh(*args, env=None, expect=0):
+    p = subprocess.run(list(args), capture_output=True, text=True, env=env)
+    if p.returncode != expect:
+        print(p.stdout, p.stderr)
+        check(False, f"{' '.join(args)}: exit {p.returncode}, expected {expect}")
+    return p
+
+
+def check_png(path, width, height):
+    check(os.path.exists(path), f"{path} not written")
+    if not os.path.exists(path):
+        return
+    img = mpimg.imread(path)
+    check(img.shape[1] == width and img.shape[0] == height,
+          f"{path}: {img.shape[1]} x {img.shape[0]} px, expected {width} x {height}")
+    grey = img[:, :, :3].mean(axis=2)
+    drawn = (grey < 0.9).mean()
+    # Axes, ticks and text are black or grey; the data are drawn in colour.
+    rgb = img[:, :, :3]
+    colour = (rgb.max(axis=2) - rgb.min(axis=2) > 0.25).mean()
+    check(grey.var() > 1e-3 and drawn > 0.01 and colour > 0.002,
+          f"{path}: blank (variance {grey.var():.2e}, {100 * drawn:.1f} % drawn, "
+          f"{100 * colour:.2f} % in colour)")
+    print(f"{os.path.basename(path)}: {img.shape[1]} x {img.shape[0]} px, variance "
+          f"{grey.var():.3f}, {100 * drawn:.1f} % drawn, {100 * colour:.2f} % in colour")
+
+
+with tempfile.TemporaryDirectory() as tmp:
+    # A run with element output: time history and the contact pressure map.
+    out = os.path.join(tmp, "pull")
+    sh(EXE, "run", os.path.join(EX, "pull.toml"), "--out", out, "--no-progress",
+       "--set", "scenario.duration_s=0.2", "--set", "output.elements=true")
+    pngs = os.path.join(tmp, "pull_png")
+    p = sh(EXE, "plot", out, "--out", pngs)
+    check_png(os.path.join(pngs, "time_history.png"), 800, 1000)
+    check_png(os.path.join(pngs, "contact_pressure.png"), 800, 600)
+    check(not os.path.exists(os.path.join(pngs, "sinkage.png")), "no sinkage plot on rigid ground")
+
+    # The drop (default: PNGs beside the outputs).
+    out = os.path.join(tmp, "drop")
+    sh(EXE, "run", os.path.join(EX, "drop.toml"), "--out", out, "--no-progress",
+       "--set", "scenario.duration_s=0.3")
+    sh(EXE, "plot", out)
+    check_png(os.path.join(out, "time_history.png"), 800, 1000)
+    check_png(os.path.join(out, "contact_pressure.png"), 800, 600)
+
+    # A slip sweep: all laws on each panel.
+    out = os.path.join(tmp, "slip")
+    sh(EXE, "slip-sweep", os.path.join(EX, "slip_sweep.toml"), "--out", out,
+       "--set", "slip_sweep.kappa_points=3", "--set", "slip_sweep.alpha_points=3",
+       "--set", "slip_sweep.settle_m=0.15", "--set", "slip_sweep.average_m=0.05")
+    sh(EXE, "plot", out)
+    check_png(os.path.join(out, "slip_sweep.png"), 1500, 500)
+
+    # Magic Formula curves.
+    csv = os.path.join(tmp, "mf", "fy.csv")
+    os.makedirs(os.path.dirname(csv))
+    sh(EXE, "mf-curves", os.path.join(EX, "tir", "MagicFormula62_Parameters.tir"), "-o", csv,
+       "--sweep", "alpha", "-n", "41")
+    sh(EXE, "plot", csv)
+    check_png(os.path.join(tmp, "mf", "mf_curves.png"), 1500, 500)
+
+    # Soil: a hand-made hub.csv with sinkage_m and a rut in soil_final.asc.
+    soil = os.path.join(tmp, "soil")
+    os.makedirs(soil)
+    shutil.copy(os.path.join(tmp, "pull", "hub.csv"), os.path.join(soil, "hub.csv"))
+    with open(os.path.join(soil, "hub.csv")) as f:
+        lines = f.read().splitlines()
+    with open(os.path.join(soil, "hub.csv"), "w") as f:
+        f.write(lines[0] + ",sinkage_m\n")
+        for k, ln in enumerate(lines[1:]):
+            f.write(f"{ln},{0.03 * (1 - np.exp(-k / 40.0)):.6f}\n")
+    nx, ny, cs = 80, 30, 0.01
+    y = -0.15 + cs * (np.arange(ny) + 0.5)
+    x = cs * (np.arange(nx) + 0.5)
+    z = np.zeros((ny, nx))
+    rut = (np.abs(y) < 0.1)[:, None] & (x > 0.1)[None, :]
+    z[rut] = np.broadcast_to(-0.02 * (1 - (y[:, None] / 0.1) ** 2), z.shape)[rut]
+    with open(os.path.join(soil, "soil_final.asc"), "w") as f:
+        f.write(f"ncols {nx}\nnrows {ny}\nxllcorner 0\nyllcorner -0.15\ncellsize {cs}\n"
+                "NODATA_value -9999\n")
+        for row in z[::-1]:  # north to south
+            f.write(" ".join(f"{v:.5f}" for v in row) + "\n")
+    sh(EXE, "plot", soil)
+    check_png(os.path.join(soil, "sinkage.png"), 800, 400)
+    check_png(os.path.join(soil, "rut_profile.png"), 800, 700)
+    check_png(os.path.join(soil, "time_history.png"), 800, 1000)
+
+    # A sweep folder goes to scripts/plot_sweep.py SWEEP_DIR --out DIR.
+    sweep = os.path.join(tmp, "sweep")
+    os.makedirs(sweep)
+    open(os.path.join(sweep, "sweep.csv"), "w").write("case,status\n0,ok\n")
+    fake = os.path.join(tmp, "scripts")
+    os.makedirs(fake)
+    with open(os.path.join(fake, "plot_sweep.py"), "w") as f:
+        f.write("import sys\nopen(sys.argv[1] + '/called.txt', 'w').write(' '.join(sys.argv[1:]))\n")
+    env = dict(os.environ, BEAMTIRE_SCRIPTS_DIR=fake)
+    sh(EXE, "plot", sweep, "--out", os.path.join(tmp, "sweep_png"), env=env)
+    called = os.path.join(sweep, "called.txt")
+    check(os.path.exists(called) and
+          open(called).read() == f"{sweep} --out {os.path.join(tmp, 'sweep_png')}",
+          "plot_sweep.py called with SWEEP_DIR --out DIR")
+    os.remove(os.path.join(fake, "plot_sweep.py"))
+    p = sh(EXE, "plot", sweep, env=env, expect=2)
+    check("plot_sweep.py not found" in p.stderr, f"missing plot_sweep.py: '{p.stderr.strip()}'")
+
+    # Nothing to plot.
+    empty = os.path.join(tmp, "empty")
+    os.makedirs(empty)
+    p = sh(EXE, "plot", empty, expect=2)
+    check("nothing to plot" in p.stderr, "empty folder: message")
+    sh(EXE, "plot", os.path.join(tmp, "missing"), expect=2)
+
+if failures:
+    print(f"{len(failures)} check(s) failed")
+    sys.exit(1)
+print("plots: all checks passed")
