@@ -1,7 +1,9 @@
 #include "beamtire/element_csv.h"
 
+#include <array>
 #include <charconv>
 #include <cmath>
+#include <cstring>
 
 namespace bt::beamtire {
 
@@ -15,9 +17,22 @@ namespace {
 // arithmetic only, several times faster than shortest round-trip floating formatting.
 // Magnitudes beyond 9e9 (never physical here) and non-finite values fall back to
 // std::to_chars.
+// Two decimal digits per table entry: "00" "01" ... "99".
+constexpr auto kPairs = [] {
+  std::array<char, 200> t{};
+  for (int k = 0; k < 100; ++k) {
+    t[static_cast<std::size_t>(2 * k)] = static_cast<char>('0' + k / 10);
+    t[static_cast<std::size_t>(2 * k + 1)] = static_cast<char>('0' + k % 10);
+  }
+  return t;
+}();
+
+// Needs 9 + 1 + 11 + 9 bytes at p at most (kRowMax reserves 26 per value).
 inline char* put(char* p, char* end, double v) {
   if (!(std::abs(v) < 9e9)) return std::to_chars(p, end, v).ptr;
-  long long q = std::llround(v * 1e9);
+  // Rounded half away from zero (as std::llround, without the libm call).
+  const double s = v * 1e9;
+  long long q = static_cast<long long>(s < 0.0 ? s - 0.5 : s + 0.5);
   if (q == 0) {
     *p = '0';
     return p + 1;
@@ -27,21 +42,22 @@ inline char* put(char* p, char* end, double v) {
     q = -q;
   }
   const long long whole = q / 1000000000LL;
-  long long frac = q % 1000000000LL;
+  auto frac = static_cast<unsigned>(q % 1000000000LL);
   p = std::to_chars(p, end, whole).ptr;
   if (frac == 0) return p;
+  // All nine digits (the last one alone, then four pairs), then drop trailing zeros.
+  char d[9];
+  d[8] = static_cast<char>('0' + frac % 10);
+  frac /= 10;
+  for (int k = 3; k >= 0; --k) {
+    std::memcpy(d + 2 * k, kPairs.data() + 2 * (frac % 100), 2);
+    frac /= 100;
+  }
   int digits = 9;
-  while (frac % 10 == 0) {
-    frac /= 10;
-    --digits;
-  }
+  while (d[digits - 1] == '0') --digits;
   *p++ = '.';
-  char* const stop = p + digits;
-  for (char* d = stop - 1; d >= p; --d) {
-    *d = static_cast<char>('0' + frac % 10);
-    frac /= 10;
-  }
-  return stop;
+  std::memcpy(p, d, 9);
+  return p + digits;
 }
 // Numeric columns between "i,j," and in_contact (element_csv_header()).
 constexpr int kValues = 16;

@@ -36,7 +36,7 @@ if(NOT BT_PYTHON3)
   set(BT_PYTHON3 python3)
 endif()
 set_source_files_properties(cli_plot.cpp PROPERTIES COMPILE_DEFINITIONS
-  "BT_SCRIPTS_DIR=\"${PROJECT_SOURCE_DIR}/scripts\";BT_PYTHON3=\"${BT_PYTHON3}\"")
+  "BT_PYTHON3=\"${BT_PYTHON3}\"")
 
 # The built-in default scenario is the text of examples/drop.toml, compiled in at build
 # time; while that file does not exist, examples/spring_drop.toml stands in. Adding or

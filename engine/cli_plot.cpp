@@ -63,7 +63,7 @@ int plot_command(const PlotArgs& a) {
     std::cerr << "beamtire: error: plot: " << a.in << ": no such file or folder\n";
     return 2;
   }
-  const fs::path scripts = env_or("BEAMTIRE_SCRIPTS_DIR", BT_SCRIPTS_DIR);
+  const fs::path scripts = env_or("BEAMTIRE_SCRIPTS_DIR", BT_SOURCE_DIR "/scripts");
   const bool sweep = fs::is_directory(a.in, ec) && fs::exists(fs::path(a.in) / "sweep.csv", ec);
   const fs::path script = scripts / (sweep ? "plot_sweep.py" : "plot_results.py");
   if (!fs::exists(script, ec)) {

@@ -23,8 +23,8 @@ PartialFile::~PartialFile() {
   if (f_ != nullptr) std::fclose(f_);
 }
 
-void PartialFile::write(const std::string& s) {
-  if (std::fwrite(s.data(), 1, s.size(), f_) != s.size()) {
+void PartialFile::write(const void* data, std::size_t bytes) {
+  if (bytes > 0 && std::fwrite(data, 1, bytes, f_) != bytes) {
     throw std::runtime_error("write error on " + partial_ + ": " + std::strerror(errno));
   }
 }

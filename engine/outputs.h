@@ -20,7 +20,8 @@ class PartialFile {
   PartialFile& operator=(const PartialFile&) = delete;
 
   std::FILE* get() { return f_; }
-  void write(const std::string& s);
+  void write(const std::string& s) { write(s.data(), s.size()); }
+  void write(const void* data, std::size_t bytes);
   // Flushes, closes and renames to the final path; throws on I/O errors.
   void commit();
   const std::string& path() const { return path_; }

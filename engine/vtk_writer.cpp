@@ -1,8 +1,6 @@
 #include "engine/vtk_writer.h"
 
 #include <bit>
-#include <cerrno>
-#include <cstring>
 #include <filesystem>
 #include <stdexcept>
 
@@ -118,23 +116,31 @@ std::size_t write_polydata(const std::string& path, const PolyData& pd) {
   }
   x += "</Piece>\n</PolyData>\n<AppendedData encoding=\"raw\">\n_";
 
+  // Small pieces are gathered in one buffer (kept between calls) and large arrays
+  // written straight from the caller's memory: a few system calls per file, no copy
+  // of a big net's arrays.
+  constexpr std::uint64_t kDirect = 1 << 16;
+  thread_local std::string buf;
+  buf.assign(x);
   PartialFile f(path);
-  std::FILE* fp = f.get();
-  std::size_t total = x.size();
-  auto put = [&](const void* p, std::size_t n) {
-    if (n > 0 && std::fwrite(p, 1, n, fp) != n) {
-      throw std::runtime_error("write error on " + path + ".partial: " + std::strerror(errno));
-    }
+  std::size_t total = 0;
+  auto flush = [&]() {
+    f.write(buf.data(), buf.size());
+    total += buf.size();
+    buf.clear();
   };
-  put(x.data(), x.size());
   for (const Block& b : L.blocks()) {
-    put(&b.bytes, sizeof b.bytes);
-    put(b.data, static_cast<std::size_t>(b.bytes));
-    total += sizeof b.bytes + static_cast<std::size_t>(b.bytes);
+    buf.append(reinterpret_cast<const char*>(&b.bytes), sizeof b.bytes);
+    if (b.bytes < kDirect) {
+      buf.append(static_cast<const char*>(b.data), static_cast<std::size_t>(b.bytes));
+    } else {
+      flush();
+      f.write(b.data, static_cast<std::size_t>(b.bytes));
+      total += static_cast<std::size_t>(b.bytes);
+    }
   }
-  const std::string tail = "\n</AppendedData>\n</VTKFile>\n";
-  put(tail.data(), tail.size());
-  total += tail.size();
+  buf += "\n</AppendedData>\n</VTKFile>\n";
+  flush();
   f.commit();
   return total;
 }

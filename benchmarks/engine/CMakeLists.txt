@@ -1,3 +1,8 @@
 bt_add_benchmark(engine_bench
   SOURCES step_bench.cpp
   LIBS bt_engine)
+
+# Element CSV and VTK writing (issue 11).
+bt_add_benchmark(output_bench
+  SOURCES output_bench.cpp
+  LIBS bt_engine)
