@@ -65,7 +65,9 @@ CLI::App* register_run_command(CLI::App& app, int& exit_code) {
       "run",
       "Run a scenario (the built-in default, " + default_scenario_name() +
           ", if none given).\n"
-          "Writes OUT/hub.csv, OUT/run.json and OUT/scenario.toml (the resolved scenario).\n"
+          "Writes OUT/hub.csv, OUT/run.json and OUT/scenario.toml (the resolved scenario);\n"
+          "with [output] elements = true OUT/elements.csv, with vtk = true OUT/run.pvd and\n"
+          "OUT/vtk/ (ParaView). Plots: beamtire plot OUT.\n"
           "Exit status: 0 done, 1 the run failed (non-finite state, Newton failure), 2 bad input.");
   run->add_option("scenario", args->scenario, "Scenario file (TOML)");
   run->add_option("--out,-o", args->out_dir, "Output directory (default: [output] dir)");
