@@ -24,18 +24,25 @@ import os
 import sys
 import textwrap
 
-try:
-    import matplotlib
+plt = np = PatchCollection = Rectangle = None  # imported by load_matplotlib()
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    import numpy as np
-    from matplotlib.collections import PatchCollection
-    from matplotlib.patches import Rectangle
-except ImportError as e:  # depends on the machine
-    print(f"beamtire plot: {e}; install python3-matplotlib and python3-numpy "
-          "(scripts/install-deps.sh)", file=sys.stderr)
-    sys.exit(2)
+
+def load_matplotlib():
+    """Imported only when there is something to plot (the import takes ~1 s)."""
+    global plt, np, PatchCollection, Rectangle
+    try:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+        import numpy as np
+        from matplotlib.collections import PatchCollection
+        from matplotlib.patches import Rectangle
+    except ImportError as e:  # depends on the machine
+        print(f"beamtire plot: {e}; install python3-matplotlib and python3-numpy "
+              "(scripts/install-deps.sh)", file=sys.stderr)
+        sys.exit(2)
+
 
 DPI = 100
 
@@ -272,12 +279,21 @@ def main():
     a = ap.parse_args()
     src = a.out
     written = []
+    inputs = ("hub.csv", "elements.csv", "soil_final.asc", "slip_sweep.csv")
+    if os.path.isdir(src) and not any(os.path.exists(os.path.join(src, f)) for f in inputs):
+        print(f"beamtire plot: nothing to plot in {src} (expected hub.csv, elements.csv, "
+              "slip_sweep.csv, soil_final.asc or an mf-curves CSV)", file=sys.stderr)
+        sys.exit(2)
+    if not os.path.exists(src):
+        print(f"beamtire plot: {src}: no such file or folder", file=sys.stderr)
+        sys.exit(2)
+    load_matplotlib()
     try:
         if os.path.isfile(src):
             dest = a.dest or os.path.dirname(os.path.abspath(src))
             os.makedirs(dest, exist_ok=True)
             plot_mf_curves(src, dest, written)
-        elif os.path.isdir(src):
+        else:
             dest = a.dest or src
             os.makedirs(dest, exist_ok=True)
             title = run_title(src)
@@ -291,8 +307,6 @@ def main():
                 plot_rut(src, dest, title, written)
             if os.path.exists(os.path.join(src, "slip_sweep.csv")):
                 plot_slip_sweep(src, dest, written)
-        else:
-            raise InputError(f"{src}: no such file or folder")
     except (InputError, OSError) as e:
         print(f"beamtire plot: {e}", file=sys.stderr)
         sys.exit(2)

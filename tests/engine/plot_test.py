@@ -66,15 +66,7 @@ with tempfile.TemporaryDirectory() as tmp:
     check_png(os.path.join(pngs, "contact_pressure.png"), 800, 600)
     check(not os.path.exists(os.path.join(pngs, "sinkage.png")), "no sinkage plot on rigid ground")
 
-    # The drop (default: PNGs beside the outputs).
-    out = os.path.join(tmp, "drop")
-    sh(EXE, "run", os.path.join(EX, "drop.toml"), "--out", out, "--no-progress",
-       "--set", "scenario.duration_s=0.3")
-    sh(EXE, "plot", out)
-    check_png(os.path.join(out, "time_history.png"), 800, 1000)
-    check_png(os.path.join(out, "contact_pressure.png"), 800, 600)
-
-    # A slip sweep: all laws on each panel.
+    # A slip sweep: all laws on each panel (default: PNGs beside the outputs).
     out = os.path.join(tmp, "slip")
     sh(EXE, "slip-sweep", os.path.join(EX, "slip_sweep.toml"), "--out", out,
        "--set", "slip_sweep.kappa_points=3", "--set", "slip_sweep.alpha_points=3",
