@@ -87,6 +87,7 @@ def check_tyre_series(out, n_circ, n_lat, dt, every):
     for r in elements:
         by_step.setdefault(int(r["step"]), []).append(r)
     hub = {int(r["step"]): r for r in read_csv(os.path.join(out, "hub.csv"))}
+    hub_rows = hub
     compared = 0
     contact_seen = 0
     for t, f in tyres:
@@ -100,6 +101,12 @@ def check_tyre_series(out, n_circ, n_lat, dt, every):
         cell = pd.GetCell(0)
         check(cell.GetNumberOfPoints() == 4, f"{f}: cells are quads")
         pts = vtk_to_numpy(pd.GetPoints().GetData())
+        # Quads face outward: (p1 - p0) x (p3 - p0) points away from the hub.
+        quads = vtk_to_numpy(pd.GetPolys().GetConnectivityArray()).reshape(-1, 4)
+        hub_p = np.array([float(hub_rows[round(t / dt)][k]) for k in ("x_m", "y_m", "z_m")])
+        p0, p1, p3 = pts[quads[:, 0]], pts[quads[:, 1]], pts[quads[:, 3]]
+        outward = np.einsum("ij,ij->i", np.cross(p1 - p0, p3 - p0), p0 - hub_p)
+        check(np.all(outward > 0), f"{f}: {np.sum(outward <= 0)} quads face inward")
         disp = point_array(pd, "displacement_m")
         force = point_array(pd, "force_N")
         pres = point_array(pd, "pressure_Pa")
@@ -156,6 +163,10 @@ with tempfile.TemporaryDirectory() as tmp:
     check(abs(times[-1] - 0.3) < 1e-12 and times[0] == 0.0, f"drop: times {times[0]}..{times[-1]}")
     g = ground(out)
     check(g.GetNumberOfPolys() == 2, "drop: the plane is one patch of 2 triangles")
+    gp = vtk_to_numpy(g.GetPoints().GetData())
+    tri = vtk_to_numpy(g.GetPolys().GetConnectivityArray()).reshape(-1, 3)
+    nz = np.cross(gp[tri[:, 1]] - gp[tri[:, 0]], gp[tri[:, 2]] - gp[tri[:, 0]])[:, 2]
+    check(np.all(nz > 0), "drop: the plane's triangles face up (out of the ground)")
     b = g.GetBounds()
     check(abs(b[4]) < 1e-12 and abs(b[5]) < 1e-12, f"drop: plane at z = 0 ({b[4]}, {b[5]})")
     check(b[0] < -0.3 and b[1] > 0.3, "drop: the patch reaches beyond the tyre")
@@ -174,6 +185,13 @@ with tempfile.TemporaryDirectory() as tmp:
     check(close(box.min(axis=0), [0.40, -0.3, 0.0], abs_=1e-12) and
           close(box.max(axis=0), [0.42, 0.3, 0.02], abs_=1e-12),
           f"cleat: box spans {box.min(axis=0)} .. {box.max(axis=0)}")
+    tri = conn.reshape(-1, 3)
+    nrm = np.cross(pts[tri[:, 1]] - pts[tri[:, 0]], pts[tri[:, 2]] - pts[tri[:, 0]])
+    ctr = pts[tri].mean(axis=1)
+    box_c = np.array([0.41, 0.0, 0.01])
+    check(np.all(np.einsum("ij,ij->i", nrm[obj == 1], ctr[obj == 1] - box_c) > 0),
+          "cleat: box triangles face outward")
+    check(np.all(nrm[obj == 0][:, 2] > 0), "cleat: floor faces up")
     # The tyre files exist without elements.csv too.
     check(any(f.startswith("tyre_") for f in os.listdir(os.path.join(out, "vtk"))), "cleat: tyre files")
 
@@ -204,6 +222,9 @@ with tempfile.TemporaryDirectory() as tmp:
     check(close(pts[:, 2], grid[nrows - 1 - jj, ii], rel=0, abs_=1e-12),
           "heightfield: vertex heights are the .asc values")
     check(pts[:, 0].min() < 0.0 and pts[:, 0].max() > 0.05, "heightfield: covers the tyre's path")
+    tri = vtk_to_numpy(g.GetPolys().GetConnectivityArray()).reshape(-1, 3)
+    nz = np.cross(pts[tri[:, 1]] - pts[tri[:, 0]], pts[tri[:, 2]] - pts[tri[:, 0]])[:, 2]
+    check(np.all(nz > 0), "heightfield: triangles face up")
     check(len(np.unique(np.round(pts[:, 2], 12))) > 50, "heightfield: a rough surface")
 
     # 4. A failed run leaves no run.pvd claiming to be complete.
