@@ -171,6 +171,14 @@ with tempfile.TemporaryDirectory() as tmp:
     check(abs(b[4]) < 1e-12 and abs(b[5]) < 1e-12, f"drop: plane at z = 0 ({b[4]}, {b[5]})")
     check(b[0] < -0.3 and b[1] > 0.3, "drop: the patch reaches beyond the tyre")
 
+    # One layer: the net is a closed line of n_circ segments.
+    out = os.path.join(tmp, "one_layer")
+    run("drop.toml", out, "scenario.duration_s=0.02", "tyre.n_lat=1", "output.vtk=true",
+        "output.elements=false")
+    pd = read_vtp(os.path.join(out, "vtk", "tyre_000020.vtp"))
+    check(pd.GetNumberOfPoints() == 60 and pd.GetNumberOfLines() == 60 and
+          pd.GetNumberOfPolys() == 0, f"one layer: {pd.GetNumberOfLines()} line cells")
+
     # 2. Cleat: a half-space floor (object 0) and a 20 x 600 x 20 mm box (object 1).
     out = os.path.join(tmp, "cleat")
     run("cleat.toml", out, "scenario.duration_s=0.1", "output.vtk=true",
