@@ -281,9 +281,8 @@ RunResult run_scenario(ScenarioDocument& doc, const RunOptions& opt, std::ostrea
       vtk->commit(*sim);
       rec.output_s += std::chrono::duration<double>(Clock::now() - to).count();
       rec.add(dir, kRunPvd);
-      rec.written.push_back({std::string(kVtkDir) + "/",
-                             static_cast<std::uintmax_t>(vtk->bytes() - rec.written.back().bytes),
-                             vtk->steps_written() * (sim->tyre().element_rows() ? 2 : 1) + 1});
+      rec.written.push_back(
+          {std::string(kVtkDir) + "/", vtk->vtk_dir_bytes(), vtk->files_in_vtk_dir()});
       rec.outputs.push_back(std::string(kVtkDir) + "/");
     }
     write_toml_file((dir / kResolvedToml).string(), doc.resolved());
@@ -301,8 +300,9 @@ RunResult run_scenario(ScenarioDocument& doc, const RunOptions& opt, std::ostrea
     res.simulated_s = sim->t();
     res.wall_s = wall();
     err << "beamtire: run failed: " << res.error << "\n"
-        << "beamtire: partial outputs left as " << (dir / kHubCsv).string()
-        << ".partial; status in " << (dir / kRunJson).string() << "\n";
+        << "beamtire: partial outputs left as " << (dir / kHubCsv).string() << ".partial"
+        << (vtk ? std::string(" (VTK steps written: ") + kRunPvd + ".partial)" : std::string())
+        << "; status in " << (dir / kRunJson).string() << "\n";
     rec.outputs = toml::array{};
     rec.written.clear();
     try {

@@ -87,6 +87,7 @@ void VtkSeriesWriter::write_step(const Simulation& sim) {
     const std::size_t b = vtk::write_polydata((vdir / file).string(), pd);
     bytes_ += b;
     tyre_bytes_ += b;
+    ++files_;
     pvd_.add(t, 0, std::string(kVtkDir) + "/" + file);
   }
 
@@ -108,6 +109,7 @@ void VtkSeriesWriter::write_step(const Simulation& sim) {
                      {"omega_radps", vtk::Type::Float64, 1, &w, 1}};
     const std::string file = std::string("hub_") + num + ".vtp";
     bytes_ += vtk::write_polydata((vdir / file).string(), pd);
+    ++files_;
     pvd_.add(t, 1, std::string(kVtkDir) + "/" + file);
   }
   pvd_.add(t, 2, std::string(kVtkDir) + "/ground.vtp");
@@ -132,8 +134,8 @@ void VtkSeriesWriter::commit(const Simulation& sim) {
   pd.polys = {conn.data(), offs.data(), offs.size()};
   pd.cell_data = {{"object", vtk::Type::Int32, 1, object.data(), object.size()}};
   bytes_ += vtk::write_polydata((fs::path(dir_) / kVtkDir / "ground.vtp").string(), pd);
+  ++files_;
   pvd_.commit();
-  bytes_ += pvd_.bytes();
 }
 
 }  // namespace bt::engine

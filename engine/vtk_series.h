@@ -43,7 +43,8 @@ class VtkSeriesWriter {
   void commit(const Simulation& sim);
 
   long steps_written() const { return steps_; }
-  std::size_t bytes() const { return bytes_; }            // all files, the .pvd included
+  long files_in_vtk_dir() const { return files_; }
+  std::size_t vtk_dir_bytes() const { return bytes_; }    // the files in OUT/vtk/
   std::size_t tyre_bytes() const { return tyre_bytes_; }  // tyre_*.vtp only
 
  private:
@@ -54,7 +55,7 @@ class VtkSeriesWriter {
   bool quads_ = false;
   contact::Aabb region_;
   double pad_m_ = 0.5;
-  long steps_ = 0;
+  long steps_ = 0, files_ = 0;
   std::size_t bytes_ = 0, tyre_bytes_ = 0;
 };
 
