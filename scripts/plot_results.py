@@ -130,19 +130,38 @@ def plot_sinkage(out_dir, dest, title, written):
 
 def plot_contact_pressure(out_dir, dest, title, written):
     path = os.path.join(out_dir, "elements.csv")
-    c, _ = read_table(path)
-    need(c, path, "step", "t_s", "px_W_m", "py_W_m", "Fz_W_N", "pressure_Pa", "in_contact")
-    steps = c["step"].astype(np.int64)
-    if steps.size == 0:
+    names = ("step", "t_s", "px_W_m", "py_W_m", "Fz_W_N", "pressure_Pa", "in_contact")
+    # Two passes holding one step at a time (a whole-net file can be gigabytes): the
+    # written step whose elements carry the largest vertical force, then its rows.
+    with open(path, newline="") as f:
+        rows = csv.reader(f)
+        head = next(rows, None)
+        if head is None:
+            raise InputError(f"{path}: empty file")
+        col = {n: k for k, n in enumerate(head)}
+        need(col, path, *names)
+        ks, kf = col["step"], col["Fz_W_N"]
+        load = {}
+        try:
+            for r in rows:
+                if r:
+                    load[r[ks]] = load.get(r[ks], 0.0) + float(r[kf])
+        except (ValueError, IndexError):
+            raise InputError(f"{path}:{rows.line_num}: not a number in column Fz_W_N")
+    if not load:
         return
-    # Peak load: the written step whose elements carry the largest vertical force.
-    uniq, inv = np.unique(steps, return_inverse=True)
-    load = np.bincount(inv, weights=c["Fz_W_N"])
-    k = int(np.argmax(load))
-    sel = (inv == k) & (c["in_contact"] > 0)
-    if not sel.any():
+    best = max(load, key=load.get)
+    sel = []
+    with open(path, newline="") as f:
+        rows = csv.reader(f)
+        next(rows)
+        for r in rows:
+            if r and r[ks] == best and r[col["in_contact"]] == "1":
+                sel.append([float(r[col[n]]) for n in ("t_s", "px_W_m", "py_W_m", "pressure_Pa")])
+    if not sel:
         return
-    x, y, p = c["px_W_m"][sel], c["py_W_m"][sel], c["pressure_Pa"][sel]
+    sel = np.array(sel)
+    t_best, x, y, p = sel[0, 0], sel[:, 1], sel[:, 2], sel[:, 3]
     w = p / p.sum()
     xc, yc = float((w * x).sum()), float((w * y).sum())
     dx, dy = 1e3 * (x - xc), 1e3 * (y - yc)
@@ -162,9 +181,8 @@ def plot_contact_pressure(out_dir, dest, title, written):
     fig.colorbar(pc, ax=ax, label="normal pressure (kPa)")
     ax.set_xlabel("$x_W - x_{cp}$ (mm)")
     ax.set_ylabel("$y_W - y_{cp}$ (mm)")
-    fig.suptitle(heading(title, f"contact pressure at the peak load: step {uniq[k]}, "
-                             f"t = {c['t_s'][inv == k][0]:g} s, {load[k]:.0f} N on "
-                             f"{int(sel.sum())} elements"))
+    fig.suptitle(heading(title, f"contact pressure at the peak load: step {best}, "
+                             f"t = {t_best:g} s, {load[best]:.0f} N on {len(p)} elements"))
     ax.grid(True, alpha=0.3)
     fig.tight_layout()
     save(fig, os.path.join(dest, "contact_pressure.png"), written)
