@@ -9,6 +9,7 @@
 #include <limits>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace bt::contact {
@@ -47,6 +48,9 @@ struct DisplayMesh {
   std::vector<Eigen::Vector3d> vertices_m;
   std::vector<std::array<int, 3>> triangles;
   std::vector<int> object;  // per triangle
+  // Per-vertex scalars written as point data under their names (units in the name),
+  // e.g. a deformable ground's sinkage_m; each has one value per vertex.
+  std::vector<std::pair<std::string, std::vector<float>>> point_fields;
 };
 
 class Ground {
@@ -61,6 +65,10 @@ class Ground {
     (void)region_W;
     (void)out;
   }
+  // True for a ground whose surface changes during a run (deformable soil): its
+  // display mesh is then written at every VTK step (OUT/vtk/soil_NNNNNN.vtp) instead
+  // of once as OUT/vtk/ground.vtp.
+  virtual bool display_changes() const { return false; }
 
   // First entry of each ray into the ground: hits[k] answers rays[k].
   // Must be const and safe to call concurrently from several threads.

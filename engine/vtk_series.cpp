@@ -112,29 +112,53 @@ void VtkSeriesWriter::write_step(const Simulation& sim) {
     ++files_;
     pvd_.add(t, 1, std::string(kVtkDir) + "/" + file);
   }
-  pvd_.add(t, 2, std::string(kVtkDir) + "/ground.vtp");
+  if (sim.ground().display_changes()) {
+    // A deformable ground: its surface at this step, over the region covered so far.
+    contact::DisplayMesh m;
+    sim.ground().display_mesh(padded_region(), m);
+    const std::string file = std::string("soil_") + num + ".vtp";
+    bytes_ += write_display_mesh((vdir / file).string(), m);
+    ++files_;
+    pvd_.add(t, 3, std::string(kVtkDir) + "/" + file);
+  } else {
+    pvd_.add(t, 2, std::string(kVtkDir) + "/ground.vtp");
+  }
   ++steps_;
 }
 
-void VtkSeriesWriter::commit(const Simulation& sim) {
-  contact::Aabb region = region_;
-  region.lo_W.array() -= pad_m_;
-  region.hi_W.array() += pad_m_;
-  contact::DisplayMesh m;
-  sim.ground().display_mesh(region, m);
+std::size_t write_display_mesh(const std::string& path, const contact::DisplayMesh& m) {
   std::vector<std::int32_t> conn, offs;
   conn.reserve(3 * m.triangles.size());
+  offs.reserve(m.triangles.size());
   for (const auto& t : m.triangles) {
     conn.insert(conn.end(), {t[0], t[1], t[2]});
     offs.push_back(static_cast<std::int32_t>(conn.size()));
   }
   std::vector<std::int32_t> object(m.object.begin(), m.object.end());
+  object.resize(m.triangles.size(), 0);
   vtk::PolyData pd;
   pd.points = {"", vtk::Type::Float64, 3, m.vertices_m.data(), m.vertices_m.size()};
   pd.polys = {conn.data(), offs.data(), offs.size()};
   pd.cell_data = {{"object", vtk::Type::Int32, 1, object.data(), object.size()}};
-  bytes_ += vtk::write_polydata((fs::path(dir_) / kVtkDir / "ground.vtp").string(), pd);
-  ++files_;
+  for (const auto& [name, v] : m.point_fields)
+    pd.point_data.push_back({name, vtk::Type::Float32, 1, v.data(), v.size()});
+  return vtk::write_polydata(path, pd);
+}
+
+contact::Aabb VtkSeriesWriter::padded_region() const {
+  contact::Aabb region = region_;
+  region.lo_W.array() -= pad_m_;
+  region.hi_W.array() += pad_m_;
+  return region;
+}
+
+void VtkSeriesWriter::commit(const Simulation& sim) {
+  if (!sim.ground().display_changes()) {
+    contact::DisplayMesh m;
+    sim.ground().display_mesh(padded_region(), m);
+    bytes_ += write_display_mesh((fs::path(dir_) / kVtkDir / "ground.vtp").string(), m);
+    ++files_;
+  }
   pvd_.commit();
 }
 

@@ -8,11 +8,12 @@
 //                            velocity_mps and omega_radps
 //   OUT/vtk/ground.vtp       the rigid ground (Ground::display_mesh) over the region the
 //                            run covered, written at the end; cell data object
+//   OUT/vtk/soil_NNNNNN.vtp  instead of ground.vtp for a ground whose surface changes
+//                            (Ground::display_changes()): its display mesh at step
+//                            NNNNNN with its point fields (e.g. sinkage_m)
 //   OUT/run.pvd              the collection: every written step lists its files with
-//                            the step's time (parts 0 tyre, 1 hub, 2 ground)
-// Steps written: 0, every vtk_every_n_steps, and the last. A deformable ground's
-// surface goes in as one more part (soil_NNNNNN.vtp, e.g. from a DisplayMesh of its grid
-// with point data), listed in the same way.
+//                            the step's time (parts 0 tyre, 1 hub, 2 ground, 3 soil)
+// Steps written: 0, every vtk_every_n_steps, and the last.
 #pragma once
 
 #include <cstddef>
@@ -28,6 +29,10 @@ namespace bt::engine {
 inline constexpr const char* kRunPvd = "run.pvd";
 inline constexpr const char* kVtkDir = "vtk";
 
+// A DisplayMesh as triangles with cell data "object" and its point_fields as point
+// data (ground.vtp, soil_NNNNNN.vtp); returns the bytes written.
+std::size_t write_display_mesh(const std::string& path, const contact::DisplayMesh& m);
+
 // Removes the VTK files of an earlier run in out_dir (run.pvd, vtk/*.vtp, .partial).
 void remove_stale_vtk(const std::string& out_dir);
 
@@ -39,7 +44,7 @@ class VtkSeriesWriter {
   void track(const Simulation& sim);
   // Writes the files of the current step and lists them in the collection.
   void write_step(const Simulation& sim);
-  // ground.vtp, then closes and renames run.pvd.
+  // ground.vtp (rigid grounds), then closes and renames run.pvd.
   void commit(const Simulation& sim);
 
   long steps_written() const { return steps_; }
@@ -53,6 +58,7 @@ class VtkSeriesWriter {
   ElementFields fields_;
   std::vector<std::int32_t> conn_, offs_;  // the net's cells, built once
   bool quads_ = false;
+  contact::Aabb padded_region() const;
   contact::Aabb region_;
   double pad_m_ = 0.5;
   long steps_ = 0, files_ = 0;

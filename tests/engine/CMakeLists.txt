@@ -15,7 +15,7 @@ add_dependencies(engine_cli_test beamtire_cli)
 
 # What users get in OUT/: element forces against the hub, VTK, plots (issue 11).
 bt_add_test(engine_output_test
-  SOURCES output_force_sum_test.cpp output_keys_test.cpp
+  SOURCES output_force_sum_test.cpp output_keys_test.cpp vtk_writer_test.cpp
   LIBS bt_engine)
 
 # VTK files read back by VTK's own XML readers (python3-vtk9). Debian's interpreter
@@ -24,7 +24,8 @@ find_program(BT_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 find_program(BT_PYTHON3 NAMES python3)
 add_test(NAME engine_vtk_readback
          COMMAND ${BT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/vtk_readback_test.py
-                 $<TARGET_FILE:beamtire_cli> ${PROJECT_SOURCE_DIR})
+                 $<TARGET_FILE:beamtire_cli> ${PROJECT_SOURCE_DIR}
+                 $<TARGET_FILE:engine_output_test>)
 # `beamtire plot` on real example outputs (python3-matplotlib).
 add_test(NAME engine_plot
          COMMAND ${BT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/plot_test.py

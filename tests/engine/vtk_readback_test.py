@@ -7,7 +7,10 @@ force vectors, pressures and contact flags (elements.csv), the hub's wrench (hub
 the ground geometry of a plane, a cleat scene and a heightfield, and the collection's
 times and file list.
 
-usage: vtk_readback_test.py BEAMTIRE_EXE SOURCE_DIR
+A deformable ground's surface file (a display mesh with point fields) is written by
+the engine_output_test binary (VtkWriter.DisplayMeshWithPointFields) and read here.
+
+usage: vtk_readback_test.py BEAMTIRE_EXE SOURCE_DIR [ENGINE_OUTPUT_TEST_EXE]
 """
 import csv
 import math
@@ -22,6 +25,7 @@ from vtk.util.numpy_support import vtk_to_numpy
 import numpy as np
 
 EXE, SRC = sys.argv[1], sys.argv[2]
+WRITER_TEST = sys.argv[3] if len(sys.argv) > 3 else None
 failures = []
 
 
@@ -244,6 +248,23 @@ with tempfile.TemporaryDirectory() as tmp:
     check(p.returncode == 1, f"failed run: exit {p.returncode} ({p.stderr.strip()})")
     check(not os.path.exists(os.path.join(out, "run.pvd")), "failed run: no run.pvd")
     check(os.path.exists(os.path.join(out, "run.pvd.partial")), "failed run: run.pvd.partial kept")
+
+    # 5. A surface with per-vertex point fields (the soil file's path).
+    if WRITER_TEST:
+        out = os.path.join(tmp, "surface")
+        p = subprocess.run([WRITER_TEST, "--gtest_filter=VtkWriter.DisplayMeshWithPointFields"],
+                           capture_output=True, text=True, env=dict(os.environ, BT_VTK_TEST_OUT=out))
+        check(p.returncode == 0, f"VtkWriter test failed: {p.stdout[-500:]}")
+        pd = read_vtp(os.path.join(out, "soil_surface.vtp"))
+        pts = vtk_to_numpy(pd.GetPoints().GetData())
+        sink = point_array(pd, "sinkage_m")
+        check(pd.GetNumberOfPoints() == 20 and pd.GetNumberOfPolys() == 24,
+              f"surface: {pd.GetNumberOfPoints()} points, {pd.GetNumberOfPolys()} triangles")
+        check(close(sink, -pts[:, 2], abs_=1e-8), "surface: sinkage_m = -z per vertex")
+        ii = np.rint((pts[:, 0] + 0.2) / 0.1)
+        jj = np.rint((pts[:, 1] + 0.1) / 0.05)
+        check(close(pts[:, 2], 0.01 * ii - 0.02 * jj, abs_=1e-15), "surface: grid heights")
+        print(f"surface: {pd.GetNumberOfPoints()} points with sinkage_m read back")
 
 if failures:
     print(f"{len(failures)} check(s) failed")
