@@ -5,6 +5,7 @@ add_library(bt_engine
   tyre_model.cpp
   cli_run.cpp
   cli_mf.cpp
+  cli_plot.cpp
   ground_factory.cpp
   soil_factory.cpp
   tyre_factory.cpp
@@ -17,6 +18,8 @@ add_library(bt_engine
   scenario.cpp
   simulation.cpp
   outputs.cpp
+  vtk_writer.cpp
+  vtk_series.cpp
   progress.cpp
   run.cpp
   default_scenario.cpp
@@ -38,6 +41,16 @@ if(BEAMTIRE_MPI)
   target_link_libraries(bt_engine PUBLIC MPI::MPI_CXX)
   target_compile_definitions(bt_engine PUBLIC BT_HAVE_MPI=1)
 endif()
+
+# `beamtire plot` runs scripts/plot_results.py with Debian's python3 (where
+# python3-matplotlib installs) unless BEAMTIRE_PYTHON says otherwise.
+find_program(BT_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+find_program(BT_PYTHON3 NAMES python3)
+if(NOT BT_PYTHON3)
+  set(BT_PYTHON3 python3)
+endif()
+set_source_files_properties(cli_plot.cpp PROPERTIES COMPILE_DEFINITIONS
+  "BT_PYTHON3=\"${BT_PYTHON3}\"")
 
 # The built-in default scenario is the text of examples/drop.toml, compiled in at build
 # time; while that file does not exist, examples/spring_drop.toml stands in. Adding or

@@ -15,5 +15,7 @@ void register_mf_commands(CLI::App& app, int& exit_code);
 void register_slip_sweep_command(CLI::App& app, int& exit_code);
 // `beamtire sweep` (cli_sweep.cpp).
 void register_sweep_command(CLI::App& app, int& exit_code);
+// `beamtire plot OUT [--out DIR]` (cli_plot.cpp).
+void register_plot_command(CLI::App& app, int& exit_code);
 
 }  // namespace bt::engine

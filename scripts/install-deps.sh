@@ -6,7 +6,10 @@ pkgs=(build-essential cmake pkg-config libeigen3-dev libfcl-dev libccd-dev
       libtomlplusplus-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev
       clang-format nlohmann-json3-dev
       openmpi-bin libopenmpi-dev          # `mpirun ... beamtire sweep` (BEAMTIRE_MPI)
-      python3-matplotlib)                 # scripts/plot_sweep.py
+      # Outputs: `beamtire plot` (matplotlib) and the VTK read-back tests (VTK's
+      # readers). python3-vtk9 pulls openmpi-bin without headers, and CMake's FindMPI
+      # then fails unless libopenmpi-dev is installed too.
+      python3-matplotlib python3-numpy python3-vtk9)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
