@@ -317,7 +317,9 @@ def main():
             title = run_title(src)
             if os.path.exists(os.path.join(src, "hub.csv")):
                 plot_time_history(src, dest, title, written)
-                if "sinkage_m" in read_table(os.path.join(src, "hub.csv"))[0]:
+                # hub.csv always has sinkage_m (0 on rigid ground): plot it on soil only.
+                hub = read_table(os.path.join(src, "hub.csv"))[0]
+                if "sinkage_m" in hub and any(abs(v) > 0.0 for v in hub["sinkage_m"]):
                     plot_sinkage(src, dest, title, written)
             if os.path.exists(os.path.join(src, "elements.csv")):
                 plot_contact_pressure(src, dest, title, written)
