@@ -2,6 +2,8 @@
 add_library(bt_beamtire STATIC
   beam_params.cpp
   tread_net.cpp
+  tread_net_parallel.cpp
+  parallel.cpp
   beam_tyre.cpp
   element_csv.cpp
   # friction laws (h5)
@@ -11,4 +13,5 @@ add_library(bt_beamtire STATIC
   friction_kinematic.cpp
   friction_stick_slip.cpp
 )
-target_link_libraries(bt_beamtire PUBLIC bt_options Eigen3::Eigen bt_contact bt_terrain)
+target_link_libraries(bt_beamtire PUBLIC bt_options Eigen3::Eigen bt_contact bt_terrain
+                      OpenMP::OpenMP_CXX)

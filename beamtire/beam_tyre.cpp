@@ -1,10 +1,13 @@
 #include "beamtire/beam_tyre.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
+
+#include "beamtire/parallel.h"
 
 namespace bt::beamtire {
 
@@ -37,9 +40,12 @@ class BeamTyre::Tangential final : public TangentialSolve {
   void prepare(const RimPose& pose, double dt_s) {
     pose_ = &pose;
     dt_ = dt_s;
-    elems_.clear();
     const Eigen::Vector3d y_C = pose.R_WC.col(1);
-    for (int e : t_.contact_list_) {
+    const long n = static_cast<long>(t_.contact_list_.size());
+    elems_.resize(static_cast<std::size_t>(n));
+    // Independent per element: parallel above one sum chunk.
+    parallel::for_each(n, n > parallel::kSumChunk, [&](long k) {
+      const int e = t_.contact_list_[static_cast<std::size_t>(k)];
       ContactElement c;
       c.element = e;
       c.i = e / t_.p_.n_lat;
@@ -52,8 +58,8 @@ class BeamTyre::Tangential final : public TangentialSolve {
       c.p_W = pose.p_W + arm;
       c.normal_W = t_.cand_n_[static_cast<std::size_t>(t_.cand_of_[static_cast<std::size_t>(e)])];
       c.v_W = pose.v_W + pose.omega_radps * y_C.cross(arm);
-      elems_.push_back(c);
-    }
+      elems_[static_cast<std::size_t>(k)] = c;
+    });
     for (int d = 0; d < 2; ++d) {
       force_[d].assign(elems_.size(), 0.0);
       disp_[d].assign(elems_.size(), 0.0);
@@ -82,6 +88,7 @@ class BeamTyre::Tangential final : public TangentialSolve {
 
   void solve(TangentialDir dir, const TangentialMode* mode, const double* value, double* force_out,
              double* disp_out) override {
+    const StageTimes::Clock::time_point t0 = StageTimes::Clock::now();
     const int d = static_cast<int>(dir);
     BeamTyre& t = t_;
     const int nl = t.p_.n_lat;
@@ -125,6 +132,8 @@ class BeamTyre::Tangential final : public TangentialSolve {
     }
     (void)nl;
     solved_[d] = true;
+    t.stages_[Stage::tangential] +=
+        std::chrono::duration<double>(StageTimes::Clock::now() - t0).count();
   }
 
   bool solved(int d) const { return solved_[d]; }
@@ -189,6 +198,7 @@ BeamTyre::BeamTyre(const BeamTyreParams& p) : p_(p), n_(0), net_((validate(p), p
   tangential_ = std::make_unique<Tangential>(*this);
   k0_eff_ = s_[2].k_0;
   halo_eff_ = halo_[2];
+  net_.set_parallel_min_elements(p_.parallel_min_elements);
 }
 
 BeamTyre::~BeamTyre() = default;
@@ -450,33 +460,70 @@ void BeamTyre::solve_radial(double dt_s) {
 
 void BeamTyre::sum_wrench(const RimPose& pose) {
   const Eigen::Vector3d y_C = pose.R_WC.col(1);
-  Eigen::Vector3d F = Eigen::Vector3d::Zero(), M = Eigen::Vector3d::Zero();
-  Eigen::Vector3d cop = Eigen::Vector3d::Zero(), nsum = Eigen::Vector3d::Zero();
-  double wsum = 0.0;
-  for (int e : contact_list_) {
-    const auto ee = static_cast<std::size_t>(e);
-    Eigen::Vector3d er, et, ez;
-    frame_W(e, er, et, ez);
-    const Eigen::Vector3d& n = cand_n_[static_cast<std::size_t>(cand_of_[ee])];
-    const double N = -f_[2][ee] / std::max(0.2, std::abs(n.dot(er)));
-    const Eigen::Vector3d Fe = N * n + f_[0][ee] * et + f_[1][ee] * ez;
-    const Eigen::Vector3d arm =
-        zlat_[static_cast<std::size_t>(e % p_.n_lat)] * y_C + (p_.r_ref_m + u_[2][ee]) * er;
-    F += Fe;
-    M += arm.cross(Fe);
-    const double w = N;
-    cop += w * (pose.p_W + arm);
-    nsum += w * n;
-    wsum += w;
+  // Sums over chunks of parallel::kSumChunk contact elements, each in element order,
+  // then the chunk sums in chunk order (one chunk: the plain serial loop).
+  struct Sums {
+    Eigen::Vector3d F = Eigen::Vector3d::Zero(), M = Eigen::Vector3d::Zero();
+    Eigen::Vector3d cop = Eigen::Vector3d::Zero(), nsum = Eigen::Vector3d::Zero();
+    double wsum = 0.0;
+    double dmax = 0.0;
+  };
+  const long n_contact = static_cast<long>(contact_list_.size());
+  const long n_chunks = std::max(1L, (n_contact + parallel::kSumChunk - 1) / parallel::kSumChunk);
+  std::vector<Sums> partial(static_cast<std::size_t>(n_chunks));
+  parallel::for_each(n_chunks, n_chunks > 1, [&](long ch) {
+    Sums& p = partial[static_cast<std::size_t>(ch)];
+    const long k1 = std::min(n_contact, (ch + 1) * parallel::kSumChunk);
+    for (long k = ch * parallel::kSumChunk; k < k1; ++k) {
+      const int e = contact_list_[static_cast<std::size_t>(k)];
+      p.dmax = std::max(p.dmax, -u_[2][static_cast<std::size_t>(e)]);
+      add_wrench_term(pose, y_C, e, p.F, p.M, p.cop, p.nsum, p.wsum);
+    }
+  });
+  Eigen::Vector3d F = partial[0].F, M = partial[0].M;
+  Eigen::Vector3d cop = partial[0].cop, nsum = partial[0].nsum;
+  double wsum = partial[0].wsum, dmax = partial[0].dmax;
+  for (std::size_t ch = 1; ch < partial.size(); ++ch) {
+    F += partial[ch].F;
+    M += partial[ch].M;
+    cop += partial[ch].cop;
+    nsum += partial[ch].nsum;
+    wsum += partial[ch].wsum;
+    dmax = std::max(dmax, partial[ch].dmax);
   }
   if (!F.allFinite() || !M.allFinite()) {
     throw std::runtime_error("beam tyre: non-finite rim wrench (check stiffnesses and ground)");
   }
   res_.F_W = F;
   res_.M_W = M;
-  double dmax = 0.0;
-  for (int e : contact_list_) dmax = std::max(dmax, -u_[2][static_cast<std::size_t>(e)]);
   res_.max_deflection_m = dmax;
+  sum_patch(pose, cop, nsum, wsum);
+}
+
+void BeamTyre::add_wrench_term(const RimPose& pose, const Eigen::Vector3d& y_C, int e,
+                               Eigen::Vector3d& F, Eigen::Vector3d& M, Eigen::Vector3d& cop,
+                               Eigen::Vector3d& nsum, double& wsum) const {
+  const auto ee = static_cast<std::size_t>(e);
+  Eigen::Vector3d er, et, ez;
+  frame_W(e, er, et, ez);
+  const Eigen::Vector3d& n = cand_n_[static_cast<std::size_t>(cand_of_[ee])];
+  const double N = -f_[2][ee] / std::max(0.2, std::abs(n.dot(er)));
+  const Eigen::Vector3d Fe = N * n + f_[0][ee] * et + f_[1][ee] * ez;
+  const Eigen::Vector3d arm =
+      zlat_[static_cast<std::size_t>(e % p_.n_lat)] * y_C + (p_.r_ref_m + u_[2][ee]) * er;
+  F += Fe;
+  M += arm.cross(Fe);
+  const double w = N;
+  cop += w * (pose.p_W + arm);
+  nsum += w * n;
+  wsum += w;
+}
+
+void BeamTyre::sum_patch(const RimPose& pose, const Eigen::Vector3d& cop,
+                         const Eigen::Vector3d& nsum, double wsum) {
+  const Eigen::Vector3d y_C = pose.R_WC.col(1);
+  const Eigen::Vector3d& F = res_.F_W;
+  const Eigen::Vector3d& M = res_.M_W;
   ContactPatch& pc = res_.patch;
   pc = ContactPatch{};
   pc.n_contact = static_cast<int>(contact_list_.size());
@@ -500,18 +547,34 @@ void BeamTyre::sum_wrench(const RimPose& pose) {
   pc.load_N = F.dot(n);
   pc.loaded_radius_m = wsum > 0.0 ? (pc.p_cop_W - pose.p_W).norm() : p_.r_ref_m;
   if (!contact_list_.empty()) {
+    const long n_contact = static_cast<long>(contact_list_.size());
+    const long n_chunks = (n_contact + parallel::kSumChunk - 1) / parallel::kSumChunk;
+    // Extent per chunk, then over the chunks (min / max do not depend on the order).
+    std::vector<std::array<double, 4>> ext(static_cast<std::size_t>(n_chunks),
+                                           {1e300, -1e300, 1e300, -1e300});
+    parallel::for_each(n_chunks, n_chunks > 1, [&](long ch) {
+      std::array<double, 4>& b = ext[static_cast<std::size_t>(ch)];
+      const long k1 = std::min(n_contact, (ch + 1) * parallel::kSumChunk);
+      for (long k = ch * parallel::kSumChunk; k < k1; ++k) {
+        const int e = contact_list_[static_cast<std::size_t>(k)];
+        const auto ee = static_cast<std::size_t>(e);
+        Eigen::Vector3d er, et, ez;
+        frame_W(e, er, et, ez);
+        const Eigen::Vector3d q = zlat_[static_cast<std::size_t>(e % p_.n_lat)] * y_C +
+                                  (p_.r_ref_m + u_[2][ee]) * er + pose.p_W - pc.p_cop_W;
+        const double x = q.dot(x_H), y = q.dot(y_H);
+        b[0] = std::min(b[0], x);
+        b[1] = std::max(b[1], x);
+        b[2] = std::min(b[2], y);
+        b[3] = std::max(b[3], y);
+      }
+    });
     double xlo = 1e300, xhi = -1e300, ylo = 1e300, yhi = -1e300;
-    for (int e : contact_list_) {
-      const auto ee = static_cast<std::size_t>(e);
-      Eigen::Vector3d er, et, ez;
-      frame_W(e, er, et, ez);
-      const Eigen::Vector3d q = zlat_[static_cast<std::size_t>(e % p_.n_lat)] * y_C +
-                                (p_.r_ref_m + u_[2][ee]) * er + pose.p_W - pc.p_cop_W;
-      const double x = q.dot(x_H), y = q.dot(y_H);
-      xlo = std::min(xlo, x);
-      xhi = std::max(xhi, x);
-      ylo = std::min(ylo, y);
-      yhi = std::max(yhi, y);
+    for (const std::array<double, 4>& b : ext) {
+      xlo = std::min(xlo, b[0]);
+      xhi = std::max(xhi, b[1]);
+      ylo = std::min(ylo, b[2]);
+      yhi = std::max(yhi, b[3]);
     }
     pc.length_m = xhi - xlo + p_.h_circ_m();
     pc.width_m = yhi - ylo + p_.h_lat_m();
@@ -525,13 +588,13 @@ void BeamTyre::sum_wrench(const RimPose& pose) {
 void BeamTyre::jacobian(const RimPose& pose, BeamJacobian& jac) {
   jac = BeamJacobian{};
   const Eigen::Vector3d y_C = pose.R_WC.col(1);
-  const int nl = p_.n_lat, nc = p_.n_circ;
-  const double kc = s_[2].k_c, kl = s_[2].k_l;
   // All four columns in two passes over the contact set. b_e = dd_e/dq (4 per
   // element); only contact elements' entries are read (neighbours are gated by
   // contact_flag_), so the scratch needs no reset.
   double* const b = jac_b_.data();
-  for (int e : contact_list_) {
+  const long n_contact = static_cast<long>(contact_list_.size());
+  parallel::for_each(n_contact, n_contact > parallel::kSumChunk, [&](long k) {
+    const int e = contact_list_[static_cast<std::size_t>(k)];
     const auto ee = static_cast<std::size_t>(e);
     const auto c = static_cast<std::size_t>(cand_of_[ee]);
     const Eigen::Vector3d& n = cand_n_[c];
@@ -541,52 +604,67 @@ void BeamTyre::jacobian(const RimPose& pose, BeamJacobian& jac) {
     double* be = b + 4 * ee;
     if (!(std::abs(nd) > 1e-12)) {
       be[0] = be[1] = be[2] = be[3] = 0.0;
-      continue;
+      return;
     }
     for (int q = 0; q < 3; ++q) be[q] = n[q] / nd;
     be[3] = cand_t_[c] * n.dot(y_C.cross(er)) / nd;
-  }
-  Eigen::Matrix4d J = Eigen::Matrix4d::Zero();
-  for (int e : contact_list_) {
-    const auto ee = static_cast<std::size_t>(e);
-    const int i = e / nl, j = e % nl;
-    // (A'_CC b)_e: neighbours outside the contact set count as held at zero.
-    const int deg = (j > 0) + (j < nl - 1);
-    const Eigen::Map<const Eigen::Vector4d> be(b + 4 * ee);
-    Eigen::Vector4d Ab = (k0_eff_ + 2.0 * kc + kl * deg) * be;
-    const int ip = (i + 1) % nc, im = (i + nc - 1) % nc;
-    const auto ep = static_cast<std::size_t>(ip * nl + j),
-               em = static_cast<std::size_t>(im * nl + j);
-    if (contact_flag_[ep]) Ab -= kc * Eigen::Map<const Eigen::Vector4d>(b + 4 * ep);
-    if (contact_flag_[em]) Ab -= kc * Eigen::Map<const Eigen::Vector4d>(b + 4 * em);
-    if (j > 0 && contact_flag_[ee - 1])
-      Ab -= kl * Eigen::Map<const Eigen::Vector4d>(b + 4 * (ee - 1));
-    if (j < nl - 1 && contact_flag_[ee + 1])
-      Ab -= kl * Eigen::Map<const Eigen::Vector4d>(b + 4 * (ee + 1));
-    Eigen::Vector3d er, et, ez;
-    frame_W(e, er, et, ez);
-    // f_r = (A'u)_e - rhs with u_C = -d_C: df_r/dq = -A'_CC b, and N = -f_r / |n.e_r|,
-    // so dN/dq = A'b / |n.e_r| - N d|n.e_r|/dq / |n.e_r|; only the spin angle turns
-    // e_r (de_r/dphi = e_theta), and only above the 0.2 floor does |n.e_r| vary.
-    const Eigen::Vector3d& n = cand_n_[static_cast<std::size_t>(cand_of_[ee])];
-    const double nd = n.dot(er), and_ = std::max(0.2, std::abs(nd));
-    const double N = -f_[2][ee] / and_;
-    Eigen::Vector4d dN = Ab / and_;
-    if (std::abs(nd) > 0.2) dN[3] -= N * n.dot(et) / nd;
-    // The lever arm (r_ref + u_r) e_r turns with phi and shortens with the
-    // penetration: d arm/dq = -b e_r (+ (r_ref + u_r) e_theta for phi). Torque about
-    // y_C: T = y_C . (arm x F); the lateral part z_j y_C of the arm drops out.
-    const double rt = p_.r_ref_m + u_[2][ee];
-    const Eigen::Vector3d arm = zlat_[static_cast<std::size_t>(j)] * y_C + rt * er;
-    const double yan = y_C.dot(arm.cross(n));  // d T / d N
-    const double yen = y_C.dot(er.cross(n));
-    const double ytn = y_C.dot(et.cross(n));
-    J.topRows<3>() += n * dN.transpose();
-    J.row(3) += yan * dN.transpose() - (N * yen) * be.transpose();
-    J(3, 3) += N * rt * ytn;
-  }
+  });
+  // Chunked sum in a fixed order, as in sum_wrench().
+  const long n_chunks = std::max(1L, (n_contact + parallel::kSumChunk - 1) / parallel::kSumChunk);
+  std::vector<Eigen::Matrix4d> partial(static_cast<std::size_t>(n_chunks));
+  parallel::for_each(n_chunks, n_chunks > 1, [&](long ch) {
+    Eigen::Matrix4d& J = partial[static_cast<std::size_t>(ch)];
+    J.setZero();
+    const long k1 = std::min(n_contact, (ch + 1) * parallel::kSumChunk);
+    for (long k = ch * parallel::kSumChunk; k < k1; ++k)
+      add_jacobian_term(y_C, contact_list_[static_cast<std::size_t>(k)], J);
+  });
+  Eigen::Matrix4d J = partial[0];
+  for (std::size_t ch = 1; ch < partial.size(); ++ch) J += partial[ch];
   jac.dQ_dq = J;
   if (law_) law_->add_jacobian(*tangential_, jac.dQ_dq, jac.dQ_dv);
+}
+
+void BeamTyre::add_jacobian_term(const Eigen::Vector3d& y_C, int e, Eigen::Matrix4d& J) const {
+  const int nl = p_.n_lat, nc = p_.n_circ;
+  const double kc = s_[2].k_c, kl = s_[2].k_l;
+  const double* const b = jac_b_.data();
+  const auto ee = static_cast<std::size_t>(e);
+  const int i = e / nl, j = e % nl;
+  // (A'_CC b)_e: neighbours outside the contact set count as held at zero.
+  const int deg = (j > 0) + (j < nl - 1);
+  const Eigen::Map<const Eigen::Vector4d> be(b + 4 * ee);
+  Eigen::Vector4d Ab = (k0_eff_ + 2.0 * kc + kl * deg) * be;
+  const int ip = (i + 1) % nc, im = (i + nc - 1) % nc;
+  const auto ep = static_cast<std::size_t>(ip * nl + j),
+             em = static_cast<std::size_t>(im * nl + j);
+  if (contact_flag_[ep]) Ab -= kc * Eigen::Map<const Eigen::Vector4d>(b + 4 * ep);
+  if (contact_flag_[em]) Ab -= kc * Eigen::Map<const Eigen::Vector4d>(b + 4 * em);
+  if (j > 0 && contact_flag_[ee - 1])
+    Ab -= kl * Eigen::Map<const Eigen::Vector4d>(b + 4 * (ee - 1));
+  if (j < nl - 1 && contact_flag_[ee + 1])
+    Ab -= kl * Eigen::Map<const Eigen::Vector4d>(b + 4 * (ee + 1));
+  Eigen::Vector3d er, et, ez;
+  frame_W(e, er, et, ez);
+  // f_r = (A'u)_e - rhs with u_C = -d_C: df_r/dq = -A'_CC b, and N = -f_r / |n.e_r|,
+  // so dN/dq = A'b / |n.e_r| - N d|n.e_r|/dq / |n.e_r|; only the spin angle turns
+  // e_r (de_r/dphi = e_theta), and only above the 0.2 floor does |n.e_r| vary.
+  const Eigen::Vector3d& n = cand_n_[static_cast<std::size_t>(cand_of_[ee])];
+  const double nd = n.dot(er), and_ = std::max(0.2, std::abs(nd));
+  const double N = -f_[2][ee] / and_;
+  Eigen::Vector4d dN = Ab / and_;
+  if (std::abs(nd) > 0.2) dN[3] -= N * n.dot(et) / nd;
+  // The lever arm (r_ref + u_r) e_r turns with phi and shortens with the
+  // penetration: d arm/dq = -b e_r (+ (r_ref + u_r) e_theta for phi). Torque about
+  // y_C: T = y_C . (arm x F); the lateral part z_j y_C of the arm drops out.
+  const double rt = p_.r_ref_m + u_[2][ee];
+  const Eigen::Vector3d arm = zlat_[static_cast<std::size_t>(j)] * y_C + rt * er;
+  const double yan = y_C.dot(arm.cross(n));  // d T / d N
+  const double yen = y_C.dot(er.cross(n));
+  const double ytn = y_C.dot(et.cross(n));
+  J.topRows<3>() += n * dN.transpose();
+  J.row(3) += yan * dN.transpose() - (N * yen) * be.transpose();
+  J(3, 3) += N * rt * ytn;
 }
 
 const BeamResult& BeamTyre::evaluate(const RimPose& pose, const contact::Ground& ground,
@@ -598,9 +676,13 @@ const BeamResult& BeamTyre::evaluate(const RimPose& pose, const contact::Ground&
   cphi_ = std::cos(pose.phi_rad);
   sphi_ = std::sin(pose.phi_rad);
   dt_last_ = dt_s;
+  StageClock clock(stages_);
   find_candidates(pose, ground);
+  clock.lap(Stage::rays);
   solve_radial(dt_s);
+  clock.lap(Stage::radial);
   if (law_) {
+    const double tangential0_s = stages_[Stage::tangential];
     tangential_->prepare(pose, dt_s);
     law_->apply(*tangential_);
     for (int d = 0; d < 2; ++d) {
@@ -611,9 +693,17 @@ const BeamResult& BeamTyre::evaluate(const RimPose& pose, const contact::Ground&
       win_[d].build(seeds_, 0);
       clear_stale(old_win_[d], win_[d], d);
     }
+    clock.lap(Stage::friction);
+    // The law's net solves were timed as their own stage.
+    stages_[Stage::friction] -= stages_[Stage::tangential] - tangential0_s;
   }
   sum_wrench(pose);
-  if (jac) jacobian(pose, *jac);
+  clock.lap(Stage::wrench);
+  if (jac) {
+    jacobian(pose, *jac);
+    clock.lap(Stage::jacobian);
+  }
+  ++stages_.evaluations;
   evaluated_ = true;
   return res_;
 }

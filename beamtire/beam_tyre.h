@@ -50,6 +50,7 @@
 #include <vector>
 
 #include "beamtire/beam_params.h"
+#include "beamtire/stage_timers.h"
 #include "beamtire/tangential_law.h"
 #include "beamtire/tread_net.h"
 #include "contact/ground.h"
@@ -167,6 +168,9 @@ class BeamTyre {
   // Contact elements of the last evaluation (global indices).
   const std::vector<int>& contact_elements() const { return contact_list_; }
 
+  // Wall time per stage, summed over every evaluation since construction.
+  const StageTimes& stage_times() const { return stages_; }
+
   // Bytes of per-element state allocated (all arrays sized with the net), divided by
   // nothing: the caller divides by size().
   std::size_t state_bytes() const;
@@ -177,7 +181,18 @@ class BeamTyre {
   void clear_stale(const ColumnWindow& old_w, const ColumnWindow& new_w, int dir);
   void solve_radial(double dt_s);
   void sum_wrench(const RimPose& pose);
+  // Adds contact element e's ground force and moment about the hub, and its weight in
+  // the centre of pressure and mean normal.
+  void add_wrench_term(const RimPose& pose, const Eigen::Vector3d& y_C, int e, Eigen::Vector3d& F,
+                       Eigen::Vector3d& M, Eigen::Vector3d& cop, Eigen::Vector3d& nsum,
+                       double& wsum) const;
+  // Patch summary (centre of pressure, TYDEX W frame and loads, extent) from res_'s
+  // wrench and the normal-load-weighted sums.
+  void sum_patch(const RimPose& pose, const Eigen::Vector3d& cop, const Eigen::Vector3d& nsum,
+                 double wsum);
   void jacobian(const RimPose& pose, BeamJacobian& jac);
+  // Adds contact element e's terms to dQ/dq (jac_b_ filled for the contact set).
+  void add_jacobian_term(const Eigen::Vector3d& y_C, int e, Eigen::Matrix4d& J) const;
 
   BeamTyreParams p_;
   int n_;
@@ -225,6 +240,7 @@ class BeamTyre {
   std::vector<int> live_cols_;  // columns with committed radial displacement (damping)
   std::vector<int> contact_list_;
 
+  StageTimes stages_;
   std::uint32_t eval_count_ = 0;
   RimPose pose_;
   double cphi_ = 1.0, sphi_ = 0.0;  // cos, sin of pose_.phi_rad

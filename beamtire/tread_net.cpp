@@ -297,6 +297,8 @@ SolveStats TreadNet::solve(const DirectionStiffness& s, const ColumnWindow& w, c
     st.converged = true;
     return st;
   }
+  if (static_cast<long>(w.columns()) * nl_ >= parallel_min_elements_)
+    return solve_blocked(s, w, spec, u, f, tol_m, max_sweeps);
   // Optimal SOR factor for the lateral-mean mode, whose line-Jacobi spectral radius
   // is rho = 2 k_c / (k_0 + 2 k_c).
   const double rho = 2.0 * s.k_c / (s.k_0 + 2.0 * s.k_c);

@@ -89,6 +89,14 @@ toml::table run_json(const RunRecord& r) {
     tm.insert("output", r.output_s);
     tm.insert("total", res.wall_s);
     t.insert("timings_s", std::move(tm));
+    // Where the tyre's evaluation time goes (beam tyre: rays, radial_solve, ...); the
+    // rest of timings_s.tyre_evaluate is the adapter and the parts not timed.
+    const auto stages = s.tyre_stage_seconds();
+    if (!stages.empty()) {
+      toml::table ts;
+      for (const auto& [name, sec] : stages) ts.insert(name, sec);
+      t.insert("tyre_stages_s", std::move(ts));
+    }
     const SimulationCounters c = s.counters();
     toml::table nt;
     nt.insert("iterations_total", c.newton_iterations);

@@ -80,6 +80,7 @@ Simulation::Simulation(ScenarioDocument& doc, const SimulationOptions& opt) {
   check_finite();
   times_.setup_s = seconds_since(t0);
   tyre_setup_s_ = rig_->counters().tyre_seconds;
+  tyre_stages_setup_ = tyre_->stage_seconds();
 }
 
 Simulation::~Simulation() = default;
@@ -172,6 +173,13 @@ StageTimes Simulation::times() const {
   StageTimes s = times_;
   s.tyre_s = rig_->counters().tyre_seconds - tyre_setup_s_;
   return s;
+}
+
+std::vector<std::pair<std::string, double>> Simulation::tyre_stage_seconds() const {
+  std::vector<std::pair<std::string, double>> v = tyre_->stage_seconds();
+  for (std::size_t k = 0; k < v.size() && k < tyre_stages_setup_.size(); ++k)
+    v[k].second -= tyre_stages_setup_[k].second;
+  return v;
 }
 
 SimulationCounters Simulation::counters() const {

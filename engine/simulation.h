@@ -83,6 +83,9 @@ class Simulation {
   double initial_height_m() const { return z0_; }
   StageTimes times() const;
   SimulationCounters counters() const;
+  // The tyre model's own stage times (TyreModel::stage_seconds) spent in the steps,
+  // settling and the initial evaluation excluded.
+  std::vector<std::pair<std::string, double>> tyre_stage_seconds() const;
 
  private:
   void check_finite() const;
@@ -100,6 +103,7 @@ class Simulation {
   double z0_ = 0.0;
   StageTimes times_;
   double tyre_setup_s_ = 0.0;  // tyre time spent in setup (settling), not in steps
+  std::vector<std::pair<std::string, double>> tyre_stages_setup_;  // the same per stage
   SimulationCounters counters_;
 };
 

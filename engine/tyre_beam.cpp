@@ -154,4 +154,13 @@ void BeamTyreModel::append_csv_rows(std::string& buf, long step, double t_s,
   beamtire::append_element_rows(tyre_, buf, step, t_s, contact_only);
 }
 
+std::vector<std::pair<std::string, double>> BeamTyreModel::stage_seconds() const {
+  const beamtire::StageTimes& t = tyre_.stage_times();
+  std::vector<std::pair<std::string, double>> v;
+  for (int k = 0; k < static_cast<int>(beamtire::Stage::count); ++k)
+    v.emplace_back(beamtire::kStageNames[static_cast<std::size_t>(k)],
+                   t.seconds[static_cast<std::size_t>(k)]);
+  return v;
+}
+
 }  // namespace bt::engine

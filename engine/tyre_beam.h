@@ -36,6 +36,7 @@ class BeamTyreModel final : public TyreModel, public ElementRows {
                 TyreOutput& out, TyreJacobian* jac) override;
   void commit(const RimState& rim, const contact::Ground& ground, const StepContext& ctx) override;
   const ElementRows* element_rows() const override { return this; }
+  std::vector<std::pair<std::string, double>> stage_seconds() const override;
 
   std::string csv_header() const override;
   void append_csv_rows(std::string& buf, long step, double t_s, bool contact_only) const override;

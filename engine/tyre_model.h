@@ -7,6 +7,8 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>  // cross products of frame vectors
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "contact/ground.h"
 
@@ -98,6 +100,10 @@ class TyreModel {
 
   // Per-element rows, or null for models without elements.
   virtual const ElementRows* element_rows() const { return nullptr; }
+
+  // Wall time per internal stage of the model (name, seconds), summed over every
+  // evaluation since construction; empty for models without stages.
+  virtual std::vector<std::pair<std::string, double>> stage_seconds() const { return {}; }
 };
 
 }  // namespace bt::engine
