@@ -65,12 +65,11 @@ struct BeamTyreParams {
   double green_tol = 1e-10;
   double solve_tol_m = 1e-13;  // (m) Gauss-Seidel stops when no element moves more
   int max_sweeps = 5000;       // safety cap of the line Gauss-Seidel iterations
-  // Net solves on windows of at least this many elements use the block-coloured
-  // parallel sweeps (TreadNet::solve_blocked), smaller ones the serial sweeps; the
-  // wrench and Jacobian sums split into chunks above parallel::kSumChunk contact
-  // elements. Set by measurement (docs/benchmarks.md): below it the parallel regions
-  // cost more than they save on 2 cores. The choice never depends on the thread count.
-  long parallel_min_elements = 16384;
+  // Free runs of the net solve with at least this many elements are solved in
+  // parallel (TreadNet::set_parallel_min_elements; same arithmetic as the serial
+  // run, so the results do not depend on it). Set by measurement (docs/benchmarks.md):
+  // below it an OpenMP region costs more than it saves on 2 cores.
+  long parallel_min_elements = 4096;
 
   double h_circ_m() const;  // (m) element spacing around, 2 pi r_ref / N_c
   double h_lat_m() const;   // (m) element spacing across, b / N_l

@@ -636,8 +636,7 @@ void BeamTyre::add_jacobian_term(const Eigen::Vector3d& y_C, int e, Eigen::Matri
   const Eigen::Map<const Eigen::Vector4d> be(b + 4 * ee);
   Eigen::Vector4d Ab = (k0_eff_ + 2.0 * kc + kl * deg) * be;
   const int ip = (i + 1) % nc, im = (i + nc - 1) % nc;
-  const auto ep = static_cast<std::size_t>(ip * nl + j),
-             em = static_cast<std::size_t>(im * nl + j);
+  const auto ep = static_cast<std::size_t>(ip * nl + j), em = static_cast<std::size_t>(im * nl + j);
   if (contact_flag_[ep]) Ab -= kc * Eigen::Map<const Eigen::Vector4d>(b + 4 * ep);
   if (contact_flag_[em]) Ab -= kc * Eigen::Map<const Eigen::Vector4d>(b + 4 * em);
   if (j > 0 && contact_flag_[ee - 1])

@@ -14,11 +14,14 @@ namespace bt::beamtire::parallel {
 // plain serial loops.
 inline constexpr int kSumChunk = 2048;
 
-// Called by thread 0 inside every parallel region of the tyre: counts the regions that
-// ran with a team of two or more threads.
-void note_region();
-// Regions entered with >= 2 threads since the program started (all tyres).
-long regions_entered();
+// What a parallel region works on.
+enum class Region : int { net_solve = 0, element_loop = 1 };
+
+// Called inside every parallel region of the tyre (acts on thread 0 only): counts the
+// regions that ran with a team of two or more threads.
+void note_region(Region r);
+// Regions of kind r entered with >= 2 threads since the program started (all tyres).
+long regions_entered(Region r);
 
 // f(k) for k = 0 .. n-1: in a parallel loop (static schedule) when `parallel`, else a
 // plain loop without entering an OpenMP region (whose fork costs about a microsecond
@@ -31,7 +34,7 @@ void for_each(long n, bool parallel, F&& f) {
   }
 #pragma omp parallel for schedule(static)
   for (long k = 0; k < n; ++k) {
-    if (k == 0) note_region();
+    if (k == 0) note_region(Region::element_loop);
     f(k);
   }
 }

@@ -107,6 +107,8 @@ bool TreadNet::column_free(int i, const NodeSpec& spec) const {
 double TreadNet::solve_free_run(const DirectionStiffness& s, int i0, int L, const double* left,
                                 const double* right, const NodeSpec& spec, double* u,
                                 bool& changed) {
+  if (static_cast<long>(L) * nl_ >= parallel_min_elements_)
+    return solve_free_run_parallel(s, i0, L, left, right, spec, u, changed);
   const int nl = nl_;
   auto col = [&](int k) { return ((i0 + k) % nc_ + nc_) % nc_; };
   // Mode amplitudes of the right-hand side: the bounding columns' pull on the end
@@ -297,8 +299,6 @@ SolveStats TreadNet::solve(const DirectionStiffness& s, const ColumnWindow& w, c
     st.converged = true;
     return st;
   }
-  if (static_cast<long>(w.columns()) * nl_ >= parallel_min_elements_)
-    return solve_blocked(s, w, spec, u, f, tol_m, max_sweeps);
   // Optimal SOR factor for the lateral-mean mode, whose line-Jacobi spectral radius
   // is rho = 2 k_c / (k_0 + 2 k_c).
   const double rho = 2.0 * s.k_c / (s.k_0 + 2.0 * s.k_c);

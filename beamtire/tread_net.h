@@ -27,7 +27,6 @@
 #pragma once
 
 #include <cstdint>
-#include <memory>
 #include <vector>
 
 #include "beamtire/beam_params.h"
@@ -102,35 +101,20 @@ class TreadNet {
   double apply_row(const DirectionStiffness& s, const double* u_col, const double* u_prev_col,
                    const double* u_next_col, int j) const;
 
-  // Windows of at least this many elements are solved by solve_blocked() (below: the
-  // serial sweeps of solve()). The choice depends on the problem only, never on the
-  // thread count, so 1 and 2 threads run the same arithmetic.
+  // Free runs (see above) of at least this many elements are solved in parallel
+  // (solve_free_run_parallel): the run's mode transforms split over its columns, its
+  // tridiagonal solves over its modes. Every number is computed by the same operations
+  // as in the serial run and the run's largest change is a max, so the result does not
+  // depend on the thread count nor on this threshold.
   void set_parallel_min_elements(long n) { parallel_min_elements_ = n; }
   long parallel_min_elements() const { return parallel_min_elements_; }
 
-  // Parallel form of solve() (tread_net_parallel.cpp): every window interval is cut
-  // into at most kMaxBlocks blocks of kBlockColumns or more whole columns (few long
-  // blocks: a block is solved exactly in its free runs, so long blocks keep the sweep
-  // count of the serial method), coloured alternately; a sweep
-  // relaxes all even blocks at once, then all odd blocks, each block by the serial
-  // method (column solves and exact free runs) with its neighbour blocks' boundary
-  // columns held. Blocks of one colour share no column, so the blocks of a colour run
-  // on any number of threads with the same result; the sweep's change and active-set
-  // flags are combined by max / or, which do not depend on order.
-  SolveStats solve_blocked(const DirectionStiffness& s, const ColumnWindow& w,
-                           const NodeSpec& spec, double* u, double* f, double tol_m,
-                           int max_sweeps);
-  static constexpr int kBlockColumns = 32;
-  static constexpr int kMaxBlocks = 16;
-
  private:
-  // One sweep of interval k over its columns m0 .. m1 (inclusive), in the given
-  // direction; columns outside the range are read as held. Returns the largest |Δu|.
-  double sweep_range(const DirectionStiffness& s, const ColumnWindow& w, const NodeSpec& spec,
-                     int k, int m0, int m1, bool forward, double omega, double* u, bool& changed);
-  // Scratch nets for threads 1.. of solve_blocked (thread 0 uses this one).
-  TreadNet& worker(int t);
-  std::vector<std::unique_ptr<TreadNet>> workers_;
+  // The parallel form of solve_free_run (tread_net_parallel.cpp), same arguments.
+  double solve_free_run_parallel(const DirectionStiffness& s, int i0, int L, const double* left,
+                                 const double* right, const NodeSpec& spec, double* u,
+                                 bool& changed);
+  std::vector<double> strip_c_;  // N: Thomas factors per mode of a parallel run
   long parallel_min_elements_ = 1L << 62;
 
   // Returns the largest |Δu| in the column; sets changed when the active set moved.

@@ -12,6 +12,7 @@
 // rig's Newton iterations) and rolling (spin advances by 10 m/s x 1 ms per evaluation:
 // the patch moves over the net).
 #include <benchmark/benchmark.h>
+#include <omp.h>
 
 #include <cstdio>
 #include <numbers>
@@ -88,6 +89,44 @@ void resolutions(benchmark::internal::Benchmark* b) {
 }
 BENCHMARK(BM_EvaluateStatic)->Apply(resolutions);
 BENCHMARK(BM_EvaluateRolling)->Apply(resolutions);
+
+// The serial / parallel threshold of the net solve (BeamTyreParams::
+// parallel_min_elements): rolling evaluations with every window solved serially
+// (blocked = 0) or by the block-coloured sweeps (blocked = 1) on `threads` threads.
+// Counter win_elem: elements in the radial window. The threshold is the window size
+// above which blocked on 2 threads beats serial.
+//   build/bin/bench_beamtire --benchmark_filter=Threshold --benchmark_counters_tabular=true
+void BM_NetSolveThreshold(benchmark::State& state) {
+  const int nc = static_cast<int>(state.range(0)), nl = static_cast<int>(state.range(1));
+  const bool blocked = state.range(2) != 0;
+  const int threads = static_cast<int>(state.range(3));
+  omp_set_num_threads(threads);
+  BeamTyreParams p = tyre_at(nc, nl);
+  p.parallel_min_elements = blocked ? 0 : (1L << 62);
+  BeamTyre tyre(p);
+  RimPose pose;
+  pose.p_W = Eigen::Vector3d(0.0, 0.0, p.r_ref_m - 0.010);
+  const double dphi = 10.0 * 1e-3 / (p.r_ref_m - 0.01);
+  tyre.evaluate(pose, kLevel, 0.0);
+  double win = 0;
+  for (auto _ : state) {
+    pose.phi_rad += dphi;
+    const BeamResult& r = tyre.evaluate(pose, kLevel, 0.0);
+    benchmark::DoNotOptimize(r.F_W.data());
+    win += static_cast<double>(r.window_columns) * nl;
+  }
+  state.counters["win_elem"] = win / static_cast<double>(state.iterations());
+  state.SetLabel(std::string(blocked ? "blocked" : "serial") +
+                 " threads=" + std::to_string(threads));
+  omp_set_num_threads(1);
+}
+void threshold_args(benchmark::internal::Benchmark* b) {
+  for (int k = 0; k < 5; ++k)  // 1080 ... 276,480 elements
+    for (int blocked = 0; blocked < 2; ++blocked)
+      for (int threads = 1; threads <= 2; ++threads) b->Args({360 << k, 3 << k, blocked, threads});
+  b->Unit(benchmark::kMicrosecond)->UseRealTime();
+}
+BENCHMARK(BM_NetSolveThreshold)->Apply(threshold_args);
 
 // Element CSV: all rows of a ~100k-element net (1040 x 96) per iteration.
 void csv(benchmark::State& state, bool to_file) {

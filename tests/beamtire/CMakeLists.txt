@@ -15,3 +15,9 @@ bt_add_test(beamtire_friction_scenario_tests
 bt_add_test(beamtire_scenario_tests
   SOURCES beam_scenario_test.cpp
   LIBS bt_engine)
+
+# The parallel path: 1 vs 2 threads bit-identical on a 69k-element net, blocked vs
+# serial net solve at the same equilibrium.
+bt_add_test(beamtire_parallel_tests
+  SOURCES parallel_test.cpp
+  LIBS bt_beamtire bt_contact)

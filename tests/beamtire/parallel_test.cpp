@@ -1,0 +1,223 @@
+// The beam tyre's parallel path: 1 and 2 threads give bit-identical evaluations on a
+// net large enough for the parallel path to run (and the test checks that it ran), and
+// the parallel net solve reaches the same equilibrium as the serial one (here: to the
+// last bit) on a drop (static press), a pull (rolling with the kinematic friction law)
+// and an obstacle (a cleat), plus the closed form of a uniform squeeze (every element
+// in contact: the window is the whole periodic ring).
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <cmath>
+#include <memory>
+#include <vector>
+
+#include "beamtire/beam_tyre.h"
+#include "beamtire/friction_kinematic.h"
+#include "beamtire/parallel.h"
+#include "contact/heightfield_ground.h"
+#include "terrain/height_grid.h"
+
+namespace bt::beamtire {
+namespace {
+
+// The thesis tyre (360 x 3 element stiffnesses) as distributed stiffnesses at N_c x N_l.
+BeamTyreParams tyre_at(int nc, int nl, long parallel_min_elements) {
+  BeamTyreParams ref;
+  ref.n_circ = 360;
+  ref.n_lat = 3;
+  const DistributedStiffness d = to_distributed(ref.k, ref);
+  BeamTyreParams p = ref;
+  p.n_circ = nc;
+  p.n_lat = nl;
+  p.k = to_element(d, p);
+  p.parallel_min_elements = parallel_min_elements;
+  return p;
+}
+
+// Every ray meets the ground at the same distance (a drum squeezing the whole tread).
+class DrumGround final : public contact::Ground {
+ public:
+  explicit DrumGround(double t) : t_(t) {}
+  void cast_rays(const contact::Ray* rays, contact::RayHit* hits, std::size_t n) const override {
+    for (std::size_t k = 0; k < n; ++k) {
+      hits[k] = contact::RayHit{};
+      if (t_ <= rays[k].t_max_m) {
+        hits[k].t_m = t_;
+        hits[k].normal_W = -rays[k].dir_W;
+        hits[k].object = 0;
+      }
+    }
+  }
+  bool may_touch(const contact::Aabb&) const override { return true; }
+  std::string describe() const override { return "drum"; }
+
+ private:
+  double t_;
+};
+
+// Level ground with a 20 mm cleat, 20 mm long, across the track at x = 0.04 m.
+std::unique_ptr<contact::HeightfieldGround> cleat_ground() {
+  const int nx = 401, ny = 11;
+  const double dx = 0.002, x0 = -0.4;
+  std::vector<double> h(static_cast<std::size_t>(nx * ny), 0.0);
+  for (int i = 0; i < nx; ++i) {
+    const double x = x0 + i * dx;
+    if (x >= 0.03 - 1e-12 && x <= 0.05 + 1e-12)
+      for (int j = 0; j < ny; ++j) h[static_cast<std::size_t>(i + nx * j)] = 0.02;
+  }
+  auto grid = std::make_shared<terrain::HeightGrid>(nx, ny, x0, -0.5, dx, 0.1, std::move(h));
+  return std::make_unique<contact::HeightfieldGround>(grid);
+}
+
+enum class Case { drop, pull, obstacle, drum };
+
+struct Trace {
+  std::vector<double> wrench;  // F_W, M_W, dQ/dq per evaluation
+  std::vector<double> state;   // u and net forces of every element after the last step
+  int contact = 0;
+  int sweeps = 0;  // radial sweeps, summed over the evaluations
+};
+
+Trace run(Case c, const BeamTyreParams& p, int threads) {
+  omp_set_num_threads(threads);
+  BeamTyre tyre(p);
+  std::unique_ptr<KinematicLaw> law;
+  if (c == Case::pull || c == Case::obstacle) {
+    FrictionParams fp;
+    fp.radius = RollingRadius::fixed;
+    fp.rolling_radius_m = p.r_ref_m - 0.010;
+    law = std::make_unique<KinematicLaw>(fp, p, false);
+    tyre.set_tangential_law(law.get());
+  }
+  const contact::PlaneGround level(Eigen::Vector3d::UnitZ(), 0.0);
+  const DrumGround drum(p.r_ref_m - 0.004);
+  std::unique_ptr<contact::HeightfieldGround> cleat;
+  const contact::Ground* g = &level;
+  if (c == Case::obstacle) g = (cleat = cleat_ground()).get();
+  if (c == Case::drum) g = &drum;
+
+  RimPose pose;
+  pose.p_W = Eigen::Vector3d(0.0, 0.0, p.r_ref_m - 0.010);
+  const double dt = 1e-3;
+  Trace tr;
+  for (int step = 0; step < 6; ++step) {
+    if (c == Case::drop) pose.p_W.z() -= 2e-4;  // pressing further down
+    if (c == Case::pull || c == Case::obstacle) {
+      // Towed at 1 m/s while spinning slower than free rolling (brake slip).
+      pose.v_W = Eigen::Vector3d(1.0, 0.0, 0.0);
+      pose.omega_radps = 0.9 / (p.r_ref_m - 0.010);
+      pose.p_W.x() += pose.v_W.x() * dt;
+      pose.phi_rad += pose.omega_radps * dt;
+    }
+    BeamJacobian jac;
+    const BeamResult& r = tyre.evaluate(pose, *g, dt, &jac);
+    for (int k = 0; k < 3; ++k) {
+      tr.wrench.push_back(r.F_W[k]);
+      tr.wrench.push_back(r.M_W[k]);
+    }
+    for (int k = 0; k < 16; ++k) tr.wrench.push_back(jac.dQ_dq(k / 4, k % 4));
+    tyre.commit(pose, *g, dt);
+    tr.contact = r.patch.n_contact;
+    tr.sweeps += r.sweeps;
+  }
+  for (int e = 0; e < tyre.size(); ++e)
+    for (Dir d : {Dir::theta, Dir::z, Dir::r}) {
+      tr.state.push_back(tyre.u_m(d, e));
+      tr.state.push_back(tyre.net_force_N(d, e));
+    }
+  return tr;
+}
+
+const char* name(Case c) {
+  return c == Case::drop       ? "drop"
+         : c == Case::pull     ? "pull"
+         : c == Case::obstacle ? "obstacle"
+                               : "drum";
+}
+
+// 2880 x 24 = 69,120 elements: over 2 * kSumChunk elements in contact, and the
+// tangential halo runs (192 columns x 24) exceed the default parallel threshold.
+constexpr int kNc = 2880, kNl = 24;
+
+struct Regions {
+  long net = 0, loops = 0;
+};
+Regions regions_now() {
+  return {parallel::regions_entered(parallel::Region::net_solve),
+          parallel::regions_entered(parallel::Region::element_loop)};
+}
+
+void expect_bit_identical(const BeamTyreParams& p, Case c, bool expect_net_regions) {
+  SCOPED_TRACE(name(c));
+  const Trace one = run(c, p, 1);
+  const Regions r0 = regions_now();
+  const Trace two = run(c, p, 2);
+  const Regions r1 = regions_now();
+  EXPECT_GT(one.contact, 2 * parallel::kSumChunk);
+  // Each of the 6 evaluations runs the chunked sums (wrench, patch extent, Jacobian) in
+  // parallel regions with a team of 2, and the free runs of the net solve above the
+  // threshold: without a parallel path these counters stay put.
+  EXPECT_GE(r1.loops - r0.loops, 6 * 3) << "the parallel element loops did not run";
+  if (expect_net_regions) {
+    EXPECT_GE(r1.net - r0.net, 6) << "the parallel net solve did not run with 2 threads";
+  }
+  ASSERT_EQ(one.wrench.size(), two.wrench.size());
+  EXPECT_TRUE(one.wrench == two.wrench) << "wrench or Jacobian differ between 1 and 2 threads";
+  EXPECT_TRUE(one.state == two.state) << "element state differs between 1 and 2 threads";
+}
+
+TEST(BeamTyreParallel, OneAndTwoThreadsAreBitIdenticalAndTheParallelPathRuns) {
+  // The default threshold: the tangential solves of the rolling cases run in parallel.
+  const BeamTyreParams p = tyre_at(kNc, kNl, BeamTyreParams{}.parallel_min_elements);
+  expect_bit_identical(p, Case::drop, false);
+  expect_bit_identical(p, Case::pull, true);
+  expect_bit_identical(p, Case::obstacle, true);
+  // Every free run in parallel: the radial solves too.
+  const BeamTyreParams all = tyre_at(kNc, kNl, 0);
+  for (Case c : {Case::drop, Case::pull, Case::obstacle}) expect_bit_identical(all, c, true);
+  omp_set_num_threads(1);
+}
+
+// The parallel free-run solve does the serial arithmetic: the same equilibrium to the
+// last bit, on both nets, for every case (closed-form check of the equilibrium itself:
+// the uniform squeeze below).
+TEST(BeamTyreParallel, ParallelAndSerialSolvesReachTheSameEquilibrium) {
+  omp_set_num_threads(2);
+  for (auto [nc, nl] : {std::pair{kNc, kNl}, std::pair{360, 3}}) {
+    const BeamTyreParams serial = tyre_at(nc, nl, 1L << 62);
+    const BeamTyreParams parallel = tyre_at(nc, nl, 0);  // every free run in parallel
+    for (Case c : {Case::drop, Case::pull, Case::obstacle}) {
+      SCOPED_TRACE(std::string(name(c)) + " at " + std::to_string(nc * nl) + " elements");
+      const Regions r0 = regions_now();
+      const Trace a = run(c, serial, 2);
+      const Regions r1 = regions_now();
+      const Trace b = run(c, parallel, 2);
+      const Regions r2 = regions_now();
+      EXPECT_EQ(r1.net - r0.net, 0);
+      EXPECT_GE(r2.net - r1.net, 6);
+      EXPECT_EQ(a.sweeps, b.sweeps);
+      EXPECT_TRUE(a.wrench == b.wrench);
+      EXPECT_TRUE(a.state == b.state);
+    }
+  }
+  omp_set_num_threads(1);
+}
+
+// The uniform squeeze by delta has the closed form u_r = -delta, f_r = -k_0 delta at
+// every element (no connecting beam is stretched); the window is the whole periodic
+// ring, solved with the parallel free runs enabled.
+TEST(BeamTyreParallel, UniformSqueezeMatchesTheClosedForm) {
+  const BeamTyreParams p = tyre_at(kNc, kNl, 0);
+  const Trace t = run(Case::drum, p, 2);
+  const double k0 = p.k.r_axial_Npm, delta = 0.004;
+  const std::size_t n = static_cast<std::size_t>(p.n_circ * p.n_lat);
+  ASSERT_EQ(t.state.size(), 6 * n);
+  for (std::size_t e = 0; e < n; e += 997) {
+    EXPECT_NEAR(t.state[6 * e + 4], -delta, 1e-12);
+    EXPECT_NEAR(t.state[6 * e + 5], -k0 * delta, 1e-9 * k0 * delta);
+  }
+  omp_set_num_threads(1);
+}
+
+}  // namespace
+}  // namespace bt::beamtire
