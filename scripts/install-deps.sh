@@ -5,6 +5,7 @@ set -euo pipefail
 pkgs=(build-essential cmake pkg-config libeigen3-dev libfcl-dev libccd-dev
       libtomlplusplus-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev
       clang-format nlohmann-json3-dev)
+pkgs+=(python3-matplotlib)  # scripts/bench-elements.sh: the element-count plot
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
