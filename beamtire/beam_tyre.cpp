@@ -111,8 +111,42 @@ class BeamTyre::Tangential final : public TangentialSolve {
       }
     }
     NodeSpec spec{type.data(), val.data(), rhs.data(), nullptr};
-    const SolveStats st = t.net_.solve(t.s_[d], t.win_[d], spec, t.u_[d].data(), t.f_[d].data(),
-                                       t.p_.solve_tol_m, t.p_.max_sweeps);
+    // One displacement U prescribed on the whole contact set: the net is linear, so
+    // the solution is U times the set's unit response. While the set (and so the
+    // window) is the one of the last solve of this direction, the last solution
+    // scaled by U / U_last is that solution (to the solver tolerance times the ratio,
+    // kept small): no sweeps. This is the kinematic law's case within a step's Newton
+    // iterations and between steps until the patch moves by a column.
+    const double U = uniform_displacement(mode, value);
+    ++t.res_.tangential_solves;
+    SolveStats st;
+    const bool reuse =
+        U != 0.0 && last_U_[d] != 0.0 && std::abs(U) <= 10.0 * std::abs(last_U_[d]) &&
+        std::abs(last_U_[d]) > 1e4 * t.p_.solve_tol_m && last_set_[d] == t.contact_list_;
+    if (reuse) {
+      const double c = U / last_U_[d];
+      const int nlat = t.p_.n_lat;
+      t.win_[d].for_each_column([&](int i) {
+        const auto base = static_cast<std::size_t>(i) * static_cast<std::size_t>(nlat);
+        for (std::size_t j = 0; j < static_cast<std::size_t>(nlat); ++j) {
+          t.u_[d][base + j] *= c;
+          t.f_[d][base + j] *= c;
+        }
+      });
+      // Exact on the contact set itself.
+      for (std::size_t k = 0; k < n; ++k) t.u_[d][static_cast<std::size_t>(elems_[k].element)] = U;
+      st.converged = true;
+      ++t.res_.tangential_reused;
+    } else {
+      st = t.net_.solve(t.s_[d], t.win_[d], spec, t.u_[d].data(), t.f_[d].data(), t.p_.solve_tol_m,
+                        t.p_.max_sweeps);
+    }
+    if (st.converged && U != 0.0 && std::abs(U) > 1e4 * t.p_.solve_tol_m) {
+      last_U_[d] = U;
+      if (!reuse) last_set_[d] = t.contact_list_;
+    } else {
+      last_U_[d] = 0.0;
+    }
     if (!st.converged) {
       std::ostringstream m;
       m << "beam tyre: tangential solve (" << (d == 0 ? "theta" : "z") << ") did not converge in "
@@ -137,6 +171,9 @@ class BeamTyre::Tangential final : public TangentialSolve {
   }
 
   bool solved(int d) const { return solved_[d]; }
+  // The direction's solution was cleared (not solved this evaluation): nothing to
+  // scale next time.
+  void forget(int d) { last_U_[d] = 0.0; }
 
  private:
   BeamTyre& t_;
@@ -145,6 +182,20 @@ class BeamTyre::Tangential final : public TangentialSolve {
   std::vector<ContactElement> elems_;
   std::vector<double> force_[2], disp_[2];
   bool solved_[2] = {false, false};
+  // The last solve per direction, when it prescribed one displacement on the whole
+  // contact set: that value (0: none) and the contact set.
+  double last_U_[2] = {0.0, 0.0};
+  std::vector<int> last_set_[2];
+
+  // The common prescribed displacement when every element is displacement-driven to
+  // the same value, else 0.
+  double uniform_displacement(const TangentialMode* mode, const double* value) const {
+    const std::size_t n = elems_.size();
+    if (n == 0) return 0.0;
+    for (std::size_t k = 0; k < n; ++k)
+      if (mode[k] != TangentialMode::displacement || value[k] != value[0]) return 0.0;
+    return value[0];
+  }
 };
 
 // ---------------------------------------------------------------------------------
@@ -680,6 +731,7 @@ const BeamResult& BeamTyre::evaluate(const RimPose& pose, const contact::Ground&
   clock.lap(Stage::rays);
   solve_radial(dt_s);
   clock.lap(Stage::radial);
+  res_.tangential_solves = res_.tangential_reused = 0;
   if (law_) {
     const double tangential0_s = stages_[Stage::tangential];
     tangential_->prepare(pose, dt_s);
@@ -687,6 +739,7 @@ const BeamResult& BeamTyre::evaluate(const RimPose& pose, const contact::Ground&
     for (int d = 0; d < 2; ++d) {
       if (tangential_->solved(d)) continue;
       // Not solved this time: the direction is force free.
+      tangential_->forget(d);
       old_win_[d] = win_[d];
       seeds_.clear();
       win_[d].build(seeds_, 0);

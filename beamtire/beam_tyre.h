@@ -89,10 +89,12 @@ struct BeamResult {
   // r_ref - r_rim the tip would be inside the rim: the model no longer applies.
   double max_deflection_m = 0.0;
   // Work counters of this evaluation.
-  int rays = 0;            // rays cast
-  int candidates = 0;      // elements whose ray meets the ground within r_ref
-  int window_columns = 0;  // columns in the radial solve
-  int sweeps = 0;          // line Gauss-Seidel sweeps of the radial solve
+  int rays = 0;               // rays cast
+  int candidates = 0;         // elements whose ray meets the ground within r_ref
+  int window_columns = 0;     // columns in the radial solve
+  int sweeps = 0;             // line Gauss-Seidel sweeps of the radial solve
+  int tangential_solves = 0;  // tangential net solves a friction law requested
+  int tangential_reused = 0;  // of which answered by scaling the last solution
 };
 
 // d(F_x, F_y, F_z, T_spin) / d(x, y, z, phi): world force components and torque about
@@ -183,16 +185,20 @@ class BeamTyre {
   void sum_wrench(const RimPose& pose);
   // Adds contact element e's ground force and moment about the hub, and its weight in
   // the centre of pressure and mean normal.
-  void add_wrench_term(const RimPose& pose, const Eigen::Vector3d& y_C, int e, Eigen::Vector3d& F,
-                       Eigen::Vector3d& M, Eigen::Vector3d& cop, Eigen::Vector3d& nsum,
-                       double& wsum) const;
+  // (Inlined: called per contact element in the hot loops.)
+  [[gnu::always_inline]] inline void add_wrench_term(const RimPose& pose,
+                                                     const Eigen::Vector3d& y_C, int e,
+                                                     Eigen::Vector3d& F, Eigen::Vector3d& M,
+                                                     Eigen::Vector3d& cop, Eigen::Vector3d& nsum,
+                                                     double& wsum) const;
   // Patch summary (centre of pressure, TYDEX W frame and loads, extent) from res_'s
   // wrench and the normal-load-weighted sums.
   void sum_patch(const RimPose& pose, const Eigen::Vector3d& cop, const Eigen::Vector3d& nsum,
                  double wsum);
   void jacobian(const RimPose& pose, BeamJacobian& jac);
   // Adds contact element e's terms to dQ/dq (jac_b_ filled for the contact set).
-  void add_jacobian_term(const Eigen::Vector3d& y_C, int e, Eigen::Matrix4d& J) const;
+  [[gnu::always_inline]] inline void add_jacobian_term(const Eigen::Vector3d& y_C, int e,
+                                                       Eigen::Matrix4d& J) const;
 
   BeamTyreParams p_;
   int n_;

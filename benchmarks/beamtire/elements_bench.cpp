@@ -1,10 +1,10 @@
 // The element-count benchmark: the thesis drop and pull scenarios (as examples/drop.toml
-// and examples/pull.toml: plane ground, dt = 1 ms; the drop loaded, see drop_text) with one physical tyre (the thesis's
-// 1080-element stiffnesses as distributed stiffnesses, tyre.stiffness = "distributed")
-// at N = 240 (60 x 4) and 360 x 3 refined by 2 both ways up to 1,105,920 elements, on
-// 1 and 2 threads. Each iteration runs `steps` steps of the engine's Simulation after
-// a few warm-up steps (setup and warm-up excluded). scripts/bench-elements.sh runs it
-// and writes benchmarks/results/elements.csv, elements.md and elements.png.
+// and examples/pull.toml: plane ground, dt = 1 ms; the drop loaded, see drop_text) with one
+// physical tyre (the thesis's 1080-element stiffnesses as distributed stiffnesses, tyre.stiffness =
+// "distributed") at N = 240 (60 x 4) and 360 x 3 refined by 2 both ways up to 1,105,920 elements,
+// on 1 and 2 threads. Each iteration runs `steps` steps of the engine's Simulation after a few
+// warm-up steps (setup and warm-up excluded). scripts/bench-elements.sh runs it and writes
+// benchmarks/results/elements.csv, elements.md and elements.png.
 //
 //   build/bin/bench_elements --benchmark_counters_tabular=true
 //
@@ -31,7 +31,7 @@ struct Size {
   int n_circ, n_lat, steps;
 };
 // Fewer steps at the large sizes keep the whole program within a few minutes.
-constexpr Size kSizes[] = {{60, 4, 400},    {360, 3, 400},   {720, 6, 200},   {1440, 12, 100},
+constexpr Size kSizes[] = {{60, 4, 400},   {360, 3, 400},  {720, 6, 200}, {1440, 12, 100},
                            {2880, 24, 40}, {5760, 48, 16}, {11520, 96, 8}};
 constexpr int kWarmup = 3;
 

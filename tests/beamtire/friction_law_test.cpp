@@ -231,6 +231,39 @@ TEST(KinematicLaw, ForcesMatchIndependentDenseNetSolve) {
   }
 }
 
+// While the contact set stays, a uniform prescribed displacement is answered by
+// scaling the last solution (the net is linear): it must equal the independent dense
+// solve at the new displacement, in both directions.
+TEST(KinematicLaw, ScaledReuseOnAnUnchangedContactSetMatchesDenseSolve) {
+  const BeamTyreParams p = net(48, 3);
+  BeamTyre tyre(p);
+  FrictionParams f = law_params(FrictionLawKind::kinematic);
+  KinematicLaw law(f, p, false);
+  tyre.set_tangential_law(&law);
+  RimPose pose = rolling(0.293, 0.8, 3.2);
+  pose.v_W.y() = 0.05;
+  EXPECT_EQ(tyre.evaluate(pose, kLevel, 1e-3).tangential_reused, 0);
+  // Same hub and spin angle (same contact set), other slips.
+  pose.omega_radps = 2.1;
+  pose.v_W.y() = -0.03;
+  const BeamResult& r = tyre.evaluate(pose, kLevel, 1e-3);
+  EXPECT_EQ(r.tangential_solves, 2);
+  EXPECT_EQ(r.tangential_reused, 2);
+  const std::vector<int> C = tyre.contact_elements();
+  const auto ft = dense_response(p, Dir::theta, C, law.u_theta_m());
+  const auto fz = dense_response(p, Dir::z, C, law.u_z_m());
+  for (std::size_t k = 0; k < C.size(); ++k) {
+    EXPECT_NEAR(tyre.net_force_N(Dir::theta, C[k]), ft[k], 1e-8 * std::abs(ft[k]) + 1e-10);
+    EXPECT_NEAR(tyre.net_force_N(Dir::z, C[k]), fz[k], 1e-8 * std::abs(fz[k]) + 1e-10);
+    EXPECT_EQ(tyre.u_m(Dir::theta, C[k]), law.u_theta_m());
+  }
+  // A lower hub grows the contact set: a full solve again.
+  const std::size_t before = C.size();
+  pose.p_W.z() -= 0.03;
+  EXPECT_EQ(tyre.evaluate(pose, kLevel, 1e-3).tangential_reused, 0);
+  EXPECT_GT(tyre.contact_elements().size(), before);
+}
+
 TEST(KinematicLaw, FreeRollingGivesNoTangentialForce) {
   for (FrictionLawKind k : {FrictionLawKind::kinematic, FrictionLawKind::coulomb}) {
     const BeamTyreParams p = net(120, 3);
