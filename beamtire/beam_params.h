@@ -65,11 +65,12 @@ struct BeamTyreParams {
   double green_tol = 1e-10;
   double solve_tol_m = 1e-13;  // (m) Gauss-Seidel stops when no element moves more
   int max_sweeps = 5000;       // safety cap of the line Gauss-Seidel iterations
-  // Free runs of the net solve with at least this many elements are solved in
-  // parallel (TreadNet::set_parallel_min_elements; same arithmetic as the serial
-  // run, so the results do not depend on it). Set by measurement (docs/benchmarks.md):
-  // below it an OpenMP region costs more than it saves on 2 cores.
-  long parallel_min_elements = 4096;
+  // Free runs of the net solve with at least this many elements (columns x N_l) are
+  // solved in parallel (TreadNet::set_parallel_min_elements; the serial arithmetic, so
+  // results do not depend on it). From bench_beamtire's BM_FreeRun on the 2-core
+  // development machine (docs/benchmarks.md): 2 threads overtake 1 between 12k and
+  // 49k elements per run there; a dedicated machine pays off earlier.
+  long parallel_min_elements = 16384;
 
   double h_circ_m() const;  // (m) element spacing around, 2 pi r_ref / N_c
   double h_lat_m() const;   // (m) element spacing across, b / N_l

@@ -56,8 +56,10 @@ def main():
 
     machine = (f"{ctx.get('num_cpus')} x {ctx.get('mhz_per_cpu')} MHz, {platform.system()} "
                f"{platform.release()}, load average {ctx.get('load_avg', ['?'])[0]:.2f} at start")
-    md = [f"Element-count benchmark, {ctx['date'][:10]} ({machine}; "
-          f"build {ctx.get('library_build_type', '?')} Google Benchmark).", "",
+    policy = os.environ.get("OMP_WAIT_POLICY", "default")
+    md = [f"Element-count benchmark, {ctx['date'][:16].replace('T', ' ')} UTC ({machine}; "
+          f"OMP_WAIT_POLICY={policy}). Wall times of one run; the 2-thread speed-up is the "
+          "ratio of the two rows.", "",
           "| scenario | N | threads | contact | ms/step | evals/step | ns/contact/eval | "
           "real-time factor | 2-thread speed-up | peak RSS MB |",
           "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]

@@ -14,9 +14,12 @@
 #include <benchmark/benchmark.h>
 #include <omp.h>
 
+#include <algorithm>
+#include <cstdint>
 #include <cstdio>
 #include <numbers>
 #include <string>
+#include <vector>
 
 #include "beamtire/beam_tyre.h"
 #include "beamtire/element_csv.h"
@@ -91,42 +94,51 @@ BENCHMARK(BM_EvaluateStatic)->Apply(resolutions);
 BENCHMARK(BM_EvaluateRolling)->Apply(resolutions);
 
 // The serial / parallel threshold of the net solve (BeamTyreParams::
-// parallel_min_elements): rolling evaluations with every window solved serially
-// (blocked = 0) or by the block-coloured sweeps (blocked = 1) on `threads` threads.
-// Counter win_elem: elements in the radial window. The threshold is the window size
-// above which blocked on 2 threads beats serial.
-//   build/bin/bench_beamtire --benchmark_filter=Threshold --benchmark_counters_tabular=true
-void BM_NetSolveThreshold(benchmark::State& state) {
-  const int nc = static_cast<int>(state.range(0)), nl = static_cast<int>(state.range(1));
-  const bool blocked = state.range(2) != 0;
+// parallel_min_elements): one free run of L columns x N_l layers between two held
+// columns (the halo of a patch), solved serially (parallel = 0) or by the parallel
+// free-run solve (parallel = 1) on `threads` threads. Counter run_elem = L N_l. The
+// threshold is the run size above which parallel on 2 threads beats serial.
+//   OMP_WAIT_POLICY=passive build/bin/bench_beamtire --benchmark_filter=FreeRun
+void BM_FreeRun(benchmark::State& state) {
+  const int L = static_cast<int>(state.range(0)), nl = static_cast<int>(state.range(1));
+  const bool parallel = state.range(2) != 0;
   const int threads = static_cast<int>(state.range(3));
   omp_set_num_threads(threads);
-  BeamTyreParams p = tyre_at(nc, nl);
-  p.parallel_min_elements = blocked ? 0 : (1L << 62);
-  BeamTyre tyre(p);
-  RimPose pose;
-  pose.p_W = Eigen::Vector3d(0.0, 0.0, p.r_ref_m - 0.010);
-  const double dphi = 10.0 * 1e-3 / (p.r_ref_m - 0.01);
-  tyre.evaluate(pose, kLevel, 0.0);
-  double win = 0;
-  for (auto _ : state) {
-    pose.phi_rad += dphi;
-    const BeamResult& r = tyre.evaluate(pose, kLevel, 0.0);
-    benchmark::DoNotOptimize(r.F_W.data());
-    win += static_cast<double>(r.window_columns) * nl;
+  const int nc = L + 8;
+  TreadNet net(nc, nl);
+  net.set_parallel_min_elements(parallel ? 0 : (1L << 62));
+  const DirectionStiffness s{100.0, 100.0, 5.0};  // soft: a long-range halo
+  const auto n = static_cast<std::size_t>(nc) * static_cast<std::size_t>(nl);
+  std::vector<std::uint8_t> type(n, kFree), active(n, 0);
+  std::vector<double> value(n, 0.0), u(n, 0.0), f(n, 0.0);
+  for (int j = 0; j < nl; ++j) {  // held columns 0 and L + 1
+    type[static_cast<std::size_t>(j)] = type[static_cast<std::size_t>((L + 1) * nl + j)] = kFixed;
+    value[static_cast<std::size_t>(j)] = 1e-3;
+    value[static_cast<std::size_t>((L + 1) * nl + j)] = 1e-3 * (1.0 + j);
   }
-  state.counters["win_elem"] = win / static_cast<double>(state.iterations());
-  state.SetLabel(std::string(blocked ? "blocked" : "serial") +
+  ColumnWindow w;
+  w.reset(nc);
+  std::vector<int> all;
+  for (int i = 0; i <= L + 1; ++i) all.push_back(i);
+  w.build(all, 0);
+  const NodeSpec spec{type.data(), value.data(), nullptr, active.data()};
+  for (auto _ : state) {
+    std::fill(u.begin(), u.end(), 0.0);  // cold start: two sweeps, one run each
+    const SolveStats st = net.solve(s, w, spec, u.data(), f.data(), 1e-13, 100);
+    benchmark::DoNotOptimize(st.sweeps);
+  }
+  state.counters["run_elem"] = static_cast<double>(L) * nl;
+  state.SetLabel(std::string(parallel ? "parallel" : "serial") +
                  " threads=" + std::to_string(threads));
   omp_set_num_threads(1);
 }
-void threshold_args(benchmark::internal::Benchmark* b) {
-  for (int k = 0; k < 5; ++k)  // 1080 ... 276,480 elements
-    for (int blocked = 0; blocked < 2; ++blocked)
-      for (int threads = 1; threads <= 2; ++threads) b->Args({360 << k, 3 << k, blocked, threads});
+void free_run_args(benchmark::internal::Benchmark* b) {
+  for (int nl : {12, 24, 48, 96})
+    for (int L : {32, 128, 512})
+      for (int parallel = 0; parallel < 2; ++parallel) b->Args({L, nl, parallel, 2});
   b->Unit(benchmark::kMicrosecond)->UseRealTime();
 }
-BENCHMARK(BM_NetSolveThreshold)->Apply(threshold_args);
+BENCHMARK(BM_FreeRun)->Apply(free_run_args);
 
 // Element CSV: all rows of a ~100k-element net (1040 x 96) per iteration.
 void csv(benchmark::State& state, bool to_file) {

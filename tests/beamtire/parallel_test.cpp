@@ -135,8 +135,7 @@ const char* name(Case c) {
                                : "drum";
 }
 
-// 2880 x 24 = 69,120 elements: over 2 * kSumChunk elements in contact, and the
-// tangential halo runs (192 columns x 24) exceed the default parallel threshold.
+// 2880 x 24 = 69,120 elements: over 2 * kSumChunk elements in contact.
 constexpr int kNc = 2880, kNl = 24;
 
 struct Regions {
@@ -167,12 +166,11 @@ void expect_bit_identical(const BeamTyreParams& p, Case c, bool expect_net_regio
 }
 
 TEST(BeamTyreParallel, OneAndTwoThreadsAreBitIdenticalAndTheParallelPathRuns) {
-  // The default threshold: the tangential solves of the rolling cases run in parallel.
+  // The default threshold: the chunked element loops run in parallel (the free runs
+  // of this net, at most 192 x 24 elements, stay below it).
   const BeamTyreParams p = tyre_at(kNc, kNl, BeamTyreParams{}.parallel_min_elements);
-  expect_bit_identical(p, Case::drop, false);
-  expect_bit_identical(p, Case::pull, true);
-  expect_bit_identical(p, Case::obstacle, true);
-  // Every free run in parallel: the radial solves too.
+  for (Case c : {Case::drop, Case::pull, Case::obstacle}) expect_bit_identical(p, c, false);
+  // Every free run in parallel: the radial and tangential solves too.
   const BeamTyreParams all = tyre_at(kNc, kNl, 0);
   for (Case c : {Case::drop, Case::pull, Case::obstacle}) expect_bit_identical(all, c, true);
   omp_set_num_threads(1);
