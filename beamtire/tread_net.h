@@ -114,7 +114,8 @@ class TreadNet {
   double solve_free_run_parallel(const DirectionStiffness& s, int i0, int L, const double* left,
                                  const double* right, const NodeSpec& spec, double* u,
                                  bool& changed);
-  std::vector<double> strip_c_;  // N: Thomas factors per mode of a parallel run
+  std::vector<double> strip_c_;      // N: Thomas factors per mode of a parallel run
+  std::vector<double> col_scratch_;  // threads x N_l: one column per thread
   long parallel_min_elements_ = 1L << 62;
 
   // Returns the largest |Δu| in the column; sets changed when the active set moved.

@@ -23,9 +23,14 @@ double TreadNet::solve_free_run_parallel(const DirectionStiffness& s, int i0, in
   auto col = [&](int k) { return ((i0 + k) % nc + nc) % nc; };
   double change = 0.0;
   bool moved = false;
+  const int threads = omp_get_max_threads();
+  if (col_scratch_.size() < static_cast<std::size_t>(threads) * nl)
+    col_scratch_.resize(static_cast<std::size_t>(threads) * nl);
+  double* const scratch = col_scratch_.data();
 #pragma omp parallel
   {
     parallel::note_region(parallel::Region::net_solve);
+    double* const vcol = scratch + static_cast<std::size_t>(omp_get_thread_num()) * nl;
     // Mode amplitudes of the right-hand side (as in solve_free_run).
 #pragma omp for schedule(static)
     for (int k = 0; k < L; ++k) {
@@ -66,15 +71,20 @@ double TreadNet::solve_free_run_parallel(const DirectionStiffness& s, int i0, in
         strip[km] = x;
       }
     }
-    // Back to the elements.
+    // Back to the elements (the same row-by-row accumulation as solve_free_run).
 #pragma omp for schedule(static) reduction(max : change) reduction(|| : moved)
     for (int k = 0; k < L; ++k) {
       const int i = col(k);
       const double* a = strip + static_cast<std::size_t>(k) * nl;
       double* uc = u + i * nl;
+      std::fill_n(vcol, nl, 0.0);
+      for (int m = 0; m < nl; ++m) {
+        const double am = a[m];
+        const double* pm = phi + static_cast<std::size_t>(m) * nl;
+        for (int j = 0; j < nl; ++j) vcol[j] += pm[j] * am;
+      }
       for (int j = 0; j < nl; ++j) {
-        double v = 0.0;
-        for (int m = 0; m < nl; ++m) v += phi[static_cast<std::size_t>(m * nl + j)] * a[m];
+        const double v = vcol[j];
         change = std::max(change, std::abs(v - uc[j]));
         uc[j] = v;
         const int e = i * nl + j;
