@@ -207,6 +207,43 @@ TEST(Run, NewtonFailureIsAnErrorByDefault) {
   fs::remove_all(out);
 }
 
+// run.json's tyre_stages_s: the beam tyre's stage timers, every stage present, the
+// ones the thesis pull exercises positive, soil 0 (no soil), and together not more
+// than the tyre's evaluation time the rig measured around them (plus commit, which may
+// re-evaluate); a model without stages writes none.
+TEST(Run, BeamTyreStageTimesAreInRunJson) {
+  const fs::path out = temp_dir("stages");
+  const char* env = std::getenv("BT_SOURCE_DIR");
+  const fs::path file = fs::path(env != nullptr ? env : BT_SOURCE_DIR) / "examples" / "pull.toml";
+  ScenarioDocument doc = ScenarioDocument::from_file(file.string());
+  doc.apply_override("scenario.duration_s=0.05");
+  RunOptions opt;
+  opt.out_dir = out.string();
+  std::ostringstream o, e;
+  ASSERT_EQ(run_scenario(doc, opt, o, e).exit_code, 0) << e.str();
+  const nlohmann::json j = nlohmann::json::parse(slurp(out / kRunJson));
+  const nlohmann::json& st = j.at("tyre_stages_s");
+  double sum = 0.0;
+  for (const char* k :
+       {"rays", "radial_solve", "tangential_solve", "friction_law", "wrench", "jacobian", "soil"}) {
+    ASSERT_TRUE(st.contains(k)) << k;
+    const double v = st.at(k).get<double>();
+    EXPECT_GE(v, 0.0) << k;
+    if (std::string(k) != "soil") {
+      EXPECT_GT(v, 0.0) << k;
+    }
+    sum += v;
+  }
+  EXPECT_EQ(st.at("soil").get<double>(), 0.0);
+  const nlohmann::json& tm = j.at("timings_s");
+  EXPECT_LE(sum, tm.at("tyre_evaluate").get<double>() + tm.at("commit").get<double>());
+  fs::remove_all(out);
+
+  ASSERT_EQ(run_text("[scenario]\nduration_s = 0.05\n", out).exit_code, 0);  // spring tyre
+  EXPECT_FALSE(nlohmann::json::parse(slurp(out / kRunJson)).contains("tyre_stages_s"));
+  fs::remove_all(out);
+}
+
 TEST(Run, BadInputExitsWithTwoAndWritesOnlyAFailedRunJson) {
   const fs::path out = temp_dir("badinput");
   const RunResult r = run_text("[rig]\nmass_kg = -3\n", out);
