@@ -686,7 +686,7 @@ void BeamTyre::add_jacobian_term(const Eigen::Vector3d& y_C, int e, Eigen::Matri
   const int deg = (j > 0) + (j < nl - 1);
   const Eigen::Map<const Eigen::Vector4d> be(b + 4 * ee);
   Eigen::Vector4d Ab = (k0_eff_ + 2.0 * kc + kl * deg) * be;
-  const int ip = (i + 1) % nc, im = (i + nc - 1) % nc;
+  const int ip = i + 1 == nc ? 0 : i + 1, im = i == 0 ? nc - 1 : i - 1;  // no division
   const auto ep = static_cast<std::size_t>(ip * nl + j), em = static_cast<std::size_t>(im * nl + j);
   if (contact_flag_[ep]) Ab -= kc * Eigen::Map<const Eigen::Vector4d>(b + 4 * ep);
   if (contact_flag_[em]) Ab -= kc * Eigen::Map<const Eigen::Vector4d>(b + 4 * em);
