@@ -42,6 +42,7 @@ void NewmarkIntegrator::initialize(NewmarkProblem& problem, double t0, const Eig
   t_ = t0;
   q_ = q0;
   v_ = v0;
+  have_prev_ = false;
   problem.force(t_, q_, v_, Q_, nullptr, nullptr);
   if (M_.rows() > 0) {
     lu_.compute(M_);
@@ -93,7 +94,12 @@ NewmarkStepReport NewmarkIntegrator::step(NewmarkProblem& problem, double dt) {
   const double gv = params_.gamma * dt;
   q_pred_ = q_ + dt * v_ + (dt * dt * (0.5 - params_.beta)) * a_;
   v_pred_ = v_ + (dt * (1.0 - params_.gamma)) * a_;
-  a_try_ = a_;  // the previous acceleration is the starting guess
+  // Starting guess: the acceleration extrapolated linearly from the last two steps.
+  if (have_prev_) {
+    a_try_ = 2.0 * a_ - a_prev_;
+  } else {
+    a_try_ = a_;
+  }
 
   bool have_jac = false;
   double res = residual(problem, t_new, dt, true, have_jac);
@@ -146,6 +152,8 @@ NewmarkStepReport NewmarkIntegrator::step(NewmarkProblem& problem, double dt) {
   t_ = t_new;
   q_ = q_try_;
   v_ = v_try_;
+  a_prev_ = a_;
+  have_prev_ = true;
   a_ = a_try_;
   Q_ = Q_try_;
   return rep;

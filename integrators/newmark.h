@@ -106,6 +106,8 @@ class NewmarkIntegrator {
   NewtonOptions newton_;
   double t_ = 0.0;
   Eigen::VectorXd q_, v_, a_, Q_;
+  Eigen::VectorXd a_prev_;  // acceleration of the step before (predictor)
+  bool have_prev_ = false;
   // Scratch (sized once).
   Eigen::VectorXd q_pred_, v_pred_, a_try_, q_try_, v_try_, R_, Q_try_, da_, R_fd_, Q_fd_, q_fd_,
       v_fd_;
