@@ -51,6 +51,7 @@
 
 #include "beamtire/beam_params.h"
 #include "beamtire/soil_contact.h"
+#include "beamtire/stage_timers.h"
 #include "beamtire/tangential_law.h"
 #include "beamtire/tread_net.h"
 #include "contact/ground.h"
@@ -89,10 +90,12 @@ struct BeamResult {
   // r_ref - r_rim the tip would be inside the rim: the model no longer applies.
   double max_deflection_m = 0.0;
   // Work counters of this evaluation.
-  int rays = 0;            // rays cast
-  int candidates = 0;      // elements whose ray meets the ground within r_ref
-  int window_columns = 0;  // columns in the radial solve
-  int sweeps = 0;          // line Gauss-Seidel sweeps of the radial solve
+  int rays = 0;               // rays cast
+  int candidates = 0;         // elements whose ray meets the ground within r_ref
+  int window_columns = 0;     // columns in the radial solve
+  int sweeps = 0;             // line Gauss-Seidel sweeps of the radial solve
+  int tangential_solves = 0;  // tangential net solves a friction law requested
+  int tangential_reused = 0;  // of which answered by scaling the last solution
   // On soil: normal-force weighted mean sinkage of the contact elements below the
   // undisturbed surface (m); 0 on rigid ground.
   double sinkage_m = 0.0;
@@ -190,6 +193,9 @@ class BeamTyre {
   // Contact elements of the last evaluation (global indices).
   const std::vector<int>& contact_elements() const { return contact_list_; }
 
+  // Wall time per stage, summed over every evaluation since construction.
+  const StageTimes& stage_times() const { return stages_; }
+
   // Bytes of per-element state allocated (all arrays sized with the net), divided by
   // nothing: the caller divides by size().
   std::size_t state_bytes() const;
@@ -200,8 +206,23 @@ class BeamTyre {
   void clear_stale(const ColumnWindow& old_w, const ColumnWindow& new_w, int dir);
   void solve_radial(double dt_s);
   void sum_wrench(const RimPose& pose);
+  // Adds contact element e's ground force and moment about the hub, and its weight in
+  // the centre of pressure and mean normal.
+  // (Inlined: called per contact element in the hot loops.)
+  [[gnu::always_inline]] inline void add_wrench_term(const RimPose& pose,
+                                                     const Eigen::Vector3d& y_C, int e,
+                                                     Eigen::Vector3d& F, Eigen::Vector3d& M,
+                                                     Eigen::Vector3d& cop, Eigen::Vector3d& nsum,
+                                                     double& wsum) const;
+  // Patch summary (centre of pressure, TYDEX W frame and loads, extent) from res_'s
+  // wrench and the normal-load-weighted sums.
+  void sum_patch(const RimPose& pose, const Eigen::Vector3d& cop, const Eigen::Vector3d& nsum,
+                 double wsum);
   void jacobian(const RimPose& pose, BeamJacobian& jac);
   void jacobian_soil(const RimPose& pose, BeamJacobian& jac);
+  // Adds contact element e's terms to dQ/dq (jac_b_ filled for the contact set).
+  [[gnu::always_inline]] inline void add_jacobian_term(const Eigen::Vector3d& y_C, int e,
+                                                       Eigen::Matrix4d& J) const;
 
   BeamTyreParams p_;
   int n_;
@@ -252,6 +273,7 @@ class BeamTyre {
   std::vector<int> live_cols_;  // columns with committed radial displacement (damping)
   std::vector<int> contact_list_;
 
+  StageTimes stages_;
   std::uint32_t eval_count_ = 0;
   RimPose pose_;
   double cphi_ = 1.0, sphi_ = 0.0;  // cos, sin of pose_.phi_rad

@@ -113,7 +113,23 @@ class TreadNet {
   double apply_row(const DirectionStiffness& s, const double* u_col, const double* u_prev_col,
                    const double* u_next_col, int j) const;
 
+  // Free runs (see above) of at least this many elements are solved in parallel
+  // (solve_free_run_parallel): the run's mode transforms split over its columns, its
+  // tridiagonal solves over its modes. Every number is computed by the same operations
+  // as in the serial run and the run's largest change is a max, so the result does not
+  // depend on the thread count nor on this threshold.
+  void set_parallel_min_elements(long n) { parallel_min_elements_ = n; }
+  long parallel_min_elements() const { return parallel_min_elements_; }
+
  private:
+  // The parallel form of solve_free_run (tread_net_parallel.cpp), same arguments.
+  double solve_free_run_parallel(const DirectionStiffness& s, int i0, int L, const double* left,
+                                 const double* right, const NodeSpec& spec, double* u,
+                                 bool& changed);
+  std::vector<double> strip_c_;      // N: Thomas factors per mode of a parallel run
+  std::vector<double> col_scratch_;  // threads x N_l: one column per thread
+  long parallel_min_elements_ = 1L << 62;
+
   // Returns the largest |Δu| in the column; sets changed when the active set moved.
   double relax_column(const DirectionStiffness& s, int i, const double* up, const double* un,
                       const NodeSpec& spec, double* u, double omega, bool& changed);

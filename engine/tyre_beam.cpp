@@ -179,4 +179,13 @@ void BeamTyreModel::fill_fields(ElementFields& f) const {
   }
 }
 
+std::vector<std::pair<std::string, double>> BeamTyreModel::stage_seconds() const {
+  const beamtire::StageTimes& t = tyre_.stage_times();
+  std::vector<std::pair<std::string, double>> v;
+  for (int k = 0; k < static_cast<int>(beamtire::Stage::count); ++k)
+    v.emplace_back(beamtire::kStageNames[static_cast<std::size_t>(k)],
+                   t.seconds[static_cast<std::size_t>(k)]);
+  return v;
+}
+
 }  // namespace bt::engine

@@ -120,6 +120,10 @@ class TyreModel {
 
   // Per-element rows, or null for models without elements.
   virtual const ElementRows* element_rows() const { return nullptr; }
+
+  // Wall time per internal stage of the model (name, seconds), summed over every
+  // evaluation since construction; empty for models without stages.
+  virtual std::vector<std::pair<std::string, double>> stage_seconds() const { return {}; }
 };
 
 }  // namespace bt::engine

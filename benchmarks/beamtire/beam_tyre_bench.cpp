@@ -12,10 +12,14 @@
 // rig's Newton iterations) and rolling (spin advances by 10 m/s x 1 ms per evaluation:
 // the patch moves over the net).
 #include <benchmark/benchmark.h>
+#include <omp.h>
 
+#include <algorithm>
+#include <cstdint>
 #include <cstdio>
 #include <numbers>
 #include <string>
+#include <vector>
 
 #include "beamtire/beam_tyre.h"
 #include "beamtire/element_csv.h"
@@ -88,6 +92,53 @@ void resolutions(benchmark::internal::Benchmark* b) {
 }
 BENCHMARK(BM_EvaluateStatic)->Apply(resolutions);
 BENCHMARK(BM_EvaluateRolling)->Apply(resolutions);
+
+// The serial / parallel threshold of the net solve (BeamTyreParams::
+// parallel_min_elements): one free run of L columns x N_l layers between two held
+// columns (the halo of a patch), solved serially (parallel = 0) or by the parallel
+// free-run solve (parallel = 1) on `threads` threads. Counter run_elem = L N_l. The
+// threshold is the run size above which parallel on 2 threads beats serial.
+//   OMP_WAIT_POLICY=passive build/bin/bench_beamtire --benchmark_filter=FreeRun
+void BM_FreeRun(benchmark::State& state) {
+  const int L = static_cast<int>(state.range(0)), nl = static_cast<int>(state.range(1));
+  const bool parallel = state.range(2) != 0;
+  const int threads = static_cast<int>(state.range(3));
+  omp_set_num_threads(threads);
+  const int nc = L + 8;
+  TreadNet net(nc, nl);
+  net.set_parallel_min_elements(parallel ? 0 : (1L << 62));
+  const DirectionStiffness s{100.0, 100.0, 5.0};  // soft: a long-range halo
+  const auto n = static_cast<std::size_t>(nc) * static_cast<std::size_t>(nl);
+  std::vector<std::uint8_t> type(n, kFree), active(n, 0);
+  std::vector<double> value(n, 0.0), u(n, 0.0), f(n, 0.0);
+  for (int j = 0; j < nl; ++j) {  // held columns 0 and L + 1
+    type[static_cast<std::size_t>(j)] = type[static_cast<std::size_t>((L + 1) * nl + j)] = kFixed;
+    value[static_cast<std::size_t>(j)] = 1e-3;
+    value[static_cast<std::size_t>((L + 1) * nl + j)] = 1e-3 * (1.0 + j);
+  }
+  ColumnWindow w;
+  w.reset(nc);
+  std::vector<int> all;
+  for (int i = 0; i <= L + 1; ++i) all.push_back(i);
+  w.build(all, 0);
+  const NodeSpec spec{type.data(), value.data(), nullptr, active.data()};
+  for (auto _ : state) {
+    std::fill(u.begin(), u.end(), 0.0);  // cold start: two sweeps, one run each
+    const SolveStats st = net.solve(s, w, spec, u.data(), f.data(), 1e-13, 100);
+    benchmark::DoNotOptimize(st.sweeps);
+  }
+  state.counters["run_elem"] = static_cast<double>(L) * nl;
+  state.SetLabel(std::string(parallel ? "parallel" : "serial") +
+                 " threads=" + std::to_string(threads));
+  omp_set_num_threads(1);
+}
+void free_run_args(benchmark::internal::Benchmark* b) {
+  for (int nl : {12, 24, 48, 96})
+    for (int L : {32, 128, 512})
+      for (int parallel = 0; parallel < 2; ++parallel) b->Args({L, nl, parallel, 2});
+  b->Unit(benchmark::kMicrosecond)->UseRealTime();
+}
+BENCHMARK(BM_FreeRun)->Apply(free_run_args);
 
 // Element CSV: all rows of a ~100k-element net (1040 x 96) per iteration.
 void csv(benchmark::State& state, bool to_file) {
