@@ -111,13 +111,17 @@ MfOutput MfModel::evaluate_impl(const MfInput& in, const MfOptions& opt, MfDetai
   const MfParams& p = p_;
   const bool v52 = p.version == MfVersion::kMf52;
   const bool lim = opt.limits;
-  const bool ts = opt.turn_slip;
+  // USE_MODE (mf_params.h): which slip forces; 5 turns the turn-slip factors on.
+  const MfSlipForces use = p.use_mode.slip;
+  const bool combined = use == MfSlipForces::kCombined || use == MfSlipForces::kCombinedTurnSlip;
+  const bool ts = opt.turn_slip || use == MfSlipForces::kCombinedTurnSlip;
 
   // Mirroring: a tyre mounted on the other side than it was fitted on sees alpha,
   // gamma and turn slip reversed, and returns Fy, Mx, Mz reversed.
   bool mirror = false;
   if (opt.mount == MfOptions::Mount::kLeft) mirror = p.side == TyreSide::kRight;
   if (opt.mount == MfOptions::Mount::kRight) mirror = p.side == TyreSide::kLeft;
+  if (p.use_mode.mirrored) mirror = !mirror;  // negative 5.x USE_MODE
   const double ms = mirror ? -1.0 : 1.0;
 
   // ---- inputs and limits ----------------------------------------------------------
@@ -192,9 +196,15 @@ MfOutput MfModel::evaluate_impl(const MfInput& in, const MfOptions& opt, MfDetai
   const double lmux_p = lmux_s;
   const double lmuy_p = lmuy_s;
   // MF 5.2 camber scalings (gamma_x, gamma_y, gamma_z); 1 in 6.x files.
-  const double gx = v52 ? gs * p.LGAX : gs;
+  // Book slip: gamma* = sin(gamma) enters only the equations the book writes with
+  // gamma* (Fy0, Kya, the Mz shifts, Et, Dr, combined-slip weights). It does not enter
+  // mu_x (4.E13 has gamma^2), nor the equations evaluated in their TNO form (Bt A58,
+  // Dt A60, s A56, Mx, My), which the TNO manual writes with gamma itself. gx, gz: the
+  // plain-gamma (TNO) forms; gy, gzs: the gamma* forms.
+  const double gx = v52 ? gamma * p.LGAX : gamma;
   const double gy = v52 ? gs * p.LGAY : gs;
-  const double gz = v52 ? gs * p.LGAZ : gs;
+  const double gzs = v52 ? gs * p.LGAZ : gs;
+  const double gz = v52 ? gamma * p.LGAZ : gamma;
 
   // ---- spin rate and effective rolling radius ---------------------------------------
   const double Cz_p = p.VERTICAL_STIFFNESS * (1.0 + p.PFZ1 * dpi);
@@ -322,26 +332,48 @@ MfOutput MfModel::evaluate_impl(const MfInput& in, const MfOptions& opt, MfDetai
   if (lim) Exa = std::min(Exa, 1.0);
   const double SHxa = p.RHX1;
   const double Bxa = (p.RBX1 + p.RBX3 * gs * gs) * cos_atan(p.RBX2 * kappa) * p.LXAL;
-  const double Gxa = mf_cos(Bxa, Cxa, Exa, as + SHxa) / mf_cos(Bxa, Cxa, Exa, SHxa);
-  const double Fx = Gxa * Fx0;
+  double Gxa = combined ? mf_cos(Bxa, Cxa, Exa, as + SHxa) / mf_cos(Bxa, Cxa, Exa, SHxa) : 1.0;
 
   // ---- combined slip Fy (4.E58-4.E67) -----------------------------------------------
   const double DVyk =
       muy * Fz * (p.RVY1 + p.RVY2 * dfz + p.RVY3 * gs) * cos_atan(p.RVY4 * as) * zeta[2];
-  const double SVyk = DVyk * std::sin(p.RVY5 * std::atan(p.RVY6 * kappa)) * p.LVYKA * smooth;
+  double SVyk =
+      combined ? DVyk * std::sin(p.RVY5 * std::atan(p.RVY6 * kappa)) * p.LVYKA * smooth : 0.0;
   const double SHyk = p.RHY1 + p.RHY2 * dfz;
   double Eyk = p.REY1 + p.REY2 * dfz;
   if (lim) Eyk = std::min(Eyk, 1.0);
   const double Cyk = p.RCY1;
   const double Byk = (p.RBY1 + p.RBY4 * gs * gs) * cos_atan(p.RBY2 * (as - p.RBY3)) * p.LYKA;
-  const double Gyk = mf_cos(Byk, Cyk, Eyk, kappa + SHyk) / mf_cos(Byk, Cyk, Eyk, SHyk);
+  double Gyk = combined ? mf_cos(Byk, Cyk, Eyk, kappa + SHyk) / mf_cos(Byk, Cyk, Eyk, SHyk) : 1.0;
+  if (combined && p.friction_ellipse) {
+    // FE_METHOD = 'YES' (PAC2002): the weighting functions are replaced by the friction
+    // ellipse. With the slips shifted to where the pure-slip forces vanish, kc = kappa +
+    // SHx + SVx/Kxk and sa = sin(alpha + SHy + SVy/Kya), and the friction used by the
+    // pure-slip forces, mx = |Fx0 - SVx|/Fz and my = |Fy0 - SVy|/Fz, of the peaks Dx/Fz and
+    // Dy/Fz, the combined forces lie on the ellipse through both peaks in the direction
+    // of the slip vector: Gx = |kc| / hypot(kc, mx sa Fz/Dy), Gy = |sa| / hypot(my kc Fz/Dx,
+    // sa). (Algebraically the Adams/Chrono form mu_c = 1/hypot(1/mu_act, tan(beta)/mu_max),
+    // tan(beta) = |sa|/|kc|, written to stay finite at zero slip.)
+    const double kc = kappa + SHx + SVx / plus_eps(Kxk);
+    const double sa = std::sin(as + SHy + SVy / Kyap);
+    const double mx = Fz > 0.0 ? std::abs(Fx0 - SVx) / Fz : 0.0;
+    const double my = Fz > 0.0 ? std::abs(Fy0 - SVy) / Fz : 0.0;
+    const double mxmax = Fz > 0.0 ? std::abs(Dx) / Fz : 0.0;
+    const double mymax = Fz > 0.0 ? std::abs(Dy) / Fz : 0.0;
+    const double hx = std::hypot(kc, mymax > 0.0 ? mx * sa / mymax : 0.0);
+    const double hy = std::hypot(mxmax > 0.0 ? my * kc / mxmax : 0.0, sa);
+    Gxa = hx > 0.0 ? std::abs(kc) / hx : 1.0;
+    Gyk = hy > 0.0 ? std::abs(sa) / hy : 1.0;
+    SVyk = 0.0;
+  }
+  const double Fx = Gxa * Fx0;
   const double Fy = Gyk * Fy0 + SVyk;
 
   // ---- aligning moment (4.E31-4.E49, combined 4.E71-4.E78; TNO form A54-A60) ---------
-  const double SHf = SHy + SVy / Kyap;                                      // (4.E38)
-  const double ar = as + SHf;                                               // (4.E37)
-  const double SHt = p.QHZ1 + p.QHZ2 * dfz + (p.QHZ3 + p.QHZ4 * dfz) * gz;  // (4.E35)
-  const double at = as + SHt;                                               // (4.E34)
+  const double SHf = SHy + SVy / Kyap;                                       // (4.E38)
+  const double ar = as + SHf;                                                // (4.E37)
+  const double SHt = p.QHZ1 + p.QHZ2 * dfz + (p.QHZ3 + p.QHZ4 * dfz) * gzs;  // (4.E35)
+  const double at = as + SHt;                                                // (4.E34)
   // TNO form (A58): (1 + QBZ4 gamma + QBZ5 |gamma|); the book (4.E40) has QBZ5|g|+QBZ6 g^2.
   const double Bt = (p.QBZ1 + p.QBZ2 * dfz + p.QBZ3 * dfz * dfz) *
                     (1.0 + p.QBZ4 * gz + p.QBZ5 * std::abs(gz)) * p.LKY / lmuy_s;
@@ -350,7 +382,7 @@ MfOutput MfModel::evaluate_impl(const MfInput& in, const MfOptions& opt, MfDetai
   const double Dt = (p.QDZ1 + p.QDZ2 * dfz) * (1.0 - p.PPZ1 * dpi) *
                     (1.0 + p.QDZ3 * gz + p.QDZ4 * gz * gz) * Fz_mz * (R0 / Fz0p) * p.LTR * zeta[5];
   double Et = (p.QEZ1 + p.QEZ2 * dfz + p.QEZ3 * dfz * dfz) *
-              (1.0 + (p.QEZ4 + p.QEZ5 * gz) * (2.0 / kPi) * std::atan(Bt * Ct * at));  // (4.E44)
+              (1.0 + (p.QEZ4 + p.QEZ5 * gzs) * (2.0 / kPi) * std::atan(Bt * Ct * at));  // (4.E44)
   if (lim) Et = std::min(Et, 1.0);
   const double Br = (p.QBZ9 * p.LKY / lmuy_s + p.QBZ10 * By * Cy) * zeta[6];  // (4.E45)
   if (ts) {
@@ -373,17 +405,18 @@ MfOutput MfModel::evaluate_impl(const MfInput& in, const MfOptions& opt, MfDetai
   const double Dr = Fz_mz * R0 *
                         ((p.QDZ6 + p.QDZ7 * dfz) * p.LRES * zeta[2] +
                          ((p.QDZ8 + p.QDZ9 * dfz) * (1.0 + p.PPZ2 * dpi) +
-                          (p.QDZ10 + p.QDZ11 * dfz) * std::abs(gz)) *
-                             gz * p.LKZC * zeta[0]) *
+                          (p.QDZ10 + p.QDZ11 * dfz) * std::abs(gzs)) *
+                             gzs * p.LKZC * zeta[0]) *
                         lmuy_s * sgn(Vx) * cos_as +
                     zeta[8] - 1.0;  // (4.E47)
   // Combined-slip equivalent angles, TNO form (A54, A55): atan(sqrt(tan^2 a + ...)).
-  const double kk = Kxk / Kyap * kappa;
+  const double kk = combined ? Kxk / Kyap * kappa : 0.0;  // uncombined: pure-slip Mz
   const double tar = std::tan(ar), tat = std::tan(at);
   const double ar_eq = std::atan(std::sqrt(tar * tar + kk * kk)) * sgn(ar);
   const double at_eq = std::atan(std::sqrt(tat * tat + kk * kk)) * sgn(at);
   // Moment arm of Fx, TNO form (A56): divided by Fz0, not Fz0'.
-  const double s = R0 * (p.SSZ1 + p.SSZ2 * (Fy / Fz0) + (p.SSZ3 + p.SSZ4 * dfz) * gz) * p.LS;
+  const double s =
+      !combined ? 0.0 : R0 * (p.SSZ1 + p.SSZ2 * (Fy / Fz0) + (p.SSZ3 + p.SSZ4 * dfz) * gz) * p.LS;
   // Residual moment (4.E75) as MF-Tyre evaluates it: without the cos(alpha') factor.
   const double Mzr =
       Dr * (Cr == 1.0 ? cos_atan(Br * ar_eq) : std::cos(Cr * std::atan(Br * ar_eq))) * smooth;
@@ -417,12 +450,13 @@ MfOutput MfModel::evaluate_impl(const MfInput& in, const MfOptions& opt, MfDetai
   const double fzr = Fz_mx / Fz0;
   const double Mx =
       R0 * Fz_mx * p.LMX *
-          (p.QSX1 * p.LVMX - p.QSX2 * gs * (1.0 + p.PPMX1 * dpi) + p.QSX3 * Fy / Fz0 +
+          (p.QSX1 * p.LVMX - p.QSX2 * gamma * (1.0 + p.PPMX1 * dpi) + p.QSX3 * Fy / Fz0 +
            (p.QSX4 == 0.0 ? 0.0
                           : p.QSX4 * std::cos(p.QSX5 * std::atan((p.QSX6 * fzr) * (p.QSX6 * fzr))) *
-                                std::sin(p.QSX7 * gs + p.QSX8 * std::atan(p.QSX9 * Fy / Fz0))) +
-           (p.QSX10 == 0.0 ? 0.0 : p.QSX10 * std::atan(p.QSX11 * fzr) * gs)) +
-      R0 * p.LMX * (Fy * (p.QSX13 + p.QSX14 * std::abs(gs)) - Fz_mx * p.QSX12 * gs * std::abs(gs));
+                                std::sin(p.QSX7 * gamma + p.QSX8 * std::atan(p.QSX9 * Fy / Fz0))) +
+           (p.QSX10 == 0.0 ? 0.0 : p.QSX10 * std::atan(p.QSX11 * fzr) * gamma)) +
+      R0 * p.LMX *
+          (Fy * (p.QSX13 + p.QSX14 * std::abs(gamma)) - Fz_mx * p.QSX12 * gamma * std::abs(gamma));
 
   // ---- rolling resistance moment, TNO form (A48); MF 5.2 form for 5.2 files --------
   const double vr = Vx / V0;
@@ -434,7 +468,7 @@ MfOutput MfModel::evaluate_impl(const MfInput& in, const MfOptions& opt, MfDetai
   } else {
     My = -R0 * Fz0 * p.LMY *
          (p.QSY1 + p.QSY2 * Fx / Fz0 + p.QSY3 * std::abs(vr) + p.QSY4 * vr * vr * vr * vr +
-          (p.QSY5 + p.QSY6 * fzy) * gs * gs) *
+          (p.QSY5 + p.QSY6 * fzy) * gamma * gamma) *
          (Fz_my > 0.0
               ? std::pow(fzy, p.QSY7) * (p.QSY8 == 0.0 ? 1.0 : std::pow(press / p.NOMPRES, p.QSY8))
               : 0.0);
@@ -539,7 +573,7 @@ MfOutput MfModel::evaluate_impl(const MfInput& in, const MfOptions& opt, MfDetai
     // when the file does not give it.
     sigx = (p.PTX1 + p.PTX2 * dfz) * std::exp(-p.PTX3 * dfz) * p.LSGKP * R0 * Fz / Fz0;
     sigy = (p.PTY2 != 0.0 ? p.PTY1 * std::sin(2.0 * std::atan(Fz / (p.PTY2 * Fz0p))) : 0.0) *
-           (1.0 - p.PKY3 * std::abs(gy)) * R0 * p.LFZO * p.LSGAL;
+           (1.0 - p.PKY3 * std::abs(gamma * p.LGAY)) * R0 * p.LFZO * p.LSGAL;
     if (Cxs == 0.0 && sigx > 0.0) Cxs = std::abs(Kxk / sigx);
     if (Cys == 0.0 && sigy > 0.0) Cys = std::abs(Kya / sigy);
   } else {
@@ -547,12 +581,15 @@ MfOutput MfModel::evaluate_impl(const MfInput& in, const MfOptions& opt, MfDetai
     sigy = Cys > 0.0 ? std::abs(Kya / Cys) : 0.0;
   }
 
+  // USE_MODE 0/1/2: only the channels the mode names are evaluated, the others are 0.
+  const bool lon = use != MfSlipForces::kNone && use != MfSlipForces::kLateral;
+  const bool lat = use != MfSlipForces::kNone && use != MfSlipForces::kLongitudinal;
   MfOutput o;
-  o.Fx_N = Fx;
-  o.Fy_N = ms * Fy;
-  o.Mx_Nm = ms * Mx;
-  o.My_Nm = My;
-  o.Mz_Nm = ms * Mz;
+  o.Fx_N = lon ? Fx : 0.0;
+  o.Fy_N = lat ? ms * Fy : 0.0;
+  o.Mx_Nm = lat ? ms * Mx : 0.0;
+  o.My_Nm = lon ? My : 0.0;
+  o.Mz_Nm = lat ? ms * Mz : 0.0;
   o.Re_m = Re;
   o.rho_m = rho;
   o.Rl_m = Rl;

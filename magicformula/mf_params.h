@@ -29,6 +29,35 @@ enum class MfVersion { kMf52, kMf61, kMf62 };
 // evaluated mirrored (alpha, gamma, phi_t, Fy, Mx, Mz change sign), see MfOptions.
 enum class TyreSide { kLeft, kRight };
 
+// Which slip forces the file's USE_MODE asks for (MF-Tyre/Adams numbering: the units
+// digit of USE_MODE). Steady state:
+//  kNone: 0, Fz only (no Magic Formula forces or moments)
+//  kLongitudinal: 1, Fx and My only (pure slip)
+//  kLateral: 2, Fy, Mx, Mz only (pure slip)
+//  kUncombined: 3, all channels, pure-slip forces (no combined-slip weighting)
+//  kCombined: 4, all channels, combined slip
+//  kCombinedTurnSlip: 5 (MF 6.x numbering only), combined slip with turn slip
+enum class MfSlipForces {
+  kNone,
+  kLongitudinal,
+  kLateral,
+  kUncombined,
+  kCombined,
+  kCombinedTurnSlip
+};
+
+// USE_MODE as read. Two numberings exist: MF 5.x/PAC2002 files give [-]1x (tens digit
+// 1 = relaxation, sign - = mirrored characteristics); MF 6.x files give three digits
+// (dynamics 1-5, contact method 1-5, slip forces 0-5), e.g. 124. See mf_tir_reader.cpp.
+struct MfUseMode {
+  int value = 4;       // USE_MODE as given (4 when absent)
+  bool given = false;  // the file had USE_MODE
+  MfSlipForces slip = MfSlipForces::kCombined;
+  bool mirrored = false;  // 5.x negative USE_MODE: characteristics mirrored
+  int dynamics = 1;       // 1 steady state, 2 relaxation (5.x +10, 6.x 2/3), 4-5 rigid ring
+  int contact = 1;        // 6.x contact method (all reduce to flat-road point contact here)
+};
+
 constexpr double kMfNoLimit = std::numeric_limits<double>::infinity();
 
 // One coefficient-table lookup entry (also used by the reader to fill the struct).
@@ -48,6 +77,10 @@ struct MfParams {
   std::string property_file_format;  // PROPERTY_FILE_FORMAT as given ('' if absent)
   std::string source_file;           // path the parameters were read from
   TyreSide side = TyreSide::kLeft;   // TYRESIDE ('LEFT', or 'UNKNOWN'/absent → LEFT)
+  MfUseMode use_mode;                // USE_MODE: which slip forces are evaluated
+  // FE_METHOD = 'YES' (PAC2002 files): combined slip by the friction-ellipse method
+  // from the pure-slip forces instead of the weighting functions G (mf_model.cpp).
+  bool friction_ellipse = false;
 
   // --- [MODEL] -------------------------------------------------------------------
   double LONGVL = 16.7;  // (m/s) reference speed V0 of the measurements

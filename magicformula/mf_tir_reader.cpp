@@ -363,6 +363,53 @@ void read_table(const TirDocument& doc, const char* section, double lf, double f
   }
 }
 
+// USE_MODE and FE_METHOD of [MODEL]: honoured where they change a steady-state
+// evaluation, refused with the reason where this engine does not implement them.
+void read_use_mode(const TirDocument& doc, MfParams& p) {
+  const std::string& file = doc.file;
+  if (const TirValue* v = doc.value("MODEL", "USE_MODE")) {
+    const double x = number_of(doc, "MODEL", "USE_MODE", *v);
+    const int m = static_cast<int>(x);
+    auto bad = [&](const std::string& why) {
+      fail_at(file, v->line, "[MODEL] USE_MODE: " + v->text + ": " + why);
+    };
+    if (x != m) bad("expected an integer");
+    MfUseMode& u = p.use_mode;
+    u.value = m;
+    u.given = true;
+    const int a = m < 0 ? -m : m;
+    int slip = 0;
+    if (a < 100) {
+      // MF 5.x / PAC2002 numbering: units digit 0-4, +10 relaxation, negative mirrored.
+      slip = a % 10;
+      const int tens = a / 10;
+      if (slip > 4) bad("slip-force digit must be 0-4 in the MF 5.x numbering");
+      if (tens > 1) bad("tens digit must be 0 (steady state) or 1 (relaxation)");
+      u.dynamics = tens == 1 ? 2 : 1;
+      u.mirrored = m < 0;
+    } else {
+      // MF 6.x numbering: dynamics, contact method, slip forces (e.g. 124). Every
+      // contact method reduces to the single-point flat-road contact in a steady-state
+      // evaluation; the motorcycle contour (MC_CONTOUR_A/B) is refused separately.
+      if (m < 0 || a > 999) bad("expected three digits in the MF 6.x numbering (e.g. 124)");
+      u.dynamics = a / 100;
+      u.contact = (a / 10) % 10;
+      slip = a % 10;
+      if (u.dynamics < 1 || u.dynamics > 5) bad("dynamics digit must be 1-5");
+      if (u.contact < 1 || u.contact > 5) bad("contact-method digit must be 1-5");
+    }
+    u.slip = static_cast<MfSlipForces>(slip);
+  }
+  if (const TirValue* v = doc.value("MODEL", "FE_METHOD")) {
+    const std::string s = upper(trim(v->text));
+    if (s == "YES") {
+      p.friction_ellipse = true;
+    } else if (s != "NO" && !s.empty()) {
+      fail_at(file, v->line, "[MODEL] FE_METHOD: expected 'YES' or 'NO', got '" + v->text + "'");
+    }
+  }
+}
+
 }  // namespace
 
 MfParams params_from_tir(const TirDocument& doc) {
@@ -421,6 +468,8 @@ MfParams params_from_tir(const TirDocument& doc) {
               "[MODEL] TYRESIDE: expected 'LEFT' or 'RIGHT', got '" + side->text + "'");
     }
   }
+
+  read_use_mode(doc, p);
 
   // Numeric fields.
   for (const auto& f : MfParams::fields()) {
@@ -484,6 +533,16 @@ MfParams params_from_tir(const TirDocument& doc) {
   check_range("LONG_SLIP_RANGE", "KPUMIN", p.KPUMIN, "KPUMAX", p.KPUMAX);
   check_range("SLIP_ANGLE_RANGE", "ALPMIN", p.ALPMIN, "ALPMAX", p.ALPMAX);
   check_range("INCLINATION_ANGLE_RANGE", "CAMMIN", p.CAMMIN, "CAMMAX", p.CAMMAX);
+  // The motorcycle contour moves the contact point of a cambered tyre across the
+  // tread; this engine evaluates the flat-tread single-point contact only.
+  for (const char* key : {"MC_CONTOUR_A", "MC_CONTOUR_B"}) {
+    if (*p.find(key) != 0.0) {
+      fail_at(file, where("VERTICAL", key),
+              std::string("[VERTICAL] ") + key +
+                  ": motorcycle contour (round cross-section contact) is not implemented; "
+                  "only MC_CONTOUR_A = MC_CONTOUR_B = 0 is supported");
+    }
+  }
   return p;
 }
 

@@ -57,8 +57,13 @@ def mf(B, C, D, E, x):
     return D * math.sin(C * math.atan(B * x - E * (B * x - math.atan(B * x))))
 
 
-def evaluate(p, v52, Fz, kappa, alpha, gamma, Vx, press, omega):
+def evaluate(p, v52, Fz, kappa, alpha, gamma, Vx, press, omega, book=False):
+    """book: alpha* = tan(alpha) sgn(Vx), gamma* = sin(gamma) (Pacejka 2012, 4.E3-4.E4) in
+    the equations the book writes with them; the TNO forms (Bt, Dt, s, Mx, My) and
+    mu_x (4.E13) keep gamma itself."""
     eps = 1e-6
+    a_s = math.tan(alpha) * sign(Vx) if book else alpha
+    g_s = math.sin(gamma) if book else gamma
     Fz0 = p.FNOMIN
     Fz0p = p.LFZO * Fz0
     dfz = (Fz - Fz0p) / Fz0p
@@ -72,8 +77,9 @@ def evaluate(p, v52, Fz, kappa, alpha, gamma, Vx, press, omega):
     lmuy = p.LMUY
     g = gamma
     gx = g * (p.LGAX if v52 else 1.0)
-    gy = g * (p.LGAY if v52 else 1.0)
-    gz = g * (p.LGAZ if v52 else 1.0)
+    gy = g_s * (p.LGAY if v52 else 1.0)
+    gz = g * (p.LGAZ if v52 else 1.0)  # TNO forms
+    gzs = g_s * (p.LGAZ if v52 else 1.0)  # book forms
 
     # Fx0
     Cx = p.PCX1 * p.LCX
@@ -103,7 +109,7 @@ def evaluate(p, v52, Fz, kappa, alpha, gamma, Vx, press, omega):
             SVyg = Fz * (p.PVY3 + p.PVY4 * dfz) * gam * p.LKYC * lmuy
             SHy = (p.PHY1 + p.PHY2 * dfz) * p.LHY + (Kyg0 * gam - SVyg) / (Kya + eps * sign(Kya))
             SVy = Fz * (p.PVY1 + p.PVY2 * dfz) * p.LVY * lmuy + SVyg
-        ay = alpha + SHy
+        ay = a_s + SHy
         Cy = p.PCY1 * p.LCY
         muy = (p.PDY1 + p.PDY2 * dfz) * (1 + p.PPY3 * dpi + p.PPY4 * dpi**2) * (1 - p.PDY3 * gam**2) * lmuy
         Dy = muy * Fz
@@ -114,7 +120,7 @@ def evaluate(p, v52, Fz, kappa, alpha, gamma, Vx, press, omega):
     Fy0, y = fy0(gy)
 
     # combined
-    Bxa = (p.RBX1 + p.RBX3 * g**2) * math.cos(math.atan(p.RBX2 * kappa)) * p.LXAL
+    Bxa = (p.RBX1 + p.RBX3 * g_s**2) * math.cos(math.atan(p.RBX2 * kappa)) * p.LXAL
     Cxa = p.RCX1
     Exa = min(p.REX1 + p.REX2 * dfz, 1.0)
     SHxa = p.RHX1
@@ -122,36 +128,36 @@ def evaluate(p, v52, Fz, kappa, alpha, gamma, Vx, press, omega):
     def gfun(B, C, E, x):
         return math.cos(C * math.atan(B * x - E * (B * x - math.atan(B * x))))
 
-    Gxa = gfun(Bxa, Cxa, Exa, alpha + SHxa) / gfun(Bxa, Cxa, Exa, SHxa)
+    Gxa = gfun(Bxa, Cxa, Exa, a_s + SHxa) / gfun(Bxa, Cxa, Exa, SHxa)
     Fx = Gxa * Fx0
 
     def gyk(gam):
-        Byk = (p.RBY1 + p.RBY4 * gam**2) * math.cos(math.atan(p.RBY2 * (alpha - p.RBY3))) * p.LYKA
+        Byk = (p.RBY1 + p.RBY4 * gam**2) * math.cos(math.atan(p.RBY2 * (a_s - p.RBY3))) * p.LYKA
         Cyk = p.RCY1
         Eyk = min(p.REY1 + p.REY2 * dfz, 1.0)
         SHyk = p.RHY1 + p.RHY2 * dfz
         return gfun(Byk, Cyk, Eyk, kappa + SHyk) / gfun(Byk, Cyk, Eyk, SHyk)
 
-    DVyk = y["muy"] * Fz * (p.RVY1 + p.RVY2 * dfz + p.RVY3 * g) * math.cos(math.atan(p.RVY4 * alpha))
+    DVyk = y["muy"] * Fz * (p.RVY1 + p.RVY2 * dfz + p.RVY3 * g_s) * math.cos(math.atan(p.RVY4 * a_s))
     SVyk = DVyk * math.sin(p.RVY5 * math.atan(p.RVY6 * kappa)) * p.LVYKA
-    Gyk = gyk(g)
+    Gyk = gyk(g_s)
     Fy = Gyk * Fy0 + SVyk
 
     # Mz
     Kya = y["Kya"]
     Kyap = Kya + eps * sign(Kya)
     SHf = y["SHy"] + y["SVy"] / Kyap
-    ar = alpha + SHf
-    SHt = p.QHZ1 + p.QHZ2 * dfz + (p.QHZ3 + p.QHZ4 * dfz) * gz
-    at = alpha + SHt
+    ar = a_s + SHf
+    SHt = p.QHZ1 + p.QHZ2 * dfz + (p.QHZ3 + p.QHZ4 * dfz) * gzs
+    at = a_s + SHt
     Bt = (p.QBZ1 + p.QBZ2 * dfz + p.QBZ3 * dfz**2) * (1 + p.QBZ4 * gz + p.QBZ5 * abs(gz)) * p.LKY / lmuy
     Ct = p.QCZ1
     Dt = (p.QDZ1 + p.QDZ2 * dfz) * (1 - p.PPZ1 * dpi) * (1 + p.QDZ3 * gz + p.QDZ4 * gz**2) * Fz * (R0 / Fz0p) * p.LTR
-    Et = min((p.QEZ1 + p.QEZ2 * dfz + p.QEZ3 * dfz**2) * (1 + (p.QEZ4 + p.QEZ5 * gz) * (2 / math.pi) * math.atan(Bt * Ct * at)), 1.0)
+    Et = min((p.QEZ1 + p.QEZ2 * dfz + p.QEZ3 * dfz**2) * (1 + (p.QEZ4 + p.QEZ5 * gzs) * (2 / math.pi) * math.atan(Bt * Ct * at)), 1.0)
     Br = p.QBZ9 * p.LKY / lmuy + p.QBZ10 * y["By"] * y["Cy"]
     Dr = (Fz * R0 * ((p.QDZ6 + p.QDZ7 * dfz) * p.LRES
-                     + ((p.QDZ8 + p.QDZ9 * dfz) * (1 + p.PPZ2 * dpi) + (p.QDZ10 + p.QDZ11 * dfz) * abs(gz)) * gz * p.LKZC)
-          * lmuy * sign(Vx) * math.cos(alpha))
+                     + ((p.QDZ8 + p.QDZ9 * dfz) * (1 + p.PPZ2 * dpi) + (p.QDZ10 + p.QDZ11 * dfz) * abs(gzs)) * gzs * p.LKZC)
+          * lmuy * sign(Vx) * math.cos(a_s))
     r = (Kxk / Kyap) * kappa
     ar_eq = math.atan(math.sqrt(math.tan(ar) ** 2 + r**2)) * sign(ar)
     at_eq = math.atan(math.sqrt(math.tan(at) ** 2 + r**2)) * sign(at)
@@ -185,8 +191,16 @@ def evaluate(p, v52, Fz, kappa, alpha, gamma, Vx, press, omega):
     Cz = p.VERTICAL_STIFFNESS * (1 + p.PFZ1 * dpi)
     Re = Romega - Fz0 / Cz * (p.DREFF * math.atan(p.BREFF * Fz / Fz0) + p.FREFF * Fz / Fz0)
 
+    # Lateral relaxation length: MF 5.2 PTY law (plain gamma); 6.x Kya / Cy (Besselink 2010)
+    if v52:
+        sigy = (p.PTY1 * math.sin(2 * math.atan(Fz / (p.PTY2 * Fz0p))) * (1 - p.PKY3 * abs(g * p.LGAY))
+                * R0 * p.LFZO * p.LSGAL)
+    else:
+        Cy_s = p.LATERAL_STIFFNESS * (1 + p.PCFY1 * dfz + p.PCFY2 * dfz**2) * (1 + p.PCFY3 * dpi)
+        sigy = abs(Kya / Cy_s)
+
     return dict(Fx=Fx, Fy=Fy, Mz=Mz, Mx=Mx, My=My, Kxk=Kxk, Kya=Kya, mux=mux, muy=y["muy"],
-                t=t, Mzr=Mzr, Re=Re, Fx0=Fx0, Fy0=Fy0)
+                t=t, Mzr=Mzr, Re=Re, Fx0=Fx0, Fy0=Fy0, sigy=sigy)
 
 
 def main():
@@ -196,12 +210,34 @@ def main():
         ("MagicFormula62_Parameters.tir", False, (7500.0, -0.08, -0.04, -0.02, 12.0, 280000.0, 33.0)),
         ("MagicFormula52_Parameters.tir", True, (4000.0, 0.03, -0.06, 0.05, 25.0, 0.0, 65.0)),
     ]
+    if len(sys.argv) > 2 and sys.argv[2] == "--camber":
+        camber_sweep(d, cases)
+        return
     for name, v52, args in cases:
         p = P(read_tir(f"{d}/{name}"))
         r = evaluate(p, v52, *args)
         print(f"// {name}: Fz, kappa, alpha, gamma, Vx, p, omega = {args}")
         for k, val in r.items():
             print(f"  {{\"{k}\", {val!r}}},")
+
+
+CAMBER_CHANNELS = ("Fx", "Fy", "Mz", "Mx", "My", "mux", "muy", "t", "Mzr", "sigy")
+CAMBER_SWEEP = (-0.08, -0.04, 0.02, 0.06, 0.1)
+
+
+def camber_sweep(d, cases):
+    """Camber sweeps at each case's slip point, TNO (alpha, gamma) and book (alpha*, gamma*)
+    slip, printed as C++ rows {file, book, gamma, {channels...}} for mf_reference_test.cpp."""
+    print("// channels: " + ", ".join(CAMBER_CHANNELS))
+    for name, v52, args in cases:
+        p = P(read_tir(f"{d}/{name}"))
+        for book in (False, True):
+            for gam in CAMBER_SWEEP:
+                a = list(args)
+                a[3] = gam
+                r = evaluate(p, v52, *a, book=book)
+                vals = ", ".join(repr(r[k]) for k in CAMBER_CHANNELS)
+                print(f'    {{"{name}", {str(book).lower()}, {gam!r}, {{{vals}}}}},')
 
 
 if __name__ == "__main__":

@@ -142,7 +142,10 @@ TEST(MfIdentities, SymmetricSetGivesOddCurves) {
 TEST(MfIdentities, CombinedWeightsAreOneAtZeroOfTheOtherSlip) {
   for (const auto& f : all_files()) {
     SCOPED_TRACE(f);
-    const MfModel m(load_tir(f));
+    MfParams prm = load_tir(f);
+    // The weighting functions G (FE_METHOD files are tested in mf_use_mode_test.cpp).
+    prm.friction_ellipse = false;
+    const MfModel m(prm);
     const double Fz = m.params().FNOMIN;
     for (double s : {-0.3, -0.05, 0.02, 0.15}) {
       MfDetail dx;
