@@ -18,6 +18,7 @@ find_package(fcl 0.7 REQUIRED)           # imported target `fcl` (see fcl-notes.
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(Ceres REQUIRED)         # Ceres::ceres: least squares for `beamtire mf-fit`
 
 # Common compile options for every target of the project.
 add_library(bt_options INTERFACE)

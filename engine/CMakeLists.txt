@@ -5,6 +5,7 @@ add_library(bt_engine
   tyre_model.cpp
   cli_run.cpp
   cli_mf.cpp
+  cli_mf_fit.cpp
   ground_factory.cpp
   tyre_factory.cpp
   friction_factory.cpp
@@ -22,7 +23,7 @@ add_library(bt_engine
   tree_format.cpp
 )
 target_link_libraries(bt_engine PUBLIC bt_options bt_integrators bt_contact bt_terrain
-                      bt_beamtire bt_magicformula tomlplusplus::tomlplusplus CLI11::CLI11
+                      bt_beamtire bt_magicformula bt_mf_fit tomlplusplus::tomlplusplus CLI11::CLI11
                       OpenMP::OpenMP_CXX)
 
 # The built-in default scenario is the text of examples/drop.toml, compiled in at build

@@ -11,6 +11,8 @@ namespace bt::engine {
 CLI::App* register_run_command(CLI::App& app, int& exit_code);
 // `beamtire mf-eval` and `beamtire mf-curves` (cli_mf.cpp).
 void register_mf_commands(CLI::App& app, int& exit_code);
+// `beamtire mf-fit` (cli_mf_fit.cpp); registered by register_mf_commands.
+void register_mf_fit_command(CLI::App& app, int& exit_code);
 // `beamtire slip-sweep` (slip_sweep.cpp).
 void register_slip_sweep_command(CLI::App& app, int& exit_code);
 

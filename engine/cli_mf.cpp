@@ -415,6 +415,7 @@ void register_mf_commands(CLI::App& app, int& exit_code) {
     cmd->callback(
         [a, c, &exit_code]() { exit_code = guarded([&]() { return run_curves(*a, *c); }); });
   }
+  register_mf_fit_command(app, exit_code);
 }
 
 }  // namespace bt::engine

@@ -4,7 +4,7 @@
 set -euo pipefail
 pkgs=(build-essential cmake pkg-config libeigen3-dev libfcl-dev libccd-dev
       libtomlplusplus-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev
-      clang-format nlohmann-json3-dev)
+      clang-format nlohmann-json3-dev libceres-dev python3-numpy python3-matplotlib)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
