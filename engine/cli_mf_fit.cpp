@@ -271,6 +271,18 @@ std::string g(double v, int digits = 8) {
   return buf;
 }
 
+}  // namespace
+
+// The Python that has the Debian python3-matplotlib: $BT_PYTHON, else /usr/bin/python3
+// (a pyenv or venv python3 earlier in PATH usually lacks it), else python3.
+std::string python_command() {
+  if (const char* p = std::getenv("BT_PYTHON")) return p;
+  if (std::filesystem::exists("/usr/bin/python3")) return "/usr/bin/python3";
+  return "python3";
+}
+
+namespace {
+
 struct FitArgs {
   std::string data, version, start, out, report, columns;
   int max_iterations = 100;
@@ -385,8 +397,8 @@ int run_fit(const FitArgs& a) {
     }
     write_text(a.report + "/fit_points.csv", s);
     if (!a.no_plots) {
-      const std::string cmd = "python3 \"" + std::string(BT_SOURCE_DIR) +
-                              "/scripts/plot_mf.py\" fit \"" + a.report + "\"";
+      const std::string cmd = python_command() + " \"" + std::string(BT_SOURCE_DIR) +
+                              "/scripts/plot_mf.py\" fit \"" + a.report + "\" > /dev/null";
       if (std::system(cmd.c_str()) != 0) {
         std::cerr << "mf-fit: warning: plots not made (" << cmd
                   << " failed; needs python3-matplotlib); the CSV report is complete\n";

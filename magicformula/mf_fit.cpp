@@ -166,6 +166,13 @@ const std::vector<GroupDef>& group_defs() {
         {{"RVY4", kAlways}, kAll},
         {{"RVY5", kAlways}, kAll},
         {{"RVY6", kAlways}, kAll}}},
+      {"Mz combined",
+       MfChannel::kMz,
+       true,
+       {{{"SSZ1", kAlways}, kAll},
+        {{"SSZ2", kAlways}, kAll},
+        {{"SSZ3", kCamber}, kAll},
+        {{"SSZ4", kCamber | kLoad}, kAll}}},
   };
   return g;
 }
@@ -518,8 +525,11 @@ MfFitResult fit_mf(const std::vector<MfMeasurement>& data, const MfParams& start
       if (!std::isfinite(measured(m, g.channel))) continue;
       const bool has_k = std::abs(m.in.kappa) > opt.pure_slip_tol;
       const bool has_a = std::abs(m.in.alpha_rad) > opt.pure_slip_tol;
-      const bool ok =
-          g.combined ? (has_k && has_a) : (g.channel == MfChannel::kFx ? !has_a : !has_k);
+      // Pure slip: the rows without the other slip. Combined slip: the rows with the
+      // other slip (for Fx the alpha sweeps too, where Fx is Gxa Fx0 at kappa = 0; for Fy
+      // and Mz the kappa sweeps, where kappa alone gives side force and moment).
+      const bool other = g.channel == MfChannel::kFx ? has_a : has_k;
+      const bool ok = g.combined == other;
       if (ok) rows.push_back(&m);
     }
     rep.points = rows.size();
@@ -629,8 +639,12 @@ MfFitResult fit_mf(const std::vector<MfMeasurement>& data, const MfParams& start
 
   // The fitted file: the start's ranges replaced by the data's.
   MfParams out = p;
-  out.friction_ellipse = start.friction_ellipse && res.groups.back().points == 0 &&
-                         res.groups[res.groups.size() - 2].points == 0;
+  out.friction_ellipse = start.friction_ellipse;
+  for (const auto& gr : res.groups) {
+    if (gr.name == "Fx combined" || gr.name == "Fy combined") {
+      if (gr.fitted) out.friction_ellipse = false;  // the fitted weights replace it
+    }
+  }
   out.use_mode = start.use_mode;
   if (!data.empty()) {
     auto range = [&](double MfInput::*f, double& lo, double& hi) {

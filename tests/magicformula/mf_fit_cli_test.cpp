@@ -1,0 +1,165 @@
+// `beamtire mf-fit` end to end: a data file with other column names and units (kN,
+// degrees, percent) read through --columns, bad rows skipped and counted in the report,
+// the fitted .tir loads and reproduces the generating curves; missing columns and bad
+// maps are refused with file, line and the column named.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+#include <string>
+
+#include "magicformula/mf_model.h"
+#include "magicformula/mf_tir_reader.h"
+
+namespace bt::mf {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string src_dir() {
+  const char* s = std::getenv("BT_SOURCE_DIR");
+  return s ? s : BT_SOURCE_DIR;
+}
+
+struct CliResult {
+  int status = 0;
+  std::string err;
+};
+
+CliResult run(const std::string& args) {
+  const fs::path err = fs::temp_directory_path() / ("mf_fit_err_" + std::to_string(::getpid()));
+  const std::string cmd = std::string(BT_BEAMTIRE_EXE) + " " + args + " 2>" + err.string();
+  const int rc = std::system(cmd.c_str());
+  CliResult r;
+  r.status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  std::ifstream f(err);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  r.err = ss.str();
+  fs::remove(err);
+  return r;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+class MfFitCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir = fs::temp_directory_path() / ("mf_fit_cli_" + std::to_string(::getpid()));
+    fs::create_directories(dir);
+    gen = load_tir(src_dir() + "/examples/tir/MagicFormula61_Parameters.tir");
+    // Lateral sweeps at three loads, as a test rig logs them: load in kN, slip angle in
+    // degrees, slip ratio in percent, side force in kN, aligning moment in N m.
+    const MfModel m(gen);
+    std::ofstream f(dir / "rig.csv");
+    f << "FZ,SA,SR,IA,P,V,FY,MZ\n";
+    unsigned seed = 7;
+    auto noise = [&]() {  // deterministic +-1 % (uniform)
+      seed = seed * 1103515245u + 12345u;
+      return 0.02 * (((seed >> 8) & 0xffff) / 65535.0 - 0.5);
+    };
+    for (double fz : {3000.0, 6000.0, 9000.0}) {
+      for (int i = 0; i <= 24; ++i) {
+        MfInput in;
+        in.Fz_N = fz;
+        in.alpha_rad = (-12.0 + i) * std::numbers::pi / 180.0;
+        in.Vx_mps = 16.7;
+        in.p_Pa = gen.NOMPRES;
+        const MfOutput o = m.evaluate_forces(in);
+        f << fz / 1000.0 << "," << -12.0 + i << ",0,0," << gen.NOMPRES << ",16.7,"
+          << o.Fy_N * (1 + noise()) / 1000.0 << "," << o.Mz_Nm * (1 + noise()) << "\n";
+      }
+    }
+    f << "nan,1,0,0,260000,16.7,1,1\n";     // NaN load
+    f << "5000,2,0,0,260000,16.7,,1\n";     // empty cell
+    f << "0,3,0,0,260000,16.7,1,1\n";       // no load
+    f << "5000,abc,0,0,260000,16.7,1,1\n";  // malformed
+    std::ofstream map(dir / "map.toml");
+    map << "[columns]\n"
+           "Fz_N = { name = \"FZ\", unit = \"kN\" }\n"
+           "alpha_rad = { name = \"SA\", unit = \"deg\" }\n"
+           "kappa = { name = \"SR\", unit = \"%\" }\n"
+           "gamma_rad = { name = \"IA\", unit = \"deg\" }\n"
+           "p_Pa = \"P\"\n"
+           "Vx_mps = \"V\"\n"
+           "Fy_N = { name = \"FY\", unit = \"kN\" }\n"
+           "Mz_Nm = \"MZ\"\n";
+  }
+  void TearDown() override { fs::remove_all(dir); }
+  fs::path dir;
+  MfParams gen;
+};
+
+TEST_F(MfFitCli, MappedColumnsBadRowsAndReport) {
+  const std::string args = (dir / "rig.csv").string() + " --version 61 --start " + src_dir() +
+                           "/examples/tir/MagicFormula61_Parameters.tir --out " +
+                           (dir / "fit.tir").string() + " --columns " +
+                           (dir / "map.toml").string() + " --report " + (dir / "rep").string();
+  const CliResult r = run("mf-fit " + args);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("4 skipped: 2 NaN, 1 Fz <= 0, 1 malformed"), std::string::npos) << r.err;
+  EXPECT_EQ(slurp(dir / "rep" / "fit_rows.csv"),
+            "skipped_nan,skipped_fz,skipped_malformed,rows\n2,1,1,75\n");
+  const std::string errs = slurp(dir / "rep" / "fit_errors.csv");
+  EXPECT_NE(errs.find("Fy_N,3000,25,"), std::string::npos) << errs;
+  EXPECT_NE(errs.find("Mz_Nm,9000,25,"), std::string::npos) << errs;
+  EXPECT_TRUE(fs::exists(dir / "rep" / "fit_Fy_N.png"));
+  EXPECT_FALSE(fs::exists(dir / "fit.tir.partial"));
+  // The fitted file loads and gives the generating side force (units converted right).
+  const MfParams fit = load_tir((dir / "fit.tir").string());
+  EXPECT_EQ(fit.version, MfVersion::kMf61);
+  const MfModel a(gen), b(fit);
+  for (double deg : {-10.0, -3.0, 1.0, 6.0, 11.0}) {
+    MfInput in;
+    in.Fz_N = 6000.0;
+    in.alpha_rad = deg * std::numbers::pi / 180.0;
+    in.Vx_mps = 16.7;
+    const double ref = a.evaluate_forces(in).Fy_N;
+    EXPECT_NEAR(b.evaluate_forces(in).Fy_N, ref, 0.01 * 6000.0) << deg;
+  }
+  EXPECT_NEAR(fit.ALPMAX, 12.0 * std::numbers::pi / 180.0, 1e-12);  // data range
+}
+
+TEST_F(MfFitCli, MissingColumnIsRefused) {
+  // Without the map the rig's names are not found: refused, naming the column.
+  const CliResult r = run("mf-fit " + (dir / "rig.csv").string() + " --version 61 --out " +
+                          (dir / "fit.tir").string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("rig.csv:1: missing column 'Fz_N'"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--columns"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "fit.tir"));
+}
+
+TEST_F(MfFitCli, NoMeasuredChannelAndBadMapAreRefused) {
+  {
+    std::ofstream f(dir / "in.csv");
+    f << "Fz_N,kappa,alpha_rad\n4000,0,0.1\n";
+  }
+  CliResult r = run("mf-fit " + (dir / "in.csv").string() + " --version 52 --out " +
+                    (dir / "fit.tir").string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("no measured channel"), std::string::npos) << r.err;
+  {
+    std::ofstream map(dir / "bad.toml");
+    map << "[columns]\nFz_N = \"FZ\"\nalpha_rad = { name = \"SA\", unit = \"grad\" }\n";
+  }
+  r = run("mf-fit " + (dir / "rig.csv").string() + " --version 61 --out " +
+          (dir / "fit.tir").string() + " --columns " + (dir / "bad.toml").string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("bad.toml:3: [columns] alpha_rad.unit: unknown unit"), std::string::npos)
+      << r.err;
+}
+
+}  // namespace
+}  // namespace bt::mf
