@@ -217,6 +217,15 @@ double CoordinateMotion::acceleration(double t) const {
   return (rate - ramp_from) / ramp_duration_s;
 }
 
+double RigParams::yaw_at(double t) const {
+  if (yaw_table_t_s.empty()) return yaw_rad;
+  if (t <= yaw_table_t_s.front()) return yaw_table_rad.front();
+  if (t >= yaw_table_t_s.back()) return yaw_table_rad.back();
+  const std::size_t k = table_segment(yaw_table_t_s, t);
+  const double u = (t - yaw_table_t_s[k]) / (yaw_table_t_s[k + 1] - yaw_table_t_s[k]);
+  return yaw_table_rad[k] + u * (yaw_table_rad[k + 1] - yaw_table_rad[k]);
+}
+
 RigParams read_rig(SectionReader& rig, ScenarioKind kind) {
   RigParams p;
   p.mass_kg = rig.number("mass_kg", p.mass_kg, Range::positive());
@@ -226,6 +235,39 @@ RigParams read_rig(SectionReader& rig, ScenarioKind kind) {
   p.drive_torque_Nm = rig.number("drive_torque_Nm", p.drive_torque_Nm);
   p.yaw_rad = kDeg * rig.number("yaw_deg", 0.0, Range::closed(-90.0, 90.0));
   p.camber_rad = kDeg * rig.number("camber_deg", 0.0, Range::closed(-45.0, 45.0));
+  {
+    // [rig.yaw] times_s, angles_deg: the heading as a table of time (steering input).
+    SectionReader ys = rig.section("yaw");
+    p.yaw_table_t_s = ys.number_list("times_s", 2);
+    const std::vector<double> deg = ys.number_list("angles_deg", 2);
+    if (p.yaw_table_t_s.empty() != deg.empty()) {
+      ys.fail(deg.empty() ? "angles_deg" : "times_s",
+              "is required: the yaw table needs both "
+              "times_s and angles_deg");
+    }
+    if (!deg.empty()) {
+      if (rig.has("yaw_deg")) rig.fail("yaw_deg", "is not used with a [rig.yaw] table");
+      if (deg.size() != p.yaw_table_t_s.size()) {
+        ys.fail("angles_deg", "must have as many values as times_s (" +
+                                  std::to_string(p.yaw_table_t_s.size()) + "), has " +
+                                  std::to_string(deg.size()));
+      }
+      if (p.yaw_table_t_s.front() < 0.0) ys.fail("times_s", "must start at t >= 0");
+      for (std::size_t k = 1; k < p.yaw_table_t_s.size(); ++k) {
+        if (!(p.yaw_table_t_s[k] > p.yaw_table_t_s[k - 1])) {
+          ys.fail("times_s", "must be strictly increasing (element " + std::to_string(k) + ")");
+        }
+      }
+      for (std::size_t k = 0; k < deg.size(); ++k) {
+        if (!(std::abs(deg[k]) <= 90.0)) {
+          ys.fail("angles_deg", "element " + std::to_string(k) + " must be in [-90, 90]");
+        }
+        p.yaw_table_rad.push_back(kDeg * deg[k]);
+      }
+      p.yaw_rad = p.yaw_table_rad.front();
+    }
+    ys.finish();
+  }
   p.settle = rig.boolean("settle", kind != ScenarioKind::drop);
   const auto defaults = kind_defaults(kind);
   for (int i = 0; i < 4; ++i) {
@@ -290,7 +332,7 @@ RimState Rig::rim_state(double t, const Eigen::VectorXd& qf, const Eigen::Vector
   r.v_W = Eigen::Vector3d(v[0], v[1], v[2]);
   r.phi_rad = q[3];
   r.omega_radps = v[3];
-  r.yaw_rad = p_.yaw_rad;
+  r.yaw_rad = p_.yaw_at(t);
   r.camber_rad = p_.camber_rad;
   return r;
 }

@@ -46,12 +46,18 @@ struct CoordinateMotion {
 };
 
 struct RigParams {
-  double mass_kg = 25.0;                    // (kg) carried by free x, y, z
-  double spin_inertia_kgm2 = 1.0;           // (kg m^2) about the spin axis, for free phi
-  double gravity_mps2 = 9.81;               // (m/s^2) along -z
-  double extra_load_N = 0.0;                // (N) constant extra downward load on the hub
-  double drive_torque_Nm = 0.0;             // (N m) about the spin axis; > 0 drives forward
-  double yaw_rad = 0.0;                     // (rad) prescribed heading of the wheel plane
+  double mass_kg = 25.0;           // (kg) carried by free x, y, z
+  double spin_inertia_kgm2 = 1.0;  // (kg m^2) about the spin axis, for free phi
+  double gravity_mps2 = 9.81;      // (m/s^2) along -z
+  double extra_load_N = 0.0;       // (N) constant extra downward load on the hub
+  double drive_torque_Nm = 0.0;    // (N m) about the spin axis; > 0 drives forward
+  double yaw_rad = 0.0;            // (rad) prescribed heading of the wheel plane
+  // [rig.yaw] table: heading piecewise linear through (yaw_table_t_s[k],
+  // yaw_table_rad[k]), held outside the first and last knot (a steering input). Empty:
+  // the constant yaw_rad.
+  std::vector<double> yaw_table_t_s;
+  std::vector<double> yaw_table_rad;
+  double yaw_at(double t_s) const;
   double camber_rad = 0.0;                  // (rad) prescribed inclination
   bool settle = false;                      // start z at static equilibrium under the weight
   std::array<CoordinateMotion, 4> q;        // x, y, z, phi

@@ -177,5 +177,69 @@ TEST(RigTable, MagicFormulaManoeuvreAInOneRun) {
   EXPECT_LT(std::abs(sim.rim().v_W.x()), 0.05);
 }
 
+// [rig.yaw]: the heading of the wheel plane as a piecewise-linear table of time.
+TEST(RigYawTable, InterpolatesHoldsAndDrivesTheRim) {
+  auto s = make(R"(
+[scenario]
+kind = "drop"
+duration_s = 1.0
+dt_s = 0.01
+[rig.yaw]
+times_s = [0.2, 0.4, 0.8]
+angles_deg = [0.0, 2.0, -4.0]
+)");
+  const RigParams& p = s->rig_params();
+  const double d = M_PI / 180.0;
+  EXPECT_DOUBLE_EQ(p.yaw_at(0.0), 0.0);
+  EXPECT_NEAR(p.yaw_at(0.3), 1.0 * d, 1e-15);
+  EXPECT_NEAR(p.yaw_at(0.6), -1.0 * d, 1e-15);
+  EXPECT_NEAR(p.yaw_at(5.0), -4.0 * d, 1e-15);
+  while (!s->done()) {
+    s->step();
+    ASSERT_NEAR(s->rim().yaw_rad, p.yaw_at(s->t()), 1e-15) << "t = " << s->t();
+  }
+}
+
+TEST(RigYawTable, BadTablesAreErrorsWithFileLineAndKey) {
+  const std::string head = "[scenario]\nkind = \"drop\"\n[rig]\n";
+  EXPECT_EQ(error_of(head + "yaw_deg = 1.0\n[rig.yaw]\ntimes_s = [0.0, 1.0]\nangles_deg = [0.0, "
+                            "1.0]\n"),
+            "table_test.toml:4: key 'rig.yaw_deg': is not used with a [rig.yaw] table");
+  EXPECT_EQ(error_of(head + "[rig.yaw]\ntimes_s = [0.0, 1.0]\nangles_deg = [0.0, 1.0, 2.0]\n"),
+            "table_test.toml:6: key 'rig.yaw.angles_deg': must have as many values as times_s "
+            "(2), has 3");
+  EXPECT_EQ(error_of(head + "[rig.yaw]\ntimes_s = [0.0, 1.0]\nangles_deg = [0.0, 95.0]\n"),
+            "table_test.toml:6: key 'rig.yaw.angles_deg': element 1 must be in [-90, 90]");
+  EXPECT_NE(error_of(head + "[rig.yaw]\ntimes_s = [0.0, 1.0]\n").find("angles_deg"),
+            std::string::npos);
+}
+
+// Manoeuvre B with a steering input in one run (examples/mf_manoeuvre_b.toml): the side
+// force follows the tabled yaw with the relaxation lag, changes sign with it, and at
+// constant yaw settles to the steady-state value of the same slip angle.
+TEST(RigYawTable, MagicFormulaManoeuvreBInOneRun) {
+  const char* env = std::getenv("BT_SOURCE_DIR");
+  const fs::path dir = fs::path(env != nullptr ? env : BT_SOURCE_DIR) / "examples";
+  ScenarioDocument doc = ScenarioDocument::from_file((dir / "mf_manoeuvre_b.toml").string());
+  SimulationOptions opt;
+  opt.scenario_dir = dir.string();
+  Simulation sim(doc, opt);
+  double fy_ramp = 0, fy_hold = 0, fy_hold_early = 0, fy_neg = 0, fy_end = 0;
+  while (!sim.done()) {
+    sim.step();
+    const double t = sim.t(), fy = sim.tyre_output().F_W.y();
+    if (std::abs(t - 2.25) < 1e-9) fy_ramp = fy;       // yaw 1.5 deg, rising
+    if (std::abs(t - 2.6) < 1e-9) fy_hold_early = fy;  // 0.1 s after reaching 3 deg
+    if (std::abs(t - 3.45) < 1e-9) fy_hold = fy;       // 0.95 s at 3 deg
+    if (std::abs(t - 4.0) < 1e-9) fy_neg = fy;         // at -3 deg
+    if (std::abs(t - 6.0) < 1e-9) fy_end = fy;         // back at 0 for 1.5 s
+  }
+  EXPECT_GT(fy_hold, 1500.0);  // yaw +3 deg: alpha = -3 deg, side force toward +y
+  EXPECT_LT(fy_ramp, 0.6 * fy_hold);
+  EXPECT_LT(fy_hold_early, fy_hold);         // still building up (relaxation)
+  EXPECT_LT(fy_neg, -0.5 * fy_hold);         // reversed with the steering
+  EXPECT_NEAR(fy_end, 0.0, 0.01 * fy_hold);  // relaxed back to zero
+}
+
 }  // namespace
 }  // namespace bt::engine

@@ -9,6 +9,7 @@
 
 #include "magicformula/mf_model.h"
 #include "magicformula/mf_tir_reader.h"
+#include "magicformula/tire_file.h"
 
 namespace bt::mf {
 namespace {
@@ -201,6 +202,48 @@ TEST(MfFrictionEllipse, CombinedForcesLieOnTheEllipseThroughThePeaks) {
     last = d.Gyk;
   }
   EXPECT_LT(last, 0.5);
+}
+
+}  // namespace
+}  // namespace bt::mf
+
+namespace bt::mf {
+namespace {
+
+// The side force at zero slip angle and camber of the thesis file (the straight-line
+// acceleration/braking example): with the file's own shift scalings (lambda_Hy =
+// lambda_Vy = 1) it is the ply-steer/conicity offset, Fy = Dy sin(Cy atan(By SHy - Ey
+// (By SHy - atan(By SHy)))) + SVy, about -233 N at 4000 N; with the shift coefficients
+// zeroed it vanishes; with the example's lambda_Hy = lambda_Vy = 0 what remains under
+// drive is only the kappa-induced side force SVyk.
+TEST(MfZeroSlipSideForce, IsThePlySteerConicityOffset) {
+  const char* src = std::getenv("BT_SOURCE_DIR");
+  const std::string path =
+      std::string(src ? src : BT_SOURCE_DIR) + "/examples/thesis_205_60R15.tire";
+  MfParams p = load_tire_file(path).params;
+  EXPECT_EQ(p.LHY, 0.0);
+  EXPECT_EQ(p.LVY, 0.0);
+  p.LHY = p.LVY = 1.0;
+  MfInput in;
+  in.Fz_N = 4000.0;
+  in.Vx_mps = 13.3;
+  MfDetail d;
+  const MfOutput o = MfModel(p).evaluate(in, {}, &d);
+  const double bx = d.By * d.SHy;
+  const double closed =
+      d.Dy_N * std::sin(d.Cy * std::atan(bx - d.Ey * (bx - std::atan(bx)))) + d.SVy_N;
+  EXPECT_NEAR(o.Fy_N, closed, 1e-9 * std::abs(closed));
+  EXPECT_NEAR(o.Fy_N, -233.4, 0.5);
+  MfParams none = p;
+  none.PHY1 = none.PHY2 = none.PVY1 = none.PVY2 = 0.0;
+  EXPECT_NEAR(MfModel(none).evaluate(in).Fy_N, 0.0, 1e-9);
+  // The example's file under drive: only SVyk.
+  const MfParams ex = load_tire_file(path).params;
+  in.kappa = 0.007;
+  MfDetail dk;
+  const MfOutput ok = MfModel(ex).evaluate(in, {}, &dk);
+  EXPECT_NEAR(ok.Fy_N, dk.SVyk_N, 1e-9);
+  EXPECT_GT(std::abs(ok.Fy_N), 10.0);
 }
 
 }  // namespace
