@@ -68,6 +68,7 @@ mf::MfOutput evaluate_point(const mf::MfModel& model, const PropertyFile& f, con
 
 struct MfCommonArgs {
   std::string tir;
+  std::vector<std::string> tirs;  // mf-curves: several files
   std::string output;
   bool turn_slip = false;
   bool no_limits = false;
@@ -85,11 +86,20 @@ mf::MfOptions options_of(const MfCommonArgs& a) {
   return o;
 }
 
-void add_common(CLI::App* cmd, MfCommonArgs& a) {
-  cmd->add_option("tir", a.tir,
-                  "Tyre property file (.tir: PAC2002, MF 5.2, 6.1, 6.2; .tire: the thesis format)")
-      ->required()
-      ->check(CLI::ExistingFile);
+void add_common(CLI::App* cmd, MfCommonArgs& a, bool several = false) {
+  if (several) {
+    cmd->add_option("tir", a.tirs,
+                    "Tyre property files (.tir: PAC2002, MF 5.2, 6.1, 6.2; .tire: the thesis "
+                    "format), one or more")
+        ->required()
+        ->check(CLI::ExistingFile);
+  } else {
+    cmd->add_option(
+           "tir", a.tir,
+           "Tyre property file (.tir: PAC2002, MF 5.2, 6.1, 6.2; .tire: the thesis format)")
+        ->required()
+        ->check(CLI::ExistingFile);
+  }
   cmd->add_option("--output,-o", a.output, "Output CSV file")->required();
   cmd->add_flag("--turn-slip", a.turn_slip, "Evaluate the turn-slip (zeta) factors from phit");
   cmd->add_flag("--no-limits", a.no_limits,
@@ -301,40 +311,29 @@ int run_eval(const MfCommonArgs& a, const std::string& input) {
 }
 
 struct CurveArgs {
-  std::string sweep = "alpha";
+  std::vector<std::string> sweeps = {"alpha"};
+  std::vector<double> pressures;
   std::vector<double> fz;
   double from = std::nan("");
   double to = std::nan("");
   int n = 101;
-  double kappa = 0.0, alpha = 0.0, gamma = 0.0, phit = 0.0, vx = 0.0, p = 0.0;
+  double kappa = 0.0, alpha = 0.0, gamma = 0.0, phit = 0.0, vx = 0.0;
 };
 
-int run_curves(const MfCommonArgs& a, const CurveArgs& c) {
-  const PropertyFile file = load_property_file(a.tir);
+// One file's curves: for each pressure, each sweep and each load. Appends rows with
+// the mf-eval columns and then tyre (file name without folder) and sweep.
+std::size_t append_curves(const std::string& path, const MfCommonArgs& a, const CurveArgs& c,
+                          std::string& out) {
+  const PropertyFile file = load_property_file(path);
   const mf::MfModel model(file.params);
   const mf::MfParams& p = model.params();
   const mf::MfOptions opt = options_of(a);
+  const std::string tyre = std::filesystem::path(path).filename().string();
   // Default sweep ranges: the file's validity range where finite, else a classic span.
   auto pick = [](double v, double file_v, double def) {
     if (std::isfinite(v)) return v;
     return std::isfinite(file_v) ? file_v : def;
   };
-  double lo = 0.0, hi = 0.0;
-  int which = 0;
-  if (c.sweep == "kappa") {
-    which = 1;
-    lo = pick(c.from, p.KPUMIN, -1.0);
-    hi = pick(c.to, p.KPUMAX, 1.0);
-  } else if (c.sweep == "alpha") {
-    which = 2;
-    lo = pick(c.from, std::max(p.ALPMIN, -0.35), -0.35);
-    hi = pick(c.to, std::min(p.ALPMAX, 0.35), 0.35);
-  } else {
-    which = 3;
-    lo = pick(c.from, p.CAMMIN, -0.1);
-    hi = pick(c.to, p.CAMMAX, 0.1);
-  }
-  if (!(hi > lo)) throw std::runtime_error("mf-curves: --to must be greater than --from");
   std::vector<double> loads = c.fz;
   if (loads.empty()) loads = {0.5 * p.FNOMIN, p.FNOMIN, 1.5 * p.FNOMIN};
   for (double fz : loads) {
@@ -342,21 +341,55 @@ int run_curves(const MfCommonArgs& a, const CurveArgs& c) {
       throw std::runtime_error("mf-curves: --fz: loads must be finite and >= 0");
     }
   }
+  std::vector<double> pressures = c.pressures;
+  if (pressures.empty()) pressures = {p.INFLPRES};  // written as the pressure used
   const double vx = c.vx != 0.0 ? c.vx : p.LONGVL;
-  std::string out = header_line();
-  for (double fz : loads) {
-    for (int i = 0; i < c.n; ++i) {
-      const double x = lo + (hi - lo) * i / (c.n - 1);
-      double v[kNumInputs] = {fz, c.kappa, c.alpha, c.gamma, c.phit, vx, c.p, 0.0};
-      v[which] = x;
-      const mf::MfOutput r = evaluate_point(model, file, input_of(v), opt);
-      check_finite(r, "mf-curves: Fz " + fmt(fz) + ", " + c.sweep + " " + fmt(x));
-      append_row(out, v, r);
+  std::size_t curves = 0;
+  for (double pr : pressures) {
+    for (const std::string& sweep : c.sweeps) {
+      double lo = 0.0, hi = 0.0;
+      int which = 0;
+      if (sweep == "kappa") {
+        which = 1;
+        lo = pick(c.from, p.KPUMIN, -1.0);
+        hi = pick(c.to, p.KPUMAX, 1.0);
+      } else if (sweep == "alpha") {
+        which = 2;
+        lo = pick(c.from, std::max(p.ALPMIN, -0.35), -0.35);
+        hi = pick(c.to, std::min(p.ALPMAX, 0.35), 0.35);
+      } else {
+        which = 3;
+        lo = pick(c.from, p.CAMMIN, -0.1);
+        hi = pick(c.to, p.CAMMAX, 0.1);
+      }
+      if (!(hi > lo)) throw std::runtime_error("mf-curves: --to must be greater than --from");
+      for (double fz : loads) {
+        ++curves;
+        for (int i = 0; i < c.n; ++i) {
+          const double x = lo + (hi - lo) * i / (c.n - 1);
+          double v[kNumInputs] = {fz, c.kappa, c.alpha, c.gamma, c.phit, vx, pr, 0.0};
+          v[which] = x;
+          const mf::MfOutput r = evaluate_point(model, file, input_of(v), opt);
+          check_finite(r, "mf-curves: " + tyre + ": Fz " + fmt(fz) + ", " + sweep + " " + fmt(x));
+          append_row(out, v, r);
+          out.back() = ',';
+          out += tyre + "," + sweep + "\n";
+        }
+      }
     }
   }
+  return curves;
+}
+
+int run_curves(const MfCommonArgs& a, const CurveArgs& c) {
+  std::string out = header_line();
+  out.back() = ',';
+  out += "tyre,sweep\n";
+  std::size_t curves = 0;
+  for (const std::string& path : a.tirs) curves += append_curves(path, a, c, out);
   write_atomically(a.output, out);
-  std::cerr << "mf-curves: " << loads.size() << " curves x " << c.n << " points of " << c.sweep
-            << " -> " << a.output << "\n";
+  std::cerr << "mf-curves: " << a.tirs.size() << " file(s), " << curves << " curves x " << c.n
+            << " points -> " << a.output << "\n";
   return 0;
 }
 
@@ -395,10 +428,13 @@ void register_mf_commands(CLI::App& app, int& exit_code) {
     auto c = std::make_shared<CurveArgs>();
     CLI::App* cmd = app.add_subcommand(
         "mf-curves",
-        "Force/moment-slip curves of the steady-state Magic Formula (plot data): sweeps one\n"
-        "of kappa, alpha, gamma for each load; same columns as mf-eval.");
-    add_common(cmd, *a);
-    cmd->add_option("--sweep", c->sweep, "Swept input: kappa, alpha (rad) or gamma (rad)")
+        "Force/moment-slip curves of the steady-state Magic Formula (plot data) of one or\n"
+        "more tyre files: for each file, pressure, swept input and load one curve; the\n"
+        "mf-eval columns, then tyre (file name) and sweep. Plots: scripts/plot_mf.py curves.");
+    add_common(cmd, *a, true);
+    cmd->add_option("--sweep", c->sweeps,
+                    "Swept input(s): kappa, alpha (rad), gamma (rad); e.g. alpha,kappa")
+        ->delimiter(',')
         ->check(CLI::IsMember({"kappa", "alpha", "gamma"}));
     cmd->add_option("--fz", c->fz, "Vertical loads in N (default 0.5, 1, 1.5 x FNOMIN)")
         ->delimiter(',');
@@ -410,8 +446,11 @@ void register_mf_commands(CLI::App& app, int& exit_code) {
     cmd->add_option("--gamma", c->gamma, "Fixed gamma (rad) when not swept");
     cmd->add_option("--phit", c->phit, "Turn slip (1/m), with --turn-slip");
     cmd->add_option("--vx", c->vx, "Speed (m/s; default: the file's LONGVL)");
-    cmd->add_option("--pressure", c->p, "Inflation pressure (Pa; default: INFLPRES)")
-        ->check(CLI::NonNegativeNumber);
+    cmd->add_option("--pressure", c->pressures,
+                    "Inflation pressure(s) in Pa, e.g. 180000,220000 (default: each file's "
+                    "INFLPRES)")
+        ->delimiter(',')
+        ->check(CLI::PositiveNumber);
     cmd->callback(
         [a, c, &exit_code]() { exit_code = guarded([&]() { return run_curves(*a, *c); }); });
   }

@@ -234,5 +234,46 @@ TEST_F(MfCli, EvaluatesTheThesisTireFile) {
   EXPECT_LT(std::stod(c[3][9]), 0.0);
 }
 
+// Several files and pressures into one CSV, as a tyre comparison is made: the rows
+// carry the file name and the sweep, and each equals the library's evaluation.
+TEST_F(MfCli, CurvesCompareSeveralTyresAndPressures) {
+  const fs::path out = dir_ / "compare.csv";
+  const std::string t61 = src_dir() + "/examples/tir/MagicFormula61_Parameters.tir";
+  const std::string t52 = src_dir() + "/examples/tir/MagicFormula52_Parameters.tir";
+  const CliResult r = run("mf-curves " + t61 + " " + t52 +
+                          " --sweep alpha,kappa --fz 3000,5000 --pressure 200000,240000 "
+                          "--from -0.1 --to 0.1 -n 5 -o " +
+                          out.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto rows = read_csv(out);
+  ASSERT_EQ(rows.size(), 1u + 2 * 2 * 2 * 2 * 5);
+  ASSERT_EQ(rows[0].size(), 32u);
+  EXPECT_EQ(rows[0][30], "tyre");
+  EXPECT_EQ(rows[0][31], "sweep");
+  const MfModel m61(load_tir(t61)), m52(load_tir(t52));
+  int seen61 = 0, seen52 = 0;
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    const auto& c = rows[i];
+    MfInput in;
+    in.Fz_N = std::stod(c[0]);
+    in.kappa = std::stod(c[1]);
+    in.alpha_rad = std::stod(c[2]);
+    in.Vx_mps = std::stod(c[5]);
+    in.p_Pa = std::stod(c[6]);
+    const bool is61 = c[30] == "MagicFormula61_Parameters.tir";
+    (is61 ? seen61 : seen52)++;
+    EXPECT_EQ(c[31], in.kappa != 0.0 ? "kappa" : (in.alpha_rad != 0.0 ? "alpha" : c[31]));
+    const MfOutput o = (is61 ? m61 : m52).evaluate(in);
+    EXPECT_NEAR(std::stod(c[9]), o.Fy_N, 1e-6 * (1.0 + std::abs(o.Fy_N))) << i;
+    EXPECT_NEAR(std::stod(c[8]), o.Fx_N, 1e-6 * (1.0 + std::abs(o.Fx_N))) << i;
+  }
+  EXPECT_EQ(seen61, 40);
+  EXPECT_EQ(seen52, 40);
+  // The 6.1 file has a pressure model: the two pressures give different side forces.
+  EXPECT_NE(rows[1][9], rows[1 + 2 * 2 * 5][9]);
+  EXPECT_EQ(rows[1][6], "200000");
+  EXPECT_EQ(rows[1 + 2 * 2 * 5][6], "240000");
+}
+
 }  // namespace
 }  // namespace bt::mf
