@@ -582,6 +582,7 @@ MfFitResult fit_mf(const std::vector<MfMeasurement>& data, const MfParams& start
       if (at_g && at_p) stage_rows[1].push_back(m);
       stage_rows[2].push_back(m);
     }
+    const MfParams group_start = p;
     if (opt.data_start && !g.combined && !stage_rows[0].empty())
       data_start(p, g.channel, stage_rows[0]);
     std::size_t done = 0;
@@ -632,6 +633,19 @@ MfFitResult fit_mf(const std::vector<MfMeasurement>& data, const MfParams& start
       rep.iterations += sr.iterations;
       rep.termination = sr.message;
       rep.fitted = sr.usable;
+    }
+    if (!opt.data_start) {
+      // From a start that already fits (a --start file), fitting the nominal curve
+      // first can pull the other loads and cambers away: also solve every coefficient
+      // on every row from the start, and keep the better result.
+      MfParams q = group_start;
+      const StageResult d = solve_stage(q, rep.coefficients, rows, g.channel, scale, opt);
+      rep.iterations += d.iterations;
+      if (rms_of(q, rows, g.channel) < rms_of(p, rows, g.channel)) {
+        p = q;
+        rep.termination = d.message;
+        rep.fitted = d.usable;
+      }
     }
     rep.final_rms = rms_of(p, rows, g.channel);
     res.groups.push_back(rep);

@@ -72,7 +72,7 @@ def main():
         cmd = [BEAMTIRE, "mf-fit", data, "--version", version, "--out", fitted]
         if from_file:
             cmd += ["--start", tir]
-        subprocess.run(cmd, check=True, stderr=subprocess.DEVNULL)
+        subprocess.run(cmd, check=True, stderr=None if "-v" in sys.argv else subprocess.DEVNULL)
         fit = mf_eval(fitted, grid, d)
     print(f"{os.path.basename(tir)} (MF {version}), {len(grid)} points, start: "
           f"{'the file' if from_file else 'generic'}")
