@@ -15,9 +15,9 @@
 //   F_y combined  RBY* RCY1 REY* RHY* RVY*
 //   M_z combined  SSZ*
 // Pure-slip groups use the rows without the other slip, combined groups the rows with
-// the other slip (a kappa sweep at alpha = 0 is combined slip for Fy and Mz). A coefficient that describes a variation the data does not contain (a load,
-// camber or pressure dependency of data at one load, camber or pressure) is left at
-// its start value rather than fitted to noise.
+// the other slip (a kappa sweep at alpha = 0 is combined slip for Fy and Mz). A coefficient that
+// describes a variation the data does not contain (a load, camber or pressure dependency of data at
+// one load, camber or pressure) is left at its start value rather than fitted to noise.
 #pragma once
 
 #include <limits>
