@@ -416,7 +416,7 @@ void register_mf_fit_command(CLI::App& app, int& exit_code) {
   CLI::App* cmd = app.add_subcommand(
       "mf-fit",
       "Fit Magic Formula coefficients to measured steady-state forces (Ceres, Huber loss,\n"
-      "bounds) in the groups Fx0, Fy0, Mz0, Fx combined, Fy combined; writes a complete\n"
+      "bounds) in the groups Fx0, Fy0, Mz0, Mx, Fx, Fy and Mz combined; writes a complete\n"
       ".tir. Data columns as mf-eval names them (Fz_N, kappa, alpha_rad, gamma_rad, p_Pa,\n"
       "Vx_mps; measured Fx_N, Fy_N, Mz_Nm, Mx_Nm, any subset); rows with NaN or Fz <= 0 are\n"
       "skipped and counted. Exit status: 0 done, 2 bad input.");

@@ -26,7 +26,6 @@ std::unique_ptr<TyreModel> make_mf_tyre(SectionReader& tyre, const TyreBuildCont
   if (path.is_relative() && !ctx.scenario_dir.empty())
     path = std::filesystem::path(ctx.scenario_dir) / path;
   s.property_file = path.lexically_normal().string();
-  s.transient = tyre.boolean("transient", s.transient);
   s.turn_slip = tyre.boolean("turn_slip", s.turn_slip);
   s.limits = tyre.boolean("limits", s.limits);
   const std::string mount = tyre.string("mount", "as_file", {"as_file", "left", "right"});
@@ -45,6 +44,25 @@ std::unique_ptr<TyreModel> make_mf_tyre(SectionReader& tyre, const TyreBuildCont
     }
   } catch (const std::exception& e) {
     tyre.fail("property_file", e.what());
+  }
+
+  // Relaxation: the scenario's `transient` when given, else the dynamics digit of the
+  // file's USE_MODE (1 steady state; 2, 3 relaxation; 4, 5 the MF-Swift rigid ring,
+  // not implemented: the scenario must choose), else the single contact point model.
+  {
+    const mf::MfUseMode& u = params.use_mode;
+    bool def = s.transient;
+    if (u.given && !tyre.has("transient")) {
+      if (u.dynamics >= 4) {
+        tyre.fail("property_file",
+                  "USE_MODE " + std::to_string(u.value) +
+                      " asks for the rigid-ring (MF-Swift) dynamics, which this engine does not "
+                      "implement; set transient = true (single contact point) or false (steady "
+                      "state)");
+      }
+      def = u.dynamics >= 2;
+    }
+    s.transient = tyre.boolean("transient", def);
   }
 
   // Defaults that come from the file.

@@ -8,6 +8,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include "engine/scenario_reader.h"
@@ -220,6 +222,43 @@ TEST(MfTyreOnRig, BadKeysNameTheKey) {
     ADD_FAILURE() << "no error";
   } catch (const ScenarioError& e) {
     EXPECT_NE(std::string(e.what()).find("property_file"), std::string::npos) << e.what();
+  }
+}
+
+// USE_MODE's dynamics digit chooses the default of `transient`: 124 (MF 6.1 file) steady
+// state, 14 (MF 5.2 file) relaxation; the scenario's key overrides; rigid ring refused.
+TEST(MfTyreOnRig, UseModeDynamicsDigitChoosesTransient) {
+  auto settings_of = [](const std::string& file, const std::string& extra) {
+    ScenarioDocument doc = ScenarioDocument::from_string(
+        "[scenario]\nkind = \"drop\"\nduration_s = 0.01\n[tyre]\nmodel = \"magic_formula\"\n"
+        "property_file = \"" +
+            std::string(BT_SOURCE_DIR) + "/examples/tir/" + file + "\"\n" + extra +
+            "\n[ground]\ntype = \"plane\"\n",
+        "use_mode.toml");
+    Simulation sim(doc);
+    return dynamic_cast<const MfTyre&>(sim.tyre()).settings();
+  };
+  EXPECT_FALSE(settings_of("MagicFormula61_Parameters.tir", "").transient);
+  EXPECT_TRUE(settings_of("MagicFormula52_Parameters.tir", "").transient);
+  EXPECT_TRUE(settings_of("MagicFormula61_Parameters.tir", "transient = true").transient);
+  EXPECT_TRUE(settings_of("../thesis_205_60R15.tire", "").transient);  // no USE_MODE
+  // A rigid-ring USE_MODE (424) without an explicit choice is refused.
+  std::ifstream in(std::string(BT_SOURCE_DIR) + "/examples/tir/MagicFormula61_Parameters.tir");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string text = ss.str();
+  text.replace(text.find("USE_MODE                 =    124"), 33, "USE_MODE = 424");
+  const std::string tmp = ::testing::TempDir() + "/rigid_ring.tir";
+  std::ofstream(tmp) << text;
+  ScenarioDocument doc = ScenarioDocument::from_string(
+      "[scenario]\nkind = \"drop\"\n[tyre]\nmodel = \"magic_formula\"\nproperty_file = \"" + tmp +
+          "\"\n[ground]\ntype = \"plane\"\n",
+      "rr.toml");
+  try {
+    Simulation sim(doc);
+    ADD_FAILURE() << "no error";
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("rigid-ring"), std::string::npos) << e.what();
   }
 }
 
