@@ -510,8 +510,8 @@ MfFitResult fit_mf(const std::vector<MfMeasurement>& data, const MfParams& start
   MfFitResult res;
   MfParams p = without_ranges(start);
   const unsigned vbit = start.version == MfVersion::kMf52 ? k52 : k6x;
-  // Friction ellipse replaces the weighting functions this fit determines.
-  p.friction_ellipse = false;
+  // A start with FE_METHOD = 'YES' keeps its friction ellipse: combined slip then follows
+  // from the pure-slip curves and there are no weighting functions to fit.
   p.use_mode.slip = MfSlipForces::kCombined;
   p.use_mode.mirrored = false;
 
@@ -533,6 +533,39 @@ MfFitResult fit_mf(const std::vector<MfMeasurement>& data, const MfParams& start
       if (ok) rows.push_back(&m);
     }
     rep.points = rows.size();
+    if (p.friction_ellipse && (g.channel == MfChannel::kFx || g.channel == MfChannel::kFy) &&
+        g.combined) {
+      // FE_METHOD = 'YES' (kept from the start): no weighting functions; combined slip
+      // follows from the pure-slip curves, so the pure-slip coefficients of this channel
+      // are refined on every row of the channel (pure and combined).
+      const std::string pure = g.channel == MfChannel::kFx ? "Fx0" : "Fy0";
+      std::vector<std::string> names;
+      for (const auto& gr : res.groups)
+        if (gr.name == pure) names = gr.coefficients;
+      std::vector<const MfMeasurement*> all;
+      for (const auto& m : data)
+        if (std::isfinite(measured(m, g.channel))) all.push_back(&m);
+      rep.coefficients = names;
+      for (const auto& gc : g.coefs)
+        if (gc.versions & vbit) rep.held.push_back(gc.c.name);
+      rep.initial_rms = rms_of(p, rows, g.channel);
+      if (!names.empty() && all.size() >= 2 * names.size() + 2) {
+        double scale = 0.0;
+        for (const auto* m : all) scale = std::max(scale, std::abs(measured(*m, g.channel)));
+        MfParams q = p;
+        const StageResult sr = solve_stage(q, names, all, g.channel, scale > 0 ? scale : 1.0, opt);
+        if (rms_of(q, all, g.channel) < rms_of(p, all, g.channel)) p = q;
+        rep.iterations = sr.iterations;
+        rep.fitted = sr.usable;
+        rep.termination =
+            "FE_METHOD = 'YES': " + pure + " coefficients refined on all rows; " + sr.message;
+      } else {
+        rep.termination = "FE_METHOD = 'YES': no weighting functions to fit";
+      }
+      rep.final_rms = rms_of(p, rows, g.channel);
+      res.groups.push_back(rep);
+      continue;
+    }
     // Coefficients the data can determine.
     const bool vz = varies(rows, &MfInput::Fz_N, 0.05 * p.FNOMIN);
     const bool vg = varies(rows, &MfInput::gamma_rad, 1e-3);
@@ -654,11 +687,6 @@ MfFitResult fit_mf(const std::vector<MfMeasurement>& data, const MfParams& start
   // The fitted file: the start's ranges replaced by the data's.
   MfParams out = p;
   out.friction_ellipse = start.friction_ellipse;
-  for (const auto& gr : res.groups) {
-    if (gr.name == "Fx combined" || gr.name == "Fy combined") {
-      if (gr.fitted) out.friction_ellipse = false;  // the fitted weights replace it
-    }
-  }
   out.use_mode = start.use_mode;
   if (!data.empty()) {
     auto range = [&](double MfInput::*f, double& lo, double& hi) {

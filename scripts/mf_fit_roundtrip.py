@@ -48,15 +48,26 @@ def main():
     vx = value(tir, "LONGVL") or 16.7
     nom = value(tir, "NOMPRES") or 0.0
     pressures = [nom, 0.85 * nom] if version != "52" and nom else [nom]
+    # Inside the file's validity ranges (measured data lies inside them).
+    def rng_of(lo_key, hi_key, lo, hi):
+        lo_f, hi_f = value(tir, lo_key), value(tir, hi_key)
+        return max(lo, lo_f) if lo_f is not None else lo, min(hi, hi_f) if hi_f is not None else hi
+
+    k_lo, k_hi = rng_of("KPUMIN", "KPUMAX", -0.24, 0.24)
+    a_lo, a_hi = rng_of("ALPMIN", "ALPMAX", -0.2, 0.2)
+    z_lo, z_hi = rng_of("FZMIN", "FZMAX", 0.5 * fz0, 1.5 * fz0)
+    g_hi = min(0.06, value(tir, "CAMMAX") or 0.06)
+    loads = (z_lo, 0.5 * (z_lo + z_hi), z_hi)
     grid = []
     for p in pressures:
-        for fz in (0.5 * fz0, fz0, 1.5 * fz0):
-            for g in (0.0, 0.06):
-                grid += [(fz, -0.24 + 0.03 * i, 0.0, g, 0, vx, p, 0) for i in range(17)]
-                grid += [(fz, 0.0, -0.2 + 0.025 * i, g, 0, vx, p, 0) for i in range(17)]
-    for fz in (0.5 * fz0, fz0, 1.5 * fz0):
+        for fz in loads:
+            for g in (0.0, g_hi):
+                grid += [(fz, k_lo + (k_hi - k_lo) * i / 16, 0.0, g, 0, vx, p, 0) for i in range(17)]
+                grid += [(fz, 0.0, a_lo + (a_hi - a_lo) * i / 16, g, 0, vx, p, 0) for i in range(17)]
+    for fz in loads:
         for a in (-0.08, 0.04, 0.1):
-            grid += [(fz, -0.2 + 0.04 * i, a, 0.0, 0, vx, nom, 0) for i in range(11) if i != 5]
+            grid += [(fz, k_lo + (k_hi - k_lo) * i / 10, a, 0.0, 0, vx, nom, 0) for i in range(11)
+                     if abs(k_lo + (k_hi - k_lo) * i / 10) > 1e-9]
     rng = random.Random(12345)
     chans = ("Fx_N", "Fy_N", "Mz_Nm", "Mx_Nm")
     with tempfile.TemporaryDirectory() as d:
@@ -79,6 +90,9 @@ def main():
     for c in chans:
         e = [float(a[c]) - float(b[c]) for a, b in zip(fit, truth)]
         peak = max(abs(float(b[c])) for b in truth)
+        if peak == 0.0:
+            print(f"  {c}: zero in the file (not compared)")
+            continue
         rms = math.sqrt(sum(x * x for x in e) / len(e))
         print(f"  {c}: RMS(fitted - generating) {rms:.4g} = {100 * rms / peak:.3f} % of peak {peak:.4g}")
 
