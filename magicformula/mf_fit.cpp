@@ -687,7 +687,16 @@ MfFitResult fit_mf(const std::vector<MfMeasurement>& data, const MfParams& start
   // The fitted file: the start's ranges replaced by the data's.
   MfParams out = p;
   out.friction_ellipse = start.friction_ellipse;
+  // USE_MODE of the fitted file: the start's dynamics and contact digits, but combined
+  // slip without turn slip and not mirrored, as the coefficients were fitted.
   out.use_mode = start.use_mode;
+  out.use_mode.slip = MfSlipForces::kCombined;
+  out.use_mode.mirrored = false;
+  if (start.use_mode.given) {
+    const MfUseMode& u = start.use_mode;
+    out.use_mode.value = std::abs(u.value) >= 100 ? u.dynamics * 100 + u.contact * 10 + 4
+                                                  : (u.dynamics >= 2 ? 14 : 4);
+  }
   if (!data.empty()) {
     auto range = [&](double MfInput::*f, double& lo, double& hi) {
       lo = hi = data[0].in.*f;

@@ -178,6 +178,33 @@ TEST(MfFit, GenericStartConverges) {
   expect_recovered(p, start, true, false);
 }
 
+TEST(MfFit, FittedFileEvaluatesEveryChannelUnmirrored) {
+  // A start that asks for lateral forces only, mirrored (USE_MODE = -12): the fit uses
+  // the plain combined-slip equations, and the fitted file says so (14: combined, with
+  // the start's relaxation digit), so F_x is not zeroed and nothing is mirrored.
+  MfParams start = load_tir(tir("MagicFormula52_Parameters.tir"));
+  start.use_mode = {-12, true, MfSlipForces::kLateral, true, 2, 1};
+  std::vector<MfMeasurement> data;
+  const MfModel m(load_tir(tir("MagicFormula52_Parameters.tir")));
+  for (int i = 0; i < 12; ++i) {
+    MfMeasurement d;
+    d.in.Fz_N = 4000.0;
+    d.in.alpha_rad = -0.15 + 0.025 * i;
+    d.in.Vx_mps = 16.7;
+    d.Fy_N = m.evaluate_forces(d.in).Fy_N;
+    data.push_back(d);
+  }
+  const MfFitResult r = fit_mf(data, start);
+  EXPECT_EQ(r.params.use_mode.slip, MfSlipForces::kCombined);
+  EXPECT_FALSE(r.params.use_mode.mirrored);
+  EXPECT_EQ(r.params.use_mode.value, 14);
+  const MfParams back = params_from_tir(parse_tir_text(tir_text(r.params), "fit.tir"));
+  EXPECT_EQ(back.use_mode.slip, MfSlipForces::kCombined);
+  EXPECT_FALSE(back.use_mode.mirrored);
+  EXPECT_NEAR(MfModel(back).evaluate_forces(data[2].in).Fy_N, data[2].Fy_N,
+              0.01 * std::abs(data[2].Fy_N));
+}
+
 TEST(MfTirWriter, RoundTripsEveryCoefficient) {
   for (const char* f : {"MagicFormula61_Parameters.tir", "MagicFormula62_Parameters.tir",
                         "MagicFormula52_Parameters.tir", "chrono_335_65R22_5_G275MSA_60psi.tir"}) {
