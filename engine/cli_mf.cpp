@@ -158,6 +158,10 @@ std::string header_line() {
 // Writes to a temporary name beside the target and renames it, so a reader never sees
 // a half-written file and a failed run leaves no partial output.
 void write_atomically(const std::string& path, const std::string& text) {
+  // The output folder is made if missing (as `run --out` does).
+  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+  std::error_code mk;
+  if (!parent.empty()) std::filesystem::create_directories(parent, mk);
   const std::string tmp = path + ".tmp." + std::to_string(::getpid());
   {
     std::ofstream f(tmp, std::ios::binary | std::ios::trunc);

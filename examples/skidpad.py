@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Steady-state skidpad: which tyre (and pressure) holds the car on the circle.
 
 A car of mass m runs at speed V on a circle of radius R: lateral acceleration a_y =

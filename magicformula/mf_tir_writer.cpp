@@ -94,6 +94,9 @@ std::string tir_text(const MfParams& p, const std::vector<std::string>& comments
 void write_tir(const std::string& path, const MfParams& p,
                const std::vector<std::string>& comments) {
   const std::string partial = path + ".partial";
+  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+  std::error_code mk;
+  if (!parent.empty()) std::filesystem::create_directories(parent, mk);
   {
     std::ofstream out(partial);
     if (!out) throw std::runtime_error(path + ": cannot write");

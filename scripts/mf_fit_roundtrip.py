@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Round trip of `beamtire mf-fit` on a .tir file: generate measured-like data from it
 (mf-eval on a flat-track style grid: pure kappa and alpha sweeps at 0.5/1/1.5 FNOMIN,
 cambers 0 and 0.06 rad, for 6.x files two pressures; combined kappa sweeps at three slip

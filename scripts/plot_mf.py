@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Plots of Magic Formula results (python3-matplotlib), reusable as a module.
 
     plot_mf.py fit REPORT_DIR          measured vs fitted curves of `beamtire mf-fit --report`
@@ -112,9 +112,15 @@ def plot_curves(csv_path, out_dir):
             curves[(r.get("tyre", ""), r["p_Pa"], r["Fz_N"])].append(r)
         for y, ylabel in ys:
             fig, ax = plt.subplots(figsize=(7, 4.5))
-            for i, (key, pts) in enumerate(sorted(curves.items())):
+            # Colour: tyre and load; line style: pressure.
+            tyre_load = sorted({(k[0], k[2]) for k in curves})
+            pressures = sorted({k[1] for k in curves})
+            styles = ["-", "--", ":", "-."]
+            for key, pts in sorted(curves.items()):
                 tyre, p, fz = key
-                ax.plot([r[x] for r in pts], [r[y] for r in pts], "-", color=f"C{i % 10}",
+                i = tyre_load.index((tyre, fz))
+                ls = styles[pressures.index(p) % len(styles)]
+                ax.plot([r[x] for r in pts], [r[y] for r in pts], ls, color=f"C{i % 10}",
                         label=f"{tyre} {p / 1e3:.0f} kPa {fz:.0f} N")
             ax.set_xlabel("alpha (rad)" if sweep == "alpha" else "kappa (-)")
             ax.set_ylabel(ylabel)
