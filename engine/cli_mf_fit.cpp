@@ -328,9 +328,10 @@ int run_fit(const FitArgs& a) {
           " rows, " + std::to_string(d.skipped()) + " skipped",
       std::string("Start values: ") + (a.start.empty() ? "generic defaults" : a.start)};
   for (const auto& gr : r.groups) {
-    comments.push_back(gr.name + ": " + std::to_string(gr.points) + " points, RMS " +
-                       g(gr.initial_rms, 4) + " -> " + g(gr.final_rms, 4) + " " +
-                       (gr.channel == mf::MfChannel::kMz ? "Nm" : "N"));
+    comments.push_back(
+        gr.name + ": " + std::to_string(gr.points) + " points, RMS " + g(gr.initial_rms, 4) +
+        " -> " + g(gr.final_rms, 4) + " " +
+        (gr.channel == mf::MfChannel::kMz || gr.channel == mf::MfChannel::kMx ? "Nm" : "N"));
   }
   mf::write_tir(a.out, r.params, comments);
   mf::load_tir(a.out);  // what we write must read back
