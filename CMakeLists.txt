@@ -25,6 +25,7 @@ option(BEAMTIRE_MPI "Build the MPI form of `beamtire sweep` (Open MPI)" ${MPI_CX
 if(BEAMTIRE_MPI AND NOT MPI_CXX_FOUND)
   message(FATAL_ERROR "BEAMTIRE_MPI=ON but no MPI C++ found: install libopenmpi-dev openmpi-bin")
 endif()
+find_package(Ceres REQUIRED)         # Ceres::ceres: least squares for `beamtire mf-fit`
 
 # Common compile options for every target of the project.
 add_library(bt_options INTERFACE)

@@ -6,6 +6,7 @@ add_library(bt_engine
   cli_run.cpp
   cli_mf.cpp
   cli_plot.cpp
+  cli_mf_fit.cpp
   ground_factory.cpp
   soil_factory.cpp
   tyre_factory.cpp
@@ -30,7 +31,7 @@ add_library(bt_engine
   cli_sweep.cpp
 )
 target_link_libraries(bt_engine PUBLIC bt_options bt_integrators bt_contact bt_terrain
-                      bt_beamtire bt_magicformula tomlplusplus::tomlplusplus CLI11::CLI11
+                      bt_beamtire bt_magicformula bt_mf_fit tomlplusplus::tomlplusplus CLI11::CLI11
                       OpenMP::OpenMP_CXX)
 # run.json is read back by `beamtire sweep --resume` and for its summary rows.
 target_link_libraries(bt_engine PRIVATE nlohmann_json::nlohmann_json)

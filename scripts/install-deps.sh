@@ -5,6 +5,7 @@ set -euo pipefail
 pkgs=(build-essential cmake pkg-config libeigen3-dev libfcl-dev libccd-dev
       libtomlplusplus-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev
       clang-format nlohmann-json3-dev
+      libceres-dev                        # `beamtire mf-fit`
       openmpi-bin libopenmpi-dev          # `mpirun ... beamtire sweep` (BEAMTIRE_MPI)
       # Outputs: `beamtire plot` (matplotlib) and the VTK read-back tests (VTK's
       # readers). python3-vtk9 pulls openmpi-bin without headers, and CMake's FindMPI
