@@ -956,8 +956,10 @@ void BeamTyre::commit(const RimPose& pose, const contact::Ground& ground, double
   }
   if (law_) law_->commit(*tangential_);
   if (soil_) {
+    StageClock clock(stages_);
     const ContactPatch& pc = res_.patch;
     soil_->commit(contact_list_, u_[2].data(), std::min(pc.length_m, pc.width_m));
+    clock.lap(Stage::soil);
   }
 }
 

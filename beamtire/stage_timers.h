@@ -16,7 +16,8 @@ enum class Stage : int {
   friction,    // the friction law itself, without its net solves
   wrench,      // rim wrench, centre of pressure, patch extent
   jacobian,    // dQ/dq, dQ/dv (contact stiffness and the law's terms)
-  soil,        // soil update (0 until deformable soil exists)
+  soil,        // deformable soil: the column updates of commit() (footprints are built
+               // under rays, the soil reaction is solved under radial)
   count
 };
 

@@ -177,6 +177,17 @@ void BeamTyreModel::fill_fields(ElementFields& f) const {
     f.pressure_Pa[e] = static_cast<float>(o.pressure_Pa);
     f.in_contact[e] = o.contact ? 1 : 0;
   }
+  if (tyre_.soil()) {
+    std::vector<float> sink(n), shear(n);
+    for (std::size_t e = 0; e < n; ++e) {
+      tyre_.element_out(static_cast<int>(e), o);
+      sink[e] = static_cast<float>(o.sinkage_m);
+      shear[e] = static_cast<float>(o.shear_disp_m);
+    }
+    f.extra.clear();
+    f.extra.emplace_back("sinkage_m", std::move(sink));
+    f.extra.emplace_back("shear_disp_m", std::move(shear));
+  }
 }
 
 std::vector<std::pair<std::string, double>> BeamTyreModel::stage_seconds() const {

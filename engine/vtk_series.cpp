@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <limits>
 
+#include "terrain/soil_grid.h"
+
 namespace bt::engine {
 
 namespace fs = std::filesystem;
@@ -112,10 +114,14 @@ void VtkSeriesWriter::write_step(const Simulation& sim) {
     ++files_;
     pvd_.add(t, 1, std::string(kVtkDir) + "/" + file);
   }
-  if (sim.ground().display_changes()) {
+  if (sim.soil() || sim.ground().display_changes()) {
     // A deformable ground: its surface at this step, over the region covered so far.
     contact::DisplayMesh m;
-    sim.ground().display_mesh(padded_region(), m);
+    if (sim.soil()) {
+      soil_display_mesh(*sim.soil(), padded_region(), m);
+    } else {
+      sim.ground().display_mesh(padded_region(), m);
+    }
     const std::string file = std::string("soil_") + num + ".vtp";
     bytes_ += write_display_mesh((vdir / file).string(), m);
     ++files_;
@@ -124,6 +130,45 @@ void VtkSeriesWriter::write_step(const Simulation& sim) {
     pvd_.add(t, 2, std::string(kVtkDir) + "/ground.vtp");
   }
   ++steps_;
+}
+
+void soil_display_mesh(const terrain::SoilGrid& soil, const contact::Aabb& region_W,
+                       contact::DisplayMesh& out) {
+  // Column centres of the region (at most 2048 per side: coarser strides beyond), two
+  // triangles per cell, the current surface z0 - s_p with the plastic sinkage and the
+  // largest pressure as point data.
+  long ix0 = soil.cell_x(region_W.lo_W.x()), ix1 = soil.cell_x(region_W.hi_W.x());
+  long iy0 = soil.cell_y(region_W.lo_W.y()), iy1 = soil.cell_y(region_W.hi_W.y());
+  const long sx = std::max(1L, (ix1 - ix0) / 2048 + 1), sy = std::max(1L, (iy1 - iy0) / 2048 + 1);
+  const long nx = (ix1 - ix0) / sx + 1, ny = (iy1 - iy0) / sy + 1;
+  if (nx < 2 || ny < 2) return;
+  std::vector<float> sink, pmax;
+  sink.reserve(static_cast<std::size_t>(nx * ny));
+  pmax.reserve(static_cast<std::size_t>(nx * ny));
+  const int base = static_cast<int>(out.vertices_m.size());
+  for (long b = 0; b < ny; ++b) {
+    for (long a = 0; a < nx; ++a) {
+      const long ix = ix0 + a * sx, iy = iy0 + b * sy;
+      const double x = soil.cell_center_x(ix), y = soil.cell_center_y(iy);
+      const terrain::SoilCell* cell = soil.find(ix, iy);
+      const double sp = cell ? static_cast<double>(cell->plastic_sinkage_m) : 0.0;
+      out.vertices_m.emplace_back(x, y, soil.surface0_m(x, y) - sp);
+      sink.push_back(static_cast<float>(sp));
+      pmax.push_back(cell ? cell->max_pressure_Pa : 0.0f);
+    }
+  }
+  for (long b = 0; b + 1 < ny; ++b) {
+    for (long a = 0; a + 1 < nx; ++a) {
+      const int v00 = base + static_cast<int>(b * nx + a), v10 = v00 + 1;
+      const int v01 = v00 + static_cast<int>(nx), v11 = v01 + 1;
+      out.triangles.push_back({v00, v10, v11});
+      out.triangles.push_back({v00, v11, v01});
+      out.object.push_back(0);
+      out.object.push_back(0);
+    }
+  }
+  out.point_fields.emplace_back("sinkage_m", std::move(sink));
+  out.point_fields.emplace_back("max_pressure_Pa", std::move(pmax));
 }
 
 std::size_t write_display_mesh(const std::string& path, const contact::DisplayMesh& m) {
@@ -153,7 +198,7 @@ contact::Aabb VtkSeriesWriter::padded_region() const {
 }
 
 void VtkSeriesWriter::commit(const Simulation& sim) {
-  if (!sim.ground().display_changes()) {
+  if (!sim.soil() && !sim.ground().display_changes()) {
     contact::DisplayMesh m;
     sim.ground().display_mesh(padded_region(), m);
     bytes_ += write_display_mesh((fs::path(dir_) / kVtkDir / "ground.vtp").string(), m);

@@ -16,6 +16,8 @@
 // Steps written: 0, every vtk_every_n_steps, and the last.
 #pragma once
 
+#include "terrain/soil_grid.h"
+
 #include <cstddef>
 #include <memory>
 #include <string>
@@ -32,6 +34,10 @@ inline constexpr const char* kVtkDir = "vtk";
 // A DisplayMesh as triangles with cell data "object" and its point_fields as point
 // data (ground.vtp, soil_NNNNNN.vtp); returns the bytes written.
 std::size_t write_display_mesh(const std::string& path, const contact::DisplayMesh& m);
+// The deformable soil's current surface over region_W's x-y extent (column centres, two
+// triangles per cell) with point data sinkage_m (plastic) and max_pressure_Pa.
+void soil_display_mesh(const terrain::SoilGrid& soil, const contact::Aabb& region_W,
+                       contact::DisplayMesh& out);
 
 // Removes the VTK files of an earlier run in out_dir (run.pvd, vtk/*.vtp, .partial).
 void remove_stale_vtk(const std::string& out_dir);

@@ -266,6 +266,37 @@ with tempfile.TemporaryDirectory() as tmp:
         check(close(pts[:, 2], 0.01 * ii - 0.02 * jj, abs_=1e-15), "surface: grid heights")
         print(f"surface: {pd.GetNumberOfPoints()} points with sinkage_m read back")
 
+    # 6. Deformable soil: the soil surface per VTK step (part 3), the tyre's soil point
+    # data, against soil_final.asc and elements.csv of the same run.
+    out = os.path.join(tmp, "soil")
+    run("soil_drop.toml", out, "scenario.duration_s=0.4", "output.vtk=true",
+        "output.vtk_every_n_steps=20", "output.elements_every_n_steps=20",
+        "output.elements_contact_only=false")
+    entries = pvd_entries(os.path.join(out, "run.pvd"))
+    soils = [(t, f) for t, part, f in entries if part == 3]
+    check(len(soils) > 2 and not any(part == 2 for _, part, _ in entries),
+          "soil: a soil surface per step (part 3), no rigid ground.vtp")
+    t_last, f_last = soils[-1]
+    pd = read_vtp(os.path.join(out, f_last))
+    pts = vtk_to_numpy(pd.GetPoints().GetData())
+    sink = point_array(pd, "sinkage_m")
+    check(close(sink, -pts[:, 2], abs_=1e-7), "soil: surface z = -sinkage on a plane at 0")
+    with open(os.path.join(out, "soil_final.asc")) as f:
+        rows = [l.split() for l in f if l.strip()]
+    body = np.array([[float(v) for v in r] for r in rows[6:]])
+    check(abs(sink.max() + body.min()) < 1e-6,
+          f"soil: deepest column {sink.max():.6f} m = soil_final.asc {-body.min():.6f} m")
+    check(sink.max() > 0.02, f"soil: a dent ({sink.max():.4f} m)")
+    elems = read_csv(os.path.join(out, "elements.csv"))
+    last = [r for r in elems if abs(float(r["t_s"]) - t_last) < 1e-9]
+    tyre = [f for t, part, f in entries if part == 0 and abs(t - t_last) < 1e-9][0]
+    tp = read_vtp(os.path.join(out, tyre))
+    ts = point_array(tp, "sinkage_m")
+    csv_s = np.array([float(r["sinkage_m"]) for r in last])
+    check(len(last) == tp.GetNumberOfPoints() and close(ts, csv_s, abs_=1e-6),
+          "soil: tyre point data sinkage_m = elements.csv sinkage_m")
+    print(f"soil: {len(soils)} surface files, dent {sink.max():.4f} m read back")
+
 if failures:
     print(f"{len(failures)} check(s) failed")
     sys.exit(1)
