@@ -125,7 +125,7 @@ TEST(SoilScenario, StaticSinkageConvergesWithRefinement) {
         load("soil_pull.toml",
              {"scenario.duration_s=0.001", "tyre.stiffness=\"distributed\"",
               "tyre.n_circ=" + std::to_string(180 * f), "tyre.n_lat=" + std::to_string(3 * f),
-              "soil.cell_m=" + std::to_string(0.02 / f)});
+              "soil.cell_m=" + std::to_string(0.01 / f)});
     Simulation sim(doc);
     sink.push_back(sim.tyre_output().sinkage_m);
   }
@@ -135,14 +135,16 @@ TEST(SoilScenario, StaticSinkageConvergesWithRefinement) {
 }
 
 TEST(SoilScenario, TowedSinkageAndResistanceConvergeWithRefinement) {
+  // Columns no wider than the elements (docs/soil.md): 360 x 3 on 5 mm columns, then
+  // twice the elements on half the column size (on level soil the net is uniform across
+  // the width, so doubling n_circ doubles the element count at half the cost).
   std::vector<double> sink, res;
   for (int level = 0; level < 2; ++level) {
     const int f = 1 << level;
     ScenarioDocument doc =
         load("soil_pull.toml",
-             {"scenario.duration_s=0.5", "tyre.n_circ=" + std::to_string(180 * f),
-              "tyre.n_lat=" + std::to_string(3 * f), "soil.cell_m=" + std::to_string(0.02 / f),
-              "friction.law=\"stick_slip\""});
+             {"scenario.duration_s=0.5", "tyre.n_circ=" + std::to_string(360 * f), "tyre.n_lat=3",
+              "soil.cell_m=" + std::to_string(0.005 / f), "friction.law=\"stick_slip\""});
     Simulation sim(doc);
     double zs = 0.0, fs = 0.0;
     int n = 0;
@@ -159,10 +161,8 @@ TEST(SoilScenario, TowedSinkageAndResistanceConvergeWithRefinement) {
   }
   std::printf("towed, refined: sinkage %.5f -> %.5f m, resistance %.2f -> %.2f N\n", sink[0],
               sink[1], res[0], res[1]);
-  // Measured 5.8 % and 6.0 % here: the 5 % is not reached on this pair of
-  // resolutions (docs/soil.md, "Refinement"); the bound keeps what is met.
-  EXPECT_LT(std::abs(sink[1] - sink[0]), 0.08 * sink[1]);
-  EXPECT_LT(std::abs(res[1] - res[0]), 0.08 * res[1]);
+  EXPECT_LT(std::abs(sink[1] - sink[0]), 0.05 * sink[1]);
+  EXPECT_LT(std::abs(res[1] - res[0]), 0.05 * res[1]);
 }
 
 TEST(SoilScenario, DrawbarPullRisesWithSlipAndStaysBelowTheShearStrength) {
