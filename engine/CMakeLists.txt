@@ -6,6 +6,7 @@ add_library(bt_engine
   cli_run.cpp
   cli_mf.cpp
   cli_plot.cpp
+  python_scripts.cpp
   cli_mf_fit.cpp
   ground_factory.cpp
   soil_factory.cpp
@@ -43,14 +44,14 @@ if(BEAMTIRE_MPI)
   target_compile_definitions(bt_engine PUBLIC BT_HAVE_MPI=1)
 endif()
 
-# `beamtire plot` runs scripts/plot_results.py with Debian's python3 (where
+# The Python helpers (`beamtire plot`, the mf-fit report) run with Debian's python3 (where
 # python3-matplotlib installs) unless BEAMTIRE_PYTHON says otherwise.
 find_program(BT_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 find_program(BT_PYTHON3 NAMES python3)
 if(NOT BT_PYTHON3)
   set(BT_PYTHON3 python3)
 endif()
-set_source_files_properties(cli_plot.cpp PROPERTIES COMPILE_DEFINITIONS
+set_source_files_properties(python_scripts.cpp PROPERTIES COMPILE_DEFINITIONS
   "BT_PYTHON3=\"${BT_PYTHON3}\"")
 
 # The built-in default scenario is the text of examples/drop.toml, compiled in at build

@@ -14,8 +14,6 @@ CLI::App* register_run_command(CLI::App& app, int& exit_code);
 void register_mf_commands(CLI::App& app, int& exit_code);
 // `beamtire mf-fit` (cli_mf_fit.cpp); registered by register_mf_commands.
 void register_mf_fit_command(CLI::App& app, int& exit_code);
-// The Python interpreter the commands run scripts/plot_mf.py with (cli_mf_fit.cpp).
-std::string python_command();
 // `beamtire slip-sweep` (slip_sweep.cpp).
 void register_slip_sweep_command(CLI::App& app, int& exit_code);
 // `beamtire sweep` (cli_sweep.cpp).

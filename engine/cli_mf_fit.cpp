@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "engine/cli_commands.h"
+#include "engine/python_scripts.h"
 #include "magicformula/mf_fit.h"
 #include "magicformula/mf_tir_reader.h"
 #include "magicformula/mf_tir_writer.h"
@@ -273,14 +274,6 @@ std::string g(double v, int digits = 8) {
 
 }  // namespace
 
-// The Python that has the Debian python3-matplotlib: $BT_PYTHON, else /usr/bin/python3
-// (a pyenv or venv python3 earlier in PATH usually lacks it), else python3.
-std::string python_command() {
-  if (const char* p = std::getenv("BT_PYTHON")) return p;
-  if (std::filesystem::exists("/usr/bin/python3")) return "/usr/bin/python3";
-  return "python3";
-}
-
 namespace {
 
 struct FitArgs {
@@ -398,11 +391,13 @@ int run_fit(const FitArgs& a) {
     }
     write_text(a.report + "/fit_points.csv", s);
     if (!a.no_plots) {
-      const std::string cmd = python_command() + " \"" + std::string(BT_SOURCE_DIR) +
-                              "/scripts/plot_mf.py\" fit \"" + a.report + "\" > /dev/null";
-      if (std::system(cmd.c_str()) != 0) {
-        std::cerr << "mf-fit: warning: plots not made (" << cmd
-                  << " failed; needs python3-matplotlib); the CSV report is complete\n";
+      const std::vector<std::string> cmd = {
+          python_interpreter(), (scripts_dir() / "plot_mf.py").string(), "fit", a.report};
+      std::string why;
+      if (run_program(cmd, why, true) != 0) {
+        std::cerr << "mf-fit: warning: plots not made (" << cmd[0] << " " << cmd[1] << " failed"
+                  << (why.empty() ? "" : ": " + why)
+                  << "; needs python3-matplotlib); the CSV report is complete\n";
       }
     }
     std::cerr << "mf-fit: report -> " << a.report << "\n";

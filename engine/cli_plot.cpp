@@ -1,14 +1,6 @@
 // `beamtire plot OUT [--out DIR]`: the standard plots of an output as PNG files, drawn
 // by scripts/plot_results.py (matplotlib); a sweep folder (OUT/sweep.csv) is handed to
-// scripts/plot_sweep.py. The interpreter is $BEAMTIRE_PYTHON, else the python3 CMake
-// found (Debian's first, where python3-matplotlib installs); the scripts folder is
-// $BEAMTIRE_SCRIPTS_DIR, else the source tree's scripts/.
-#include <spawn.h>
-#include <sys/wait.h>
-
-#include <cerrno>
-#include <cstdlib>
-#include <cstring>
+// scripts/plot_sweep.py (interpreter and folder: engine/python_scripts.h).
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -16,8 +8,7 @@
 #include <vector>
 
 #include "engine/cli_commands.h"
-
-extern char** environ;
+#include "engine/python_scripts.h"
 
 namespace bt::engine {
 namespace {
@@ -29,41 +20,13 @@ struct PlotArgs {
   std::string out_dir;
 };
 
-std::string env_or(const char* name, const char* fallback) {
-  const char* v = std::getenv(name);
-  return v != nullptr && *v != '\0' ? v : fallback;
-}
-
-// Runs argv[0] with argv (no shell); returns its exit status, or -1 if it could not run.
-int spawn(const std::vector<std::string>& args, std::string& why) {
-  std::vector<char*> argv;
-  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  const int rc = posix_spawnp(&pid, argv[0], nullptr, nullptr, argv.data(), environ);
-  if (rc != 0) {
-    why = std::strerror(rc);
-    return -1;
-  }
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0) {
-    if (errno != EINTR) {
-      why = std::strerror(errno);
-      return -1;
-    }
-  }
-  if (WIFEXITED(status)) return WEXITSTATUS(status);
-  why = "killed by signal " + std::to_string(WTERMSIG(status));
-  return -1;
-}
-
 int plot_command(const PlotArgs& a) {
   std::error_code ec;
   if (!fs::exists(a.in, ec)) {
     std::cerr << "beamtire: error: plot: " << a.in << ": no such file or folder\n";
     return 2;
   }
-  const fs::path scripts = env_or("BEAMTIRE_SCRIPTS_DIR", BT_SOURCE_DIR "/scripts");
+  const fs::path scripts = scripts_dir();
   const bool sweep = fs::is_directory(a.in, ec) && fs::exists(fs::path(a.in) / "sweep.csv", ec);
   const fs::path script = scripts / (sweep ? "plot_sweep.py" : "plot_results.py");
   if (!fs::exists(script, ec)) {
@@ -72,13 +35,13 @@ int plot_command(const PlotArgs& a) {
               << "; set BEAMTIRE_SCRIPTS_DIR to the folder holding it\n";
     return 2;
   }
-  std::vector<std::string> args = {env_or("BEAMTIRE_PYTHON", BT_PYTHON3), script.string(), a.in};
+  std::vector<std::string> args = {python_interpreter(), script.string(), a.in};
   if (!a.out_dir.empty()) {
     args.push_back("--out");
     args.push_back(a.out_dir);
   }
   std::string why;
-  const int rc = spawn(args, why);
+  const int rc = run_program(args, why);
   if (rc < 0) {
     std::cerr << "beamtire: error: plot: cannot run " << args[0] << " " << args[1] << ": " << why
               << " (install python3 and python3-matplotlib, or set BEAMTIRE_PYTHON)\n";
