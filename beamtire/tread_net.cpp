@@ -109,6 +109,24 @@ bool TreadNet::column_free(int i, const NodeSpec& spec) const {
   return true;
 }
 
+void TreadNet::strip_rhs(const DirectionStiffness& s, int k, int L, int i, const double* left,
+                         const double* right, const NodeSpec& spec, double* a) const {
+  // Mode amplitudes of the right-hand side: the bounding columns' pull on the end
+  // columns plus any on-site force.
+  const int nl = nl_;
+  std::fill_n(a, nl, 0.0);
+  const bool first = k == 0, last = k == L - 1;
+  const double* rhs = spec.rhs ? spec.rhs + i * nl : nullptr;
+  if (!rhs && !(first && left) && !(last && right)) return;
+  for (int j = 0; j < nl; ++j) {
+    double r = rhs ? rhs[j] : 0.0;
+    if (first && left) r += s.k_c * left[j];
+    if (last && right) r += s.k_c * right[j];
+    if (r == 0.0) continue;
+    for (int m = 0; m < nl; ++m) a[m] += phi_[static_cast<std::size_t>(m * nl + j)] * r;
+  }
+}
+
 double TreadNet::solve_free_run(const DirectionStiffness& s, int i0, int L, const double* left,
                                 const double* right, const NodeSpec& spec, double* u,
                                 bool& changed) {
@@ -116,22 +134,8 @@ double TreadNet::solve_free_run(const DirectionStiffness& s, int i0, int L, cons
     return solve_free_run_parallel(s, i0, L, left, right, spec, u, changed);
   const int nl = nl_;
   auto col = [&](int k) { return ((i0 + k) % nc_ + nc_) % nc_; };
-  // Mode amplitudes of the right-hand side: the bounding columns' pull on the end
-  // columns plus any on-site force.
-  for (int k = 0; k < L; ++k) {
-    double* a = strip_.data() + static_cast<std::size_t>(k) * nl;
-    std::fill_n(a, nl, 0.0);
-    const bool first = k == 0, last = k == L - 1;
-    const double* rhs = spec.rhs ? spec.rhs + col(k) * nl : nullptr;
-    if (!rhs && !(first && left) && !(last && right)) continue;
-    for (int j = 0; j < nl; ++j) {
-      double r = rhs ? rhs[j] : 0.0;
-      if (first && left) r += s.k_c * left[j];
-      if (last && right) r += s.k_c * right[j];
-      if (r == 0.0) continue;
-      for (int m = 0; m < nl; ++m) a[m] += phi_[static_cast<std::size_t>(m * nl + j)] * r;
-    }
-  }
+  for (int k = 0; k < L; ++k)
+    strip_rhs(s, k, L, col(k), left, right, spec, strip_.data() + static_cast<std::size_t>(k) * nl);
   // One tridiagonal system along the run per mode.
   for (int m = 0; m < nl; ++m) {
     const double d = s.k_0 + s.k_l * lambda_[static_cast<std::size_t>(m)] + 2.0 * s.k_c;

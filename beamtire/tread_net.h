@@ -122,6 +122,9 @@ class TreadNet {
   long parallel_min_elements() const { return parallel_min_elements_; }
 
  private:
+  // Column k (of L, ring index i) of a free run's right-hand side in the lateral modes.
+  void strip_rhs(const DirectionStiffness& s, int k, int L, int i, const double* left,
+                 const double* right, const NodeSpec& spec, double* a) const;
   // The parallel form of solve_free_run (tread_net_parallel.cpp), same arguments.
   double solve_free_run_parallel(const DirectionStiffness& s, int i0, int L, const double* left,
                                  const double* right, const NodeSpec& spec, double* u,

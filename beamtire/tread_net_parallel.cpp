@@ -31,24 +31,12 @@ double TreadNet::solve_free_run_parallel(const DirectionStiffness& s, int i0, in
   {
     parallel::note_region(parallel::Region::net_solve);
     double* const vcol = scratch + static_cast<std::size_t>(omp_get_thread_num()) * nl;
-    // Mode amplitudes of the right-hand side (as in solve_free_run).
+    // Mode amplitudes of the right-hand side, column by column.
 #pragma omp for schedule(static)
-    for (int k = 0; k < L; ++k) {
-      double* a = strip + static_cast<std::size_t>(k) * nl;
-      std::fill_n(a, nl, 0.0);
-      const bool first = k == 0, last = k == L - 1;
-      const double* rhs = spec.rhs ? spec.rhs + col(k) * nl : nullptr;
-      if (!rhs && !(first && left) && !(last && right)) continue;
-      for (int j = 0; j < nl; ++j) {
-        double r = rhs ? rhs[j] : 0.0;
-        if (first && left) r += s.k_c * left[j];
-        if (last && right) r += s.k_c * right[j];
-        if (r == 0.0) continue;
-        for (int m = 0; m < nl; ++m) a[m] += phi[static_cast<std::size_t>(m * nl + j)] * r;
-      }
-    }
-    // One tridiagonal system along the run per mode; the elimination factors go to
-    // strip_c_, the eliminated right-hand side overwrites the amplitudes in place.
+    for (int k = 0; k < L; ++k)
+      strip_rhs(s, k, L, col(k), left, right, spec, strip + static_cast<std::size_t>(k) * nl);
+      // One tridiagonal system along the run per mode; the elimination factors go to
+      // strip_c_, the eliminated right-hand side overwrites the amplitudes in place.
 #pragma omp for schedule(static)
     for (int m = 0; m < nl; ++m) {
       const double d = s.k_0 + s.k_l * lambda_[static_cast<std::size_t>(m)] + 2.0 * s.k_c;
