@@ -609,12 +609,17 @@ void BeamTyre::sum_wrench(const RimPose& pose) {
   res_.F_W = F;
   res_.M_W = M;
   res_.sinkage_m = 0.0;
+  res_.rim_sinkage_m = -1e300;
   if (soil_) {
     double sw = 0.0, ss = 0.0;
     for (int e : contact_list_) {
-      const SoilContact::ElementState& st = soil_state_[static_cast<std::size_t>(e)];
+      const auto ee = static_cast<std::size_t>(e);
+      const SoilContact::ElementState& st = soil_state_[ee];
       sw += st.normal_N;
       ss += st.normal_N * st.sinkage_m;
+      // The rim point on this ray lies a beam length (r_ref + u_r - r_rim) above the tip.
+      const double beam = p_.r_ref_m + u_[2][ee] - p_.r_rim_m;
+      res_.rim_sinkage_m = std::max(res_.rim_sinkage_m, st.sinkage_m - beam * -soil_->e_rz(e));
     }
     if (sw > 0.0) res_.sinkage_m = ss / sw;
   }

@@ -99,6 +99,9 @@ struct BeamResult {
   // On soil: normal-force weighted mean sinkage of the contact elements below the
   // undisturbed surface (m); 0 on rigid ground.
   double sinkage_m = 0.0;
+  // On soil: how far the rim, along the deepest contact element's ray, is below the
+  // undisturbed surface (m; <= 0 while the soil bears on the tread only).
+  double rim_sinkage_m = -1e300;
 };
 
 // d(F_x, F_y, F_z, T_spin) / d(x, y, z, phi): world force components and torque about

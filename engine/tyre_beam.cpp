@@ -144,6 +144,13 @@ void BeamTyreModel::commit(const RimState& rim, const contact::Ground& ground,
       << ", t = " << ctx.t_s << " s): the load is beyond the model";
     throw std::runtime_error(m.str());
   }
+  if (r.rim_sinkage_m > 0.0) {
+    std::ostringstream m;
+    m << "beam tyre: the rim sank into the soil (" << r.rim_sinkage_m
+      << " m below the undisturbed surface; step " << ctx.step << ", t = " << ctx.t_s
+      << " s): only the tread bears on the soil in this model, so deeper sinkage is beyond it";
+    throw std::runtime_error(m.str());
+  }
 }
 
 std::string BeamTyreModel::csv_header() const {

@@ -229,6 +229,22 @@ TEST(SoilScenario, FinalSurfaceReadsBackAsTheNextRunsSurface) {
   EXPECT_LT(last_z(d2), last_z(d1) - 0.01);
 }
 
+TEST(SoilScenario, WheelSinkingToTheRimStopsTheRunWithAMessage) {
+  // 2 t on very soft soil: the tread alone cannot carry it; the run must stop, not bury
+  // the wheel silently.
+  const std::string dir = (std::filesystem::temp_directory_path() / "bt_soil_rim_test").string();
+  ScenarioDocument doc = load("soil_drop.toml", {"rig.mass_kg=2000.0", "soil.k_phi=5e4"});
+  RunOptions opt;
+  opt.out_dir = dir;
+  std::ostringstream out, err;
+  const RunResult r = run_scenario(doc, opt, out, err);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.error.find("rim sank into the soil"), std::string::npos) << r.error;
+  EXPECT_NE(r.error.find("t = "), std::string::npos) << r.error;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/hub.csv"));  // only the .partial
+  EXPECT_FALSE(std::filesystem::exists(dir + "/soil_final.asc"));
+}
+
 TEST(SoilScenario, BadSoilInputNamesFileLineAndKey) {
   const std::string base = R"(
 [scenario]
