@@ -36,6 +36,7 @@ SoilContact::SoilContact(const BeamTyreParams& p, terrain::SoilGrid& grid)
   tip_xy_.assign(n, Eigen::Vector2d::Zero());
   dir_xy_.assign(n, Eigen::Vector2d::Zero());
   was_contact_.assign(n, 0);
+  built_epoch_.assign(n, 0u);
   committed_list_.reserve(n);
   cands_.reserve(n);
 }
@@ -56,8 +57,14 @@ std::size_t SoilContact::state_bytes() const {
 void SoilContact::begin(double dt_s) {
   dt_ = dt_s;
   cands_.clear();
-  groups_.clear();
-  samples_.clear();
+  // The footprints of continuing elements depend only on committed state, so they are
+  // kept for every evaluation of a step and rebuilt after the next commit.
+  if (stale_) {
+    groups_.clear();
+    samples_.clear();
+    ++epoch_;
+    stale_ = false;
+  }
 }
 
 bool SoilContact::add(const SoilElementGeom& g) {
@@ -69,12 +76,6 @@ bool SoilContact::add(const SoilElementGeom& g) {
   // A continuing element keeps its committed footprint centre for the whole step (its
   // ground point moves only when committed), so trial states see a reaction that is
   // continuous in the rim pose.
-  Eigen::Vector2d c = (g.origin_W + g.t_hit_m * g.e_r_W).head<2>();
-  if (was_contact_[e]) c = Eigen::Vector2d(cx_commit_[e], cy_commit_[e]);
-  Eigen::Vector2d ac(g.e_theta_W.x(), g.e_theta_W.y());
-  if (ac.norm() < 1e-9) ac = Eigen::Vector2d(1.0, 0.0);
-  ac.normalize();
-  const Eigen::Vector2d al(-ac.y(), ac.x());
   oz_[e] = g.origin_W.z();
   tip_xy_[e] = g.origin_W.head<2>();
   dir_xy_[e] = g.e_r_W.head<2>();
@@ -82,6 +83,17 @@ bool SoilContact::add(const SoilElementGeom& g) {
   vt_[e] = g.v_t_mps;
   // Viscous pressure: resists the rim point's sinking speed (never pulls).
   pd_[e] = grid_.params().damping_Pa_s_per_m * std::max(0.0, -g.v_z_mps);
+  cands_.push_back(g.element);
+  // A continuing element's footprint (committed centre, axes of the step's first
+  // evaluation) is already built for this step.
+  if (was_contact_[e] && built_epoch_[e] == epoch_) return true;
+  Eigen::Vector2d c = (g.origin_W + g.t_hit_m * g.e_r_W).head<2>();
+  if (was_contact_[e]) c = Eigen::Vector2d(cx_commit_[e], cy_commit_[e]);
+  Eigen::Vector2d ac(g.e_theta_W.x(), g.e_theta_W.y());
+  if (ac.norm() < 1e-9) ac = Eigen::Vector2d(1.0, 0.0);
+  ac.normalize();
+  const Eigen::Vector2d al(-ac.y(), ac.x());
+  built_epoch_[e] = epoch_;
   grp_begin_[e] = static_cast<int>(groups_.size());
   smp_begin_[e] = static_cast<int>(samples_.size());
   const double w = area_ / (m_c_ * m_l_);
@@ -106,7 +118,6 @@ bool SoilContact::add(const SoilElementGeom& g) {
     }
   }
   grp_count_[e] = static_cast<int>(groups_.size()) - grp_begin_[e];
-  cands_.push_back(g.element);
   return true;
 }
 
@@ -171,6 +182,7 @@ SoilContact::ElementState SoilContact::state(int e, double u_m) const {
 void SoilContact::commit(const std::vector<int>& contact, const double* u_r, double patch_b_m) {
   const terrain::SoilParams& sp = grid_.params();
   updates_.clear();
+  stale_ = true;
   // Shear displacement and tip distance of the elements still in contact; everyone
   // else starts afresh when next loaded.
   for (int e : contact) {

@@ -117,6 +117,10 @@ class SoilContact final : public NodeReaction {
   std::vector<double> j_commit_, cx_commit_, cy_commit_;  // j and footprint centre
   std::vector<Eigen::Vector2d> tip_xy_, dir_xy_;          // ray origin and direction (x, y)
   std::vector<std::uint8_t> was_contact_;
+  // Footprint cache: footprints built since the last commit (epoch_) are reused.
+  std::vector<std::uint32_t> built_epoch_;
+  std::uint32_t epoch_ = 1;
+  bool stale_ = true;
   std::vector<int> committed_list_;
   std::vector<int> cands_;
   std::vector<Group> groups_;
