@@ -62,6 +62,7 @@ class BeamTyre::Tangential final : public TangentialSolve {
         const SoilContact::ElementState& st = t_.soil_state_[static_cast<std::size_t>(e)];
         c.shear_limit_N = st.shear_limit_N;
         c.shear_dlimit_dN = st.shear_dlimit_dN;
+        c.shear_dlimit_dj = st.shear_dlimit_dj;
         const double erz = t_.soil_->e_rz(e);
         const double ks = erz * erz * st.dN_ds, k0 = t_.k0_eff_;
         c.normal_k_Npm = ks > 0.0 ? k0 * ks / (k0 + ks) : 0.0;
@@ -78,6 +79,9 @@ class BeamTyre::Tangential final : public TangentialSolve {
   int count() const override { return static_cast<int>(elems_.size()); }
   const ContactElement& element(int k) const override {
     return elems_[static_cast<std::size_t>(k)];
+  }
+  void set_normal_gradient(int k, const Eigen::Vector4d& dN_dq) {
+    elems_[static_cast<std::size_t>(k)].dN_dq = dN_dq;
   }
   const Eigen::Vector3d& hub_p_W() const override { return pose_->p_W; }
   const Eigen::Vector3d& hub_v_W() const override { return pose_->v_W; }
@@ -805,6 +809,7 @@ void BeamTyre::jacobian_soil(const RimPose& pose, BeamJacobian& jac) {
   Eigen::Matrix4d J = Eigen::Matrix4d::Zero();
   Eigen::Matrix4d Jv = Eigen::Matrix4d::Zero();
   const double R = soil_->damping_Pa_s_per_m();
+  int k = 0;
   for (int e : contact_list_) {
     const auto ee = static_cast<std::size_t>(e);
     const SoilContact::ElementState& st = soil_state_[ee];
@@ -816,6 +821,8 @@ void BeamTyre::jacobian_soil(const RimPose& pose, BeamJacobian& jac) {
     ds[2] -= 1.0;
     ds[3] -= rt * etz;
     const Eigen::Vector4d dN = st.dN_ds * ds;
+    if (law_) tangential_->set_normal_gradient(k, dN);
+    ++k;
     const double yen = y_C.dot(er.cross(up)), yet = y_C.dot(et.cross(up));
     J.row(2) += dN.transpose();
     J.row(3) += rt * yen * dN.transpose() + st.normal_N * yen * xe.transpose();

@@ -133,6 +133,8 @@ void KinematicLaw::add_jacobian(const TangentialSolve& s, Eigen::Matrix4d& dQ_dq
     add_sliding_load_jacobian(s, w_.sliding.data(), w_.dir[0].data(), w_.dir[1].data(),
                               w_.transmit[0].data(), w_.transmit[1].data(), p_.mu, k_r_axial_,
                               dQ_dq);
+    add_soil_shear_rate_jacobian(s, w_.sliding.data(), w_.dir[0].data(), w_.dir[1].data(),
+                                 w_.transmit[0].data(), w_.transmit[1].data(), dQ_dv);
   }
 }
 

@@ -1,5 +1,6 @@
 #include "beamtire/friction_patch.h"
 
+#include <Eigen/Geometry>
 #include <cmath>
 
 namespace bt::beamtire {
@@ -88,6 +89,33 @@ void add_frame_rotation_jacobian(const TangentialSolve& s, Eigen::Matrix4d& dQ_d
   dQ_dq.block<3, 1>(0, 3) += d;
 }
 
+void add_soil_shear_rate_jacobian(const TangentialSolve& s, const std::uint8_t* sliding,
+                                  const double* dir_theta, const double* dir_z,
+                                  const double* transmit_theta, const double* transmit_z,
+                                  Eigen::Matrix4d& dQ_dv) {
+  const double dt = s.dt_s();
+  if (!(dt > 0.0)) return;
+  for (int k = 0; k < s.count(); ++k) {
+    if (!sliding[k]) continue;
+    const ContactElement& c = s.element(k);
+    if (!c.on_soil() || !(c.shear_dlimit_dj > 0.0)) continue;
+    const Eigen::Vector3d vt(c.v_W.x(), c.v_W.y(), 0.0);
+    const double speed = vt.norm();
+    if (!(speed > 1e-9)) continue;  // |v_t| has no derivative at rest
+    const Eigen::Vector3d u = vt / speed;
+    const double g = c.shear_dlimit_dj * dt;
+    const Eigen::Vector3d dL_dv = g * u;
+    const double dL_dw = g * u.dot(c.e_z_W.cross(c.p_W - s.hub_p_W()));
+    const double at = dir_theta[k] * transmit_theta[k], az = dir_z[k] * transmit_z[k];
+    const Eigen::Vector3d t = at * c.e_theta_W + az * c.e_z_W;
+    const double lever = lever_m(s, c);
+    dQ_dv.block<3, 3>(0, 0) += t * dL_dv.transpose();
+    dQ_dv.block<3, 1>(0, 3) += t * dL_dw;
+    dQ_dv.block<1, 3>(3, 0) += (at * lever) * dL_dv.transpose();
+    dQ_dv(3, 3) += at * lever * dL_dw;
+  }
+}
+
 void add_sliding_load_jacobian(const TangentialSolve& s, const std::uint8_t* sliding,
                                const double* dir_theta, const double* dir_z,
                                const double* transmit_theta, const double* transmit_z, double mu,
@@ -104,6 +132,7 @@ void add_sliding_load_jacobian(const TangentialSolve& s, const std::uint8_t* sli
     Eigen::Vector4d dFn;
     dFn.head<3>() = (kn / nd) * c.normal_W;
     dFn[3] = kn * lever * c.normal_W.dot(c.e_theta_W) / nd;
+    if (c.on_soil()) dFn = c.dN_dq;  // exact for the contact set (BeamTyre::jacobian_soil)
     const double at = m * dir_theta[k] * transmit_theta[k];
     const double az = m * dir_z[k] * transmit_z[k];
     const Eigen::Vector3d t = at * c.e_theta_W + az * c.e_z_W;

@@ -81,6 +81,13 @@ struct TangentialScratch {
 //    dd/dphi = t (n . e_theta) / (n . e_r); the radial neighbours are 50x softer in the
 //    thesis net), of which the fraction transmit[d][k] (UniformResponse) reaches the rim.
 void add_frame_rotation_jacobian(const TangentialSolve& s, Eigen::Matrix4d& dQ_dq);
+// On soil: a sliding element's Janosi-Hanamoto limit grows with its shear displacement
+// j, which grows by |horizontal v_W| dt over the step: dL/dv = dL/dj dt d|v_t|/dv, with
+// v_W = v_hub + omega y_C x (p - hub). Adds those rate terms to dQ/dv.
+void add_soil_shear_rate_jacobian(const TangentialSolve& s, const std::uint8_t* sliding,
+                                  const double* dir_theta, const double* dir_z,
+                                  const double* transmit_theta, const double* transmit_z,
+                                  Eigen::Matrix4d& dQ_dv);
 void add_sliding_load_jacobian(const TangentialSolve& s, const std::uint8_t* sliding,
                                const double* dir_theta, const double* dir_z,
                                const double* transmit_theta, const double* transmit_z, double mu,

@@ -140,7 +140,8 @@ void StickSlipLaw::commit(TangentialSolve& s) {
 
 void StickSlipLaw::add_jacobian(const TangentialSolve& s, Eigen::Matrix4d& dQ_dq,
                                 Eigen::Matrix4d& dQ_dv) const {
-  (void)dQ_dv;  // the stick forces depend on positions only
+  // The stick forces depend on positions only; on soil the sliding limit also grows with
+  // the slip speed (add_soil_shear_rate_jacobian).
   const int n = s.count();
   for (int k = 0; k < n; ++k) {
     const auto kk = static_cast<std::size_t>(k);
@@ -163,6 +164,8 @@ void StickSlipLaw::add_jacobian(const TangentialSolve& s, Eigen::Matrix4d& dQ_dq
     add_sliding_load_jacobian(s, w_.sliding.data(), w_.dir[0].data(), w_.dir[1].data(),
                               w_.transmit[0].data(), w_.transmit[1].data(), p_.mu, k_r_axial_,
                               dQ_dq);
+    add_soil_shear_rate_jacobian(s, w_.sliding.data(), w_.dir[0].data(), w_.dir[1].data(),
+                                 w_.transmit[0].data(), w_.transmit[1].data(), dQ_dv);
   }
 }
 

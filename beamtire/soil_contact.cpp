@@ -176,6 +176,8 @@ SoilContact::ElementState SoilContact::state(int e, double u_m) const {
   const double mob = 1.0 - std::exp(-st.shear_disp_m / sp.janosi_k_m);
   st.shear_limit_N = (sp.cohesion_Pa * st.contact_area_m2 + st.normal_N * tan_phi_) * mob;
   st.shear_dlimit_dN = tan_phi_ * mob;
+  st.shear_dlimit_dj = (sp.cohesion_Pa * st.contact_area_m2 + st.normal_N * tan_phi_) *
+                       std::exp(-st.shear_disp_m / sp.janosi_k_m) / sp.janosi_k_m;
   return st;
 }
 

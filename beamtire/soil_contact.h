@@ -75,6 +75,7 @@ class SoilContact final : public NodeReaction {
     double shear_disp_m = 0.0;     // j of this evaluation
     double shear_limit_N = 0.0;    // Janosi-Hanamoto limit
     double shear_dlimit_dN = 0.0;  // its slope against N
+    double shear_dlimit_dj = 0.0;  // (N/m) its slope against j
     double loaded_area_m2 = 0.0;   // footprint area carrying the full viscous term
     double static_N = 0.0;         // the part of normal_N without the viscous term
     double contact_area_m2 = 0.0;  // footprint area with positive pressure

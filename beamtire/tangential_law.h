@@ -52,7 +52,13 @@ struct ContactElement {
   // Negative limit on rigid ground (the law's own Coulomb cap applies).
   double shear_limit_N = -1.0;
   double shear_dlimit_dN = 0.0;
+  double shear_dlimit_dj = 0.0;  // (N/m) slope against the shear displacement j, which
+                                 // grows by |horizontal v_W| dt over the step
   double normal_k_Npm = 0.0;
+  // On soil, when the rig asks for a Jacobian: dN/dq of this element's normal force,
+  // q = (x, y, z, phi), from the soil Jacobian's contact-set solve (set before the law's
+  // add_jacobian; zero otherwise).
+  Eigen::Vector4d dN_dq = Eigen::Vector4d::Zero();
   bool on_soil() const { return shear_limit_N >= 0.0; }
 };
 
