@@ -14,7 +14,7 @@ option(BT_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(BT_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(fcl 0.7 REQUIRED)           # imported target `fcl` (see fcl-notes.md)
+find_package(fcl 0.7 REQUIRED)           # imported target `fcl` (see docs/contact.md)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)

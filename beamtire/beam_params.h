@@ -1,4 +1,4 @@
-// Parameters of the beam tyre (thesis ch. 3, model.md §2): the tread net geometry and
+// Parameters of the beam tyre (thesis ch. 3, docs/beam-tyre.md): the tread net geometry and
 // the six beam stiffnesses, with the three ways of giving them (per element as the
 // thesis does, from beam section properties, or distributed per unit tread area so
 // that one physical tyre runs at any resolution).
@@ -86,7 +86,7 @@ ElementStiffness from_beams(const BeamSection& circ, const BeamSection& lat,
 // Throws std::invalid_argument naming the offending field.
 void validate(const BeamTyreParams& p);
 
-// One decoupled direction of the net (model.md §2): A = k_c L_c + k_l L_l + k_0 I.
+// One decoupled direction of the net (docs/beam-tyre.md): A = k_c L_c + k_l L_l + k_0 I.
 struct DirectionStiffness {
   double k_c = 0.0;  // (N/m) to circumferential neighbours
   double k_l = 0.0;  // (N/m) to lateral neighbours

@@ -1,4 +1,4 @@
-// The beam tyre (thesis ch. 3, model.md §2-3): a rim-anchored net of massless beam
+// The beam tyre (thesis ch. 3, docs/beam-tyre.md): a rim-anchored net of massless beam
 // springs whose quasi-static equilibrium against the ground is found at every
 // evaluation.
 //
@@ -11,7 +11,7 @@
 //
 // Contact. Each element casts a ray from its axis point (hub + z_j y_C) along e_r; the
 // ground hit at distance t bounds the tip: r_ref + u_r <= t (unilateral, compressive
-// force only, along the ray; model.md §3). Only elements whose ray meets the ground
+// force only, along the ray; docs/beam-tyre.md). Only elements whose ray meets the ground
 // within r_ref are candidates; sectors of the wheel are culled with Ground::may_touch
 // first, so the rays cast grow with the contact patch, not with the net.
 //

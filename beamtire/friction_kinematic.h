@@ -1,4 +1,4 @@
-// The kinematic friction law with correction factor (thesis eqs 3.19-3.22, model.md §4)
+// The kinematic friction law with correction factor (thesis eqs 3.19-3.22, docs/friction.md)
 // and its Coulomb-capped variant.
 //
 // Every contact element is displaced from its free-rolling reference by the same angle

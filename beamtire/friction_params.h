@@ -1,5 +1,5 @@
 // Parameters of the beam tyre's friction laws and the factory that builds them behind
-// TangentialLaw (tangential_law.h). The laws (README "Friction laws", model.md §4):
+// TangentialLaw (tangential_law.h). The laws (docs/friction.md):
 //
 //  - kinematic:  the thesis's law (eqs 3.19-3.22). The wheel's slip s gives every
 //                contact element the same prescribed circumferential displacement

@@ -1,4 +1,4 @@
-// Wheel slip for the kinematic friction laws (thesis eqs 3.19-3.21, model.md §1, §4),
+// Wheel slip for the kinematic friction laws (thesis eqs 3.19-3.21, docs/friction.md),
 // written so that it has no division by zero and no jump at sign changes of v and
 // omega.
 //
@@ -8,7 +8,7 @@
 //     V_sx = V_x - r omega,   V_sy = V_y.
 // The slips are the slip velocity over the reference speed
 //     D = max(|V_x|, |r omega|, |V_s|, v_reg),
-//     kappa = -V_sx / D    (longitudinal, > 0 driving, TYDEX sign of model.md §1),
+//     kappa = -V_sx / D    (longitudinal, > 0 driving, TYDEX sign, docs/friction.md),
 //     s_y   =  V_sy / D    (lateral, = tan(alpha) for free rolling and |alpha| < 45 deg).
 // For v, r omega > 0 this is exactly the thesis's slip: braking (v > r omega)
 // s = 1 - r omega / v = -kappa, driving (r omega > v) s = 1 - v / (r omega) = kappa.

@@ -1,4 +1,4 @@
-// Equilibrium of one decoupled direction of the tread net (model.md §2):
+// Equilibrium of one decoupled direction of the tread net (docs/beam-tyre.md):
 //
 //     A u = rhs + f,   A = k_c L_c + k_l L_l + k_0 I
 //

@@ -1,6 +1,6 @@
 #include "contact/scene_ground.h"
 
-// FCL: collision.h must come before BVH_model.h (fcl-notes.md).
+// FCL: collision.h must come before BVH_model.h (docs/contact.md).
 #include <fcl/narrowphase/collision.h>
 // (keep this order)
 #include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
@@ -83,7 +83,7 @@ struct Object {
 
   void refresh_aabb() {
     obj->setTransform(X_WS);
-    obj->computeAABB();  // setTransform does not (fcl-notes.md)
+    obj->computeAABB();  // setTransform does not (docs/contact.md)
     lo_W = obj->getAABB().min_;
     hi_W = obj->getAABB().max_;
   }
@@ -275,7 +275,7 @@ struct SceneGround::Impl {
       q.box->side = (hi - lo).cwiseMax(Eigen::Vector3d::Constant(1e-9));
       q.box->computeLocalAABB();
       q.obj.setTranslation(0.5 * (lo + hi));
-      q.obj.computeAABB();  // setTranslation leaves the AABB stale (fcl-notes.md)
+      q.obj.computeAABB();  // setTranslation leaves the AABB stale (docs/contact.md)
       manager->collide(&q.obj, &out, collect);
     }
     out.insert(out.end(), unbounded.begin(), unbounded.end());

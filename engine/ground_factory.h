@@ -1,5 +1,5 @@
 // Builds the ground named by [ground] type = "plane" | "heightfield" | "mesh" | "scene"
-// (keys in README "Ground and contact"): the analytic plane, FCL-backed geometry and
+// (keys in docs/scenario-reference.md): the analytic plane, FCL-backed geometry and
 // heightfields from contact/. Data-file errors are reported with the scenario's
 // file:line:key followed by the data file's own file:line.
 #pragma once

@@ -1,5 +1,5 @@
 // The "beam" tyre: beamtire::BeamTyre (the thesis's rim-anchored beam-spring tread net,
-// model.md §2-3) behind TyreModel, plus its per-element rows for elements.csv.
+// docs/beam-tyre.md) behind TyreModel, plus its per-element rows for elements.csv.
 //
 // [tyre] keys (model = "beam"):
 //   n_circ, n_lat                      elements around / layers across (thesis: 60 x 4)

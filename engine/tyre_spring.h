@@ -5,7 +5,7 @@
 // delta is the penetration of the undeformed tyre circle into the ground, measured
 // along the wheel's downward radial ray (in the wheel plane, perpendicular to the spin
 // axis). This is the vertical law of the thesis's Magic Formula implementation (eq.
-// 2.1-2.2, with a zero crown radius) and of seed 003, eq. 19. The force acts at the
+// 2.1-2.2, with a zero crown radius). The force acts at the
 // ray's ground point along the ground normal; there is no tangential force, so the
 // spring tyre carries load but neither traction nor side force.
 #pragma once

@@ -15,7 +15,7 @@
 // Where the printed book (Pacejka 2012) and the TNO equation manual (Besselink,
 // Schmeitz & Pacejka 2010, appendix; MF-Tyre/MF-Swift 6.2 equation manual) differ, the
 // TNO form is used; each place is marked "TNO form" in mf_model.cpp and listed in the
-// README section "The Magic Formula tyre".
+// docs/magic-formula.md.
 #pragma once
 
 #include "magicformula/mf_params.h"

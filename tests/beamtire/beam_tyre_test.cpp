@@ -38,7 +38,7 @@ BeamTyreParams thesis(int nc, int nl) {
   BeamTyreParams p;
   p.n_circ = nc;
   p.n_lat = nl;
-  return p;  // defaults are the thesis values (model.md table)
+  return p;  // defaults are the thesis values (docs/scenario-reference.md)
 }
 
 RimPose hub_at(double height_m) {

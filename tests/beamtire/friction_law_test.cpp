@@ -20,7 +20,7 @@ namespace {
 const contact::PlaneGround kLevel(Eigen::Vector3d::UnitZ(), 0.0);
 
 BeamTyreParams net(int nc, int nl) {
-  BeamTyreParams p;  // thesis values (model.md §2)
+  BeamTyreParams p;  // thesis values (docs/beam-tyre.md)
   p.n_circ = nc;
   p.n_lat = nl;
   return p;

@@ -1,4 +1,4 @@
-// One test per FCL 0.7 pitfall in fcl-notes.md; each would fail if its workaround in
+// One test per FCL 0.7 pitfall in docs/contact.md; each would fail if its workaround in
 // scene_ground.cpp were removed.
 #include <gtest/gtest.h>
 #include <omp.h>
