@@ -7,7 +7,7 @@ add_library(bt_beamtire STATIC
   beam_tyre.cpp
   soil_contact.cpp
   element_csv.cpp
-  # friction laws (h5)
+  # friction laws
   friction_params.cpp
   friction_slip.cpp
   friction_patch.cpp

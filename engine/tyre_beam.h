@@ -42,7 +42,7 @@ class BeamTyreModel final : public TyreModel, public ElementRows {
   void fill_fields(ElementFields& f) const override;
   void append_csv_rows(std::string& buf, long step, double t_s, bool contact_only) const override;
 
-  // A friction law (issue 5) for the tangential directions; the model owns it.
+  // A friction law for the tangential directions; the model owns it.
   void set_friction(std::unique_ptr<beamtire::TangentialLaw> law);
 
   beamtire::BeamTyre& tyre() { return tyre_; }

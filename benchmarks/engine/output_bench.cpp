@@ -1,4 +1,4 @@
-// Cost of the per-element outputs (issue 11).
+// Cost of the per-element outputs.
 //
 //  BM_ElementCsvFormat / ...AndWrite   elements.csv rows of the whole net of a
 //                                      1,105,920-element tyre (11520 x 96, the thesis's

@@ -2,11 +2,11 @@ bt_add_test(beamtire_tests
   SOURCES tread_net_test.cpp beam_tyre_test.cpp element_csv_test.cpp drop_test.cpp
   LIBS bt_beamtire bt_contact bt_integrators)
 
-# Friction laws (h5).
+# Friction laws.
 bt_add_test(beamtire_friction_tests
   SOURCES friction_law_test.cpp
   LIBS bt_beamtire bt_contact)
-# The thesis pull / spin-up scenarios with the friction laws, through the engine (h5).
+# The thesis pull / spin-up scenarios with the friction laws, through the engine.
 bt_add_test(beamtire_friction_scenario_tests
   SOURCES friction_scenario_test.cpp
   LIBS bt_engine)

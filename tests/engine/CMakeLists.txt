@@ -29,7 +29,7 @@ endif()
 add_dependencies(engine_sweep_test beamtire_cli)
 
 
-# What users get in OUT/: element forces against the hub, VTK, plots (issue 11).
+# What users get in OUT/: element forces against the hub, VTK, plots.
 bt_add_test(engine_output_test
   SOURCES output_force_sum_test.cpp output_keys_test.cpp vtk_writer_test.cpp
   LIBS bt_engine)
