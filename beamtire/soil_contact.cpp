@@ -167,7 +167,6 @@ SoilContact::ElementState SoilContact::state(int e, double u_m) const {
     st.normal_N += gr.area_m2 * (c.p_Pa + (ramp ? ve : pd_[k]));
     st.dN_ds += gr.area_m2 * (c.dp_ds + (ramp ? sp.elastic_k_Pa_per_m : 0.0));
     if (!ramp) st.loaded_area_m2 += gr.area_m2;
-    st.static_N += gr.area_m2 * c.p_Pa;
     st.contact_area_m2 += gr.area_m2;
   }
   st.sinkage_m = wsum > 0.0 ? smean / wsum : 0.0;

@@ -77,7 +77,6 @@ class SoilContact final : public NodeReaction {
     double shear_dlimit_dN = 0.0;  // its slope against N
     double shear_dlimit_dj = 0.0;  // (N/m) its slope against j
     double loaded_area_m2 = 0.0;   // footprint area carrying the full viscous term
-    double static_N = 0.0;         // the part of normal_N without the viscous term
     double contact_area_m2 = 0.0;  // footprint area with positive pressure
   };
   ElementState state(int e, double u_m) const;

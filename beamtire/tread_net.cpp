@@ -160,28 +160,34 @@ double TreadNet::solve_free_run(const DirectionStiffness& s, int i0, int L, cons
   // Back to the elements: v_j = sum over m (in order) of phi_m,j a_m, accumulated row
   // by row of phi so the inner loop runs over contiguous j (vectorizes).
   double change = 0.0;
-  double* const vcol = x_.data();
   for (int k = 0; k < L; ++k) {
-    const int i = col(k);
-    const double* a = strip_.data() + static_cast<std::size_t>(k) * nl;
-    double* uc = u + i * nl;
-    std::fill_n(vcol, nl, 0.0);
-    for (int m = 0; m < nl; ++m) {
-      const double am = a[m];
-      const double* pm = phi_.data() + static_cast<std::size_t>(m) * nl;
-      for (int j = 0; j < nl; ++j) vcol[j] += pm[j] * am;
-    }
-    for (int j = 0; j < nl; ++j) {
-      const double v = vcol[j];
-      change = std::max(change, std::abs(v - uc[j]));
-      uc[j] = v;
-      // An inactive obstacle node pushed through its bound joins the active set; the
-      // next sweep treats its column as constrained.
-      const int e = i * nl + j;
-      if (spec.type[e] == kObstacle && v > spec.value[e]) {
-        spec.active[e] = 1;
-        changed = true;
-      }
+    change = std::max(change, strip_back(col(k), strip_.data() + static_cast<std::size_t>(k) * nl,
+                                         x_.data(), spec, u, changed));
+  }
+  return change;
+}
+
+double TreadNet::strip_back(int i, const double* a, double* vcol, const NodeSpec& spec, double* u,
+                            bool& changed) const {
+  const int nl = nl_;
+  double* uc = u + i * nl;
+  std::fill_n(vcol, nl, 0.0);
+  for (int m = 0; m < nl; ++m) {
+    const double am = a[m];
+    const double* pm = phi_.data() + static_cast<std::size_t>(m) * nl;
+    for (int j = 0; j < nl; ++j) vcol[j] += pm[j] * am;
+  }
+  double change = 0.0;
+  for (int j = 0; j < nl; ++j) {
+    const double v = vcol[j];
+    change = std::max(change, std::abs(v - uc[j]));
+    uc[j] = v;
+    // An inactive obstacle node pushed through its bound joins the active set; the
+    // next sweep treats its column as constrained.
+    const int e = i * nl + j;
+    if (spec.type[e] == kObstacle && v > spec.value[e]) {
+      spec.active[e] = 1;
+      changed = true;
     }
   }
   return change;

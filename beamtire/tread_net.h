@@ -125,6 +125,10 @@ class TreadNet {
   // Column k (of L, ring index i) of a free run's right-hand side in the lateral modes.
   void strip_rhs(const DirectionStiffness& s, int k, int L, int i, const double* left,
                  const double* right, const NodeSpec& spec, double* a) const;
+  // Column i of a solved run back from the modes a to the elements (vcol: N_l scratch);
+  // returns the largest |Δu|, sets changed when an obstacle node joins the active set.
+  double strip_back(int i, const double* a, double* vcol, const NodeSpec& spec, double* u,
+                    bool& changed) const;
   // The parallel form of solve_free_run (tread_net_parallel.cpp), same arguments.
   double solve_free_run_parallel(const DirectionStiffness& s, int i0, int L, const double* left,
                                  const double* right, const NodeSpec& spec, double* u,

@@ -19,7 +19,6 @@ double TreadNet::solve_free_run_parallel(const DirectionStiffness& s, int i0, in
   if (strip_c_.size() < strip_.size()) strip_c_.resize(strip_.size());
   double* const strip = strip_.data();
   double* const strip_c = strip_c_.data();
-  const double* const phi = phi_.data();
   auto col = [&](int k) { return ((i0 + k) % nc + nc) % nc; };
   double change = 0.0;
   bool moved = false;
@@ -62,25 +61,10 @@ double TreadNet::solve_free_run_parallel(const DirectionStiffness& s, int i0, in
     // Back to the elements (the same row-by-row accumulation as solve_free_run).
 #pragma omp for schedule(static) reduction(max : change) reduction(|| : moved)
     for (int k = 0; k < L; ++k) {
-      const int i = col(k);
-      const double* a = strip + static_cast<std::size_t>(k) * nl;
-      double* uc = u + i * nl;
-      std::fill_n(vcol, nl, 0.0);
-      for (int m = 0; m < nl; ++m) {
-        const double am = a[m];
-        const double* pm = phi + static_cast<std::size_t>(m) * nl;
-        for (int j = 0; j < nl; ++j) vcol[j] += pm[j] * am;
-      }
-      for (int j = 0; j < nl; ++j) {
-        const double v = vcol[j];
-        change = std::max(change, std::abs(v - uc[j]));
-        uc[j] = v;
-        const int e = i * nl + j;
-        if (spec.type[e] == kObstacle && v > spec.value[e]) {
-          spec.active[e] = 1;
-          moved = true;
-        }
-      }
+      bool m = false;
+      change = std::max(
+          change, strip_back(col(k), strip + static_cast<std::size_t>(k) * nl, vcol, spec, u, m));
+      moved = moved || m;
     }
   }
   if (moved) changed = true;

@@ -43,7 +43,6 @@ class SoilGrid {
   double surface0_m(double x_m, double y_m) const {
     return grid_ ? grid_->height(x_m, y_m) : height_m_;
   }
-  bool level() const { return !grid_; }
 
   long cell_x(double x_m) const;
   long cell_y(double y_m) const;
@@ -60,7 +59,6 @@ class SoilGrid {
   SoilCell& touch(long ix, long iy);
 
   std::size_t touched_cells() const { return touched_; }
-  std::size_t tiles() const { return tiles_.size(); }
   // Heap bytes held by the state (tiles, their index).
   std::size_t bytes() const;
   // Bounding box of the touched columns (false when none).
