@@ -10,24 +10,17 @@
 #include <sstream>
 #include <string>
 
+#include "tests/test_support.h"
+
 namespace {
 
 namespace fs = std::filesystem;
 
 fs::path temp_dir(const std::string& name) {
-  const fs::path d =
-      fs::temp_directory_path() / ("bt_cli_test_" + std::to_string(getpid()) + "_" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
+  return bt::test::temp_dir("bt_cli_test_", name);
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using bt::test::slurp;
 
 // Runs the program with arguments; returns the exit status, stdout and stderr in files.
 int run(const std::string& args, const fs::path& dir, std::string* out = nullptr,

@@ -15,24 +15,18 @@
 #include "engine/outputs.h"
 #include "engine/simulation.h"
 
+#include "tests/test_support.h"
+
 namespace bt::engine {
 namespace {
 
 namespace fs = std::filesystem;
 
 fs::path temp_dir(const std::string& name) {
-  const fs::path d =
-      fs::temp_directory_path() / ("bt_run_test_" + std::to_string(getpid()) + "_" + name);
-  fs::remove_all(d);
-  return d;
+  return bt::test::temp_dir("bt_run_test_", name, false);
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using bt::test::slurp;
 
 RunResult run_text(const std::string& text, const fs::path& out) {
   ScenarioDocument doc = ScenarioDocument::from_string(text, "run_test.toml");

@@ -20,24 +20,17 @@
 
 #include "engine/sweep_case.h"
 
+#include "tests/test_support.h"
+
 namespace {
 
 namespace fs = std::filesystem;
 
 fs::path temp_dir(const std::string& name) {
-  const fs::path d =
-      fs::temp_directory_path() / ("bt_sweep_test_" + std::to_string(getpid()) + "_" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
+  return bt::test::temp_dir("bt_sweep_test_", name);
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using bt::test::slurp;
 
 void write(const fs::path& p, const std::string& text) {
   std::ofstream out(p);

@@ -17,41 +17,22 @@
 #include "magicformula/mf_model.h"
 #include "magicformula/mf_tir_reader.h"
 
+#include "tests/test_support.h"
+
 namespace bt::mf {
 namespace {
 
 namespace fs = std::filesystem;
 
 std::string src_dir() {
-  const char* s = std::getenv("BT_SOURCE_DIR");
-  return s ? s : BT_SOURCE_DIR;
+  return test::source_dir();
 }
-
-struct CliResult {
-  int status = 0;
-  std::string err;
-};
-
+using test::CliResult;
 CliResult run(const std::string& args) {
-  const fs::path err = fs::temp_directory_path() / ("mf_fit_err_" + std::to_string(::getpid()));
-  const std::string cmd = std::string(BT_BEAMTIRE_EXE) + " " + args + " 2>" + err.string();
-  const int rc = std::system(cmd.c_str());
-  CliResult r;
-  r.status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-  std::ifstream f(err);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  r.err = ss.str();
-  fs::remove(err);
-  return r;
+  return test::run_cli(BT_BEAMTIRE_EXE, args);
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
+using test::slurp;
 
 class MfFitCli : public ::testing::Test {
  protected:

@@ -1,0 +1,57 @@
+// Small helpers the test files share: the source tree, scratch folders, whole files,
+// and running the `beamtire` program.
+#pragma once
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace bt::test {
+
+// The source tree ($BT_SOURCE_DIR, set by CTest, else the configure-time path).
+inline std::string source_dir() {
+  const char* s = std::getenv("BT_SOURCE_DIR");
+  return s != nullptr ? s : BT_SOURCE_DIR;
+}
+
+// A fresh scratch folder temp/<prefix><pid>_<name> (emptied; created when `create`).
+inline std::filesystem::path temp_dir(const std::string& prefix, const std::string& name,
+                                      bool create = true) {
+  namespace fs = std::filesystem;
+  const fs::path d = fs::temp_directory_path() / (prefix + std::to_string(getpid()) + "_" + name);
+  fs::remove_all(d);
+  if (create) fs::create_directories(d);
+  return d;
+}
+
+inline std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+struct CliResult {
+  int status = 0;   // exit status, -1 when killed
+  std::string err;  // what it wrote on stderr
+};
+
+// Runs `exe args` through the shell (args may redirect stdout), capturing stderr.
+inline CliResult run_cli(const std::string& exe, const std::string& args) {
+  namespace fs = std::filesystem;
+  const fs::path err = fs::temp_directory_path() / ("bt_cli_err_" + std::to_string(getpid()));
+  const std::string cmd = exe + " " + args + " 2>" + err.string();
+  const int rc = std::system(cmd.c_str());
+  CliResult r;
+  r.status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  r.err = slurp(err);
+  fs::remove(err);
+  return r;
+}
+
+}  // namespace bt::test
