@@ -50,17 +50,18 @@ int plot_command(const PlotArgs& a) {
   return rc == 0 ? 0 : rc == 2 ? 2 : 1;
 }
 
+constexpr const char* kPlotHelp =
+    "PNG plots of an output (python3-matplotlib): for a run folder time_history.png\n"
+    "(F_z, z, omega, slip, F_x against time), contact_pressure.png (elements.csv, step of\n"
+    "peak load), on soil sinkage.png and rut_profile.png; slip_sweep.png for a slip-sweep\n"
+    "folder; mf_curves.png for an mf-curves CSV; a sweep folder (sweep.csv) goes to\n"
+    "scripts/plot_sweep.py. Exit status: 0 done, 1 Python failed, 2 nothing to plot.";
+
 }  // namespace
 
 void register_plot_command(CLI::App& app, int& exit_code) {
   auto args = std::make_shared<PlotArgs>();
-  CLI::App* cmd = app.add_subcommand(
-      "plot",
-      "PNG plots of an output (python3-matplotlib): for a run folder time_history.png\n"
-      "(F_z, z, omega, slip, F_x against time), contact_pressure.png (elements.csv, step of\n"
-      "peak load), on soil sinkage.png and rut_profile.png; slip_sweep.png for a slip-sweep\n"
-      "folder; mf_curves.png for an mf-curves CSV; a sweep folder (sweep.csv) goes to\n"
-      "scripts/plot_sweep.py. Exit status: 0 done, 1 Python failed, 2 nothing to plot.");
+  CLI::App* cmd = app.add_subcommand("plot", kPlotHelp);
   cmd->add_option("out", args->in, "Output folder (run, slip sweep, sweep) or mf-curves CSV")
       ->required();
   cmd->add_option("--out,-o", args->out_dir, "Folder for the PNGs (default: the output folder)");

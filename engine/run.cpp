@@ -74,7 +74,9 @@ struct RunRecord {
   const Simulation* sim = nullptr;
   RunResult* res = nullptr;
   std::string started_utc;
+  Clock::time_point t0;
   double output_s = 0.0;
+  double wall() const { return std::chrono::duration<double>(Clock::now() - t0).count(); }
   toml::array outputs;
   // What was written, in order: file (relative to OUT) and its size; a folder of files
   // (vtk/) with their count.
@@ -92,6 +94,77 @@ struct RunRecord {
   }
 };
 
+// run.json's sections, one function each; toml tables keep their keys sorted, so the
+// file does not depend on the order they are listed in.
+toml::table timings_table(const Simulation& s, const RunRecord& r) {
+  const StageTimes st = s.times();
+  return toml::table{{"setup", st.setup_s},   {"solve", st.solve_s},   {"tyre_evaluate", st.tyre_s},
+                     {"commit", st.commit_s}, {"checks", st.checks_s}, {"output", r.output_s},
+                     {"total", r.res->wall_s}};
+}
+
+toml::table newton_table(const Simulation& s) {
+  const SimulationCounters c = s.counters();
+  return toml::table{{"iterations_total", c.newton_iterations},
+                     {"iterations_max_per_step", c.newton_iterations_max},
+                     {"finite_difference_steps", c.fd_jacobian_steps},
+                     {"not_converged_steps", c.newton_failures},
+                     {"tyre_evaluations", c.tyre_evaluations}};
+}
+
+toml::table soil_table(const Simulation& s, const terrain::SoilGrid& soil, const RunRecord& r) {
+  const double touched = static_cast<double>(soil.touched_cells());
+  return toml::table{
+      {"touched_cells", static_cast<std::int64_t>(soil.touched_cells())},
+      {"state_bytes", static_cast<std::int64_t>(soil.bytes())},
+      {"bytes_per_touched_cell", touched > 0 ? static_cast<double>(soil.bytes()) / touched : 0.0},
+      {"final_sinkage_m", s.tyre_output().sinkage_m},
+      {"max_sinkage_m", r.res->peaks.sinkage_max_m}};
+}
+
+toml::table peaks_table(const RunPeaks& p) {
+  return toml::table{{"Fz_max_N", p.Fz_max_N},
+                     {"Fx_absmax_N", p.Fx_absmax_N},
+                     {"Fy_absmax_N", p.Fy_absmax_N},
+                     {"Mz_absmax_Nm", p.Mz_absmax_Nm}};
+}
+
+// The state at the end of a completed run (sweep summaries read it back).
+toml::table final_state_table(const Simulation& s) {
+  const RimState& q = s.rim();
+  const TyreOutput& o = s.tyre_output();
+  return toml::table{{"t_s", s.t()},
+                     {"x_m", q.p_W.x()},
+                     {"y_m", q.p_W.y()},
+                     {"z_m", q.p_W.z()},
+                     {"omega_radps", q.omega_radps},
+                     {"slip", o.slip},
+                     {"slip_angle_rad", o.slip_angle_rad},
+                     {"Fx_N", o.F_H.x()},
+                     {"Fy_N", o.F_H.y()},
+                     {"Fz_N", o.F_H.z()},
+                     {"Mz_Nm", o.M_H.z()}};
+}
+
+// The parts of run.json that need the built simulation.
+void insert_simulation_sections(toml::table& t, const Simulation& s, const RunRecord& r) {
+  t.insert("steps_planned", s.total_steps());
+  t.insert("tyre", s.tyre().name());
+  t.insert("ground", s.ground().describe());
+  t.insert("initial_height_m", s.initial_height_m());
+  t.insert("timings_s", timings_table(s, r));
+  // Where the tyre's evaluation time goes (beam tyre: rays, radial_solve, ...); the
+  // rest of timings_s.tyre_evaluate is the adapter and the parts not timed.
+  const auto stages = s.tyre_stage_seconds();
+  if (!stages.empty()) {
+    toml::table ts;
+    for (const auto& [name, sec] : stages) ts.insert(name, sec);
+    t.insert("tyre_stages_s", std::move(ts));
+  }
+  t.insert("newton", newton_table(s));
+  if (const terrain::SoilGrid* soil = s.soil()) t.insert("soil", soil_table(s, *soil, r));
+}
+
 toml::table run_json(const RunRecord& r) {
   const RunResult& res = *r.res;
   toml::table t;
@@ -108,81 +181,23 @@ toml::table run_json(const RunRecord& r) {
   t.insert("simulated_time_s", res.simulated_s);
   t.insert("wall_time_s", res.wall_s);
   t.insert("real_time_factor", res.wall_s > 0.0 ? res.simulated_s / res.wall_s : 0.0);
-  if (r.sim != nullptr) {
-    const Simulation& s = *r.sim;
-    t.insert("steps_planned", s.total_steps());
-    t.insert("tyre", s.tyre().name());
-    t.insert("ground", s.ground().describe());
-    t.insert("initial_height_m", s.initial_height_m());
-    const StageTimes st = s.times();
-    toml::table tm;
-    tm.insert("setup", st.setup_s);
-    tm.insert("solve", st.solve_s);
-    tm.insert("tyre_evaluate", st.tyre_s);
-    tm.insert("commit", st.commit_s);
-    tm.insert("checks", st.checks_s);
-    tm.insert("output", r.output_s);
-    tm.insert("total", res.wall_s);
-    t.insert("timings_s", std::move(tm));
-    // Where the tyre's evaluation time goes (beam tyre: rays, radial_solve, ...); the
-    // rest of timings_s.tyre_evaluate is the adapter and the parts not timed.
-    const auto stages = s.tyre_stage_seconds();
-    if (!stages.empty()) {
-      toml::table ts;
-      for (const auto& [name, sec] : stages) ts.insert(name, sec);
-      t.insert("tyre_stages_s", std::move(ts));
-    }
-    const SimulationCounters c = s.counters();
-    toml::table nt;
-    nt.insert("iterations_total", c.newton_iterations);
-    nt.insert("iterations_max_per_step", c.newton_iterations_max);
-    nt.insert("finite_difference_steps", c.fd_jacobian_steps);
-    nt.insert("not_converged_steps", c.newton_failures);
-    nt.insert("tyre_evaluations", c.tyre_evaluations);
-    t.insert("newton", std::move(nt));
-    if (const terrain::SoilGrid* soil = s.soil()) {
-      toml::table so;
-      so.insert("touched_cells", static_cast<std::int64_t>(soil->touched_cells()));
-      so.insert("state_bytes", static_cast<std::int64_t>(soil->bytes()));
-      so.insert("bytes_per_touched_cell", soil->touched_cells() > 0
-                                              ? static_cast<double>(soil->bytes()) /
-                                                    static_cast<double>(soil->touched_cells())
-                                              : 0.0);
-      so.insert("final_sinkage_m", s.tyre_output().sinkage_m);
-      so.insert("max_sinkage_m", r.res->peaks.sinkage_max_m);
-      t.insert("soil", std::move(so));
-    }
-  }
-  toml::table pk;
-  pk.insert("Fz_max_N", res.peaks.Fz_max_N);
-  pk.insert("Fx_absmax_N", res.peaks.Fx_absmax_N);
-  pk.insert("Fy_absmax_N", res.peaks.Fy_absmax_N);
-  pk.insert("Mz_absmax_Nm", res.peaks.Mz_absmax_Nm);
-  t.insert("peaks", std::move(pk));
-  if (r.sim != nullptr && res.exit_code == 0) {
-    // The state at the end of a completed run (sweep summaries read it back).
-    const RimState& q = r.sim->rim();
-    const TyreOutput& o = r.sim->tyre_output();
-    toml::table fin;
-    fin.insert("t_s", r.sim->t());
-    fin.insert("x_m", q.p_W.x());
-    fin.insert("y_m", q.p_W.y());
-    fin.insert("z_m", q.p_W.z());
-    fin.insert("omega_radps", q.omega_radps);
-    fin.insert("slip", o.slip);
-    fin.insert("slip_angle_rad", o.slip_angle_rad);
-    fin.insert("Fx_N", o.F_H.x());
-    fin.insert("Fy_N", o.F_H.y());
-    fin.insert("Fz_N", o.F_H.z());
-    fin.insert("Mz_Nm", o.M_H.z());
-    t.insert("final", std::move(fin));
-  }
+  if (r.sim != nullptr) insert_simulation_sections(t, *r.sim, r);
+  t.insert("peaks", peaks_table(res.peaks));
+  if (r.sim != nullptr && res.exit_code == 0) t.insert("final", final_state_table(*r.sim));
   t.insert("outputs", r.outputs);
   toml::table ob;
   for (const auto& w : r.written) ob.insert(w.name, static_cast<std::int64_t>(w.bytes));
   if (!r.written.empty()) t.insert("output_bytes", std::move(ob));
   t.insert("scenario", r.doc->resolved());
   return t;
+}
+
+// Writes run.json, ignoring a failure to write it (the run's own error is the one to report).
+void try_write_run_json(const fs::path& dir, const RunRecord& rec) {
+  try {
+    write_json_file((dir / kRunJson).string(), run_json(rec));
+  } catch (const std::exception&) {
+  }
 }
 
 void print_summary(std::ostream& out, const RunResult& res, const Simulation& sim,
@@ -215,20 +230,11 @@ void print_summary(std::ostream& out, const RunResult& res, const Simulation& si
   out << "\n";
 }
 
-}  // namespace
-
-RunResult run_scenario(ScenarioDocument& doc, const RunOptions& opt, std::ostream& out,
-                       std::ostream& err) {
-  const auto t0 = Clock::now();
-  RunResult res;
-  RunRecord rec;
-  rec.doc = &doc;
-  rec.opt = &opt;
-  rec.res = &res;
-  rec.started_utc = utc_now();
-  auto wall = [&]() { return std::chrono::duration<double>(Clock::now() - t0).count(); };
-
-  // 1. Build: every section read and checked before anything is written.
+// Step 1: every section read and checked before anything is written. On bad input the
+// error is printed and, with an output folder given, recorded in its run.json.
+std::unique_ptr<Simulation> build_simulation(ScenarioDocument& doc, const RunOptions& opt,
+                                             RunRecord& rec, std::ostream& err) {
+  RunResult& res = *rec.res;
   std::unique_ptr<Simulation> sim;
   try {
     SimulationOptions so;
@@ -251,32 +257,122 @@ RunResult run_scenario(ScenarioDocument& doc, const RunOptions& opt, std::ostrea
       std::error_code ec;
       fs::create_directories(opt.out_dir, ec);
       remove_stale(opt.out_dir);
-      res.wall_s = wall();
-      try {
-        write_json_file((fs::path(opt.out_dir) / kRunJson).string(), run_json(rec));
-      } catch (const std::exception&) {
-      }
+      res.wall_s = rec.wall();
+      try_write_run_json(opt.out_dir, rec);
     }
-    return res;
   }
-  rec.sim = sim.get();
+  return sim;
+}
 
-  // 2. Outputs.
-  res.out_dir = opt.out_dir.empty() ? sim->output_params().dir : opt.out_dir;
-  const fs::path dir(res.out_dir);
+// The writers a run streams into while it steps, each under <name>.partial until commit.
+struct OutputWriters {
   std::unique_ptr<HubCsvWriter> hub;
   std::unique_ptr<ElementsCsvWriter> elements;
   std::unique_ptr<VtkSeriesWriter> vtk;
-  const OutputParams& op = sim->output_params();
-  try {
-    fs::create_directories(dir);
-    remove_stale(dir);
-    hub = std::make_unique<HubCsvWriter>((dir / kHubCsv).string());
-    if (op.elements) {
-      elements = std::make_unique<ElementsCsvWriter>(
-          (dir / kElementsCsv).string(), *sim->tyre().element_rows(), op.elements_contact_only);
+};
+
+// Step 2: the output folder emptied of an earlier run's files and the writers opened.
+OutputWriters open_outputs(const fs::path& dir, const Simulation& sim) {
+  const OutputParams& op = sim.output_params();
+  OutputWriters w;
+  fs::create_directories(dir);
+  remove_stale(dir);
+  w.hub = std::make_unique<HubCsvWriter>((dir / kHubCsv).string());
+  if (op.elements) {
+    w.elements = std::make_unique<ElementsCsvWriter>(
+        (dir / kElementsCsv).string(), *sim.tyre().element_rows(), op.elements_contact_only);
+  }
+  if (op.vtk) w.vtk = std::make_unique<VtkSeriesWriter>(dir.string(), sim);
+  return w;
+}
+
+// Step 3: step 0 written, then every step solved and written at its output rates.
+void run_steps(Simulation& sim, OutputWriters& w, ProgressBar& bar, RunRecord& rec) {
+  const OutputParams& op = sim.output_params();
+  const double eps_t = 1e-9 * sim.scenario().dt_s;
+  auto element_step = [&](long n, double t) {
+    return w.elements && n % op.elements_every_n_steps == 0 && t >= op.elements_t_start_s - eps_t &&
+           t <= op.elements_t_end_s + eps_t;
+  };
+  track_peaks(rec.res->peaks, sim.tyre_output());
+  w.hub->row(sim);
+  if (element_step(0, 0.0)) w.elements->rows(0, 0.0);
+  if (w.vtk) w.vtk->write_step(sim);
+  while (!sim.done()) {
+    sim.step();
+    track_peaks(rec.res->peaks, sim.tyre_output());
+    const long n = sim.step_index();
+    const auto to = Clock::now();
+    if (n % op.every_n_steps == 0 || sim.done()) w.hub->row(sim);
+    if (element_step(n, sim.t())) w.elements->rows(n, sim.t());
+    if (w.vtk) {
+      w.vtk->track(sim);
+      if (n % op.vtk_every_n_steps == 0 || sim.done()) w.vtk->write_step(sim);
     }
-    if (op.vtk) vtk = std::make_unique<VtkSeriesWriter>(dir.string(), *sim);
+    rec.output_s += std::chrono::duration<double>(Clock::now() - to).count();
+    bar.update(n, sim.t());
+  }
+}
+
+// Step 4: the streamed files renamed into place, then the rut, the resolved scenario
+// and run.json, each recorded with its size.
+void commit_outputs(const fs::path& dir, const Simulation& sim, const ScenarioDocument& doc,
+                    OutputWriters& w, RunRecord& rec) {
+  w.hub->commit();
+  rec.add(dir, kHubCsv);
+  if (w.elements) {
+    w.elements->commit();
+    rec.add(dir, kElementsCsv);
+  }
+  if (w.vtk) {
+    const auto to = Clock::now();
+    w.vtk->commit(sim);
+    rec.output_s += std::chrono::duration<double>(Clock::now() - to).count();
+    rec.add(dir, kRunPvd);
+    rec.written.push_back(
+        {std::string(kVtkDir) + "/", w.vtk->vtk_dir_bytes(), w.vtk->files_in_vtk_dir()});
+    rec.outputs.push_back(std::string(kVtkDir) + "/");
+  }
+  if (const terrain::SoilGrid* soil = sim.soil()) {
+    // The rut (current surface over the touched columns, 2 columns of margin).
+    const std::string asc = soil->esri_ascii(2);
+    if (!asc.empty()) {
+      PartialFile f((dir / kSoilFinalAsc).string());
+      f.write(asc);
+      f.commit();
+      rec.add(dir, kSoilFinalAsc);
+    }
+  }
+  write_toml_file((dir / kResolvedToml).string(), doc.resolved());
+  rec.add(dir, kResolvedToml);
+  rec.outputs.push_back(kRunJson);
+  rec.res->wall_s = rec.wall();
+  write_json_file((dir / kRunJson).string(), run_json(rec));
+  std::error_code ec;
+  rec.written.push_back({kRunJson, fs::file_size(dir / kRunJson, ec), 1});
+}
+
+}  // namespace
+
+RunResult run_scenario(ScenarioDocument& doc, const RunOptions& opt, std::ostream& out,
+                       std::ostream& err) {
+  RunResult res;
+  RunRecord rec;
+  rec.t0 = Clock::now();
+  rec.doc = &doc;
+  rec.opt = &opt;
+  rec.res = &res;
+  rec.started_utc = utc_now();
+
+  std::unique_ptr<Simulation> sim = build_simulation(doc, opt, rec, err);
+  if (!sim) return res;
+  rec.sim = sim.get();
+
+  res.out_dir = opt.out_dir.empty() ? sim->output_params().dir : opt.out_dir;
+  const fs::path dir(res.out_dir);
+  OutputWriters writers;
+  try {
+    writers = open_outputs(dir, *sim);
   } catch (const std::exception& e) {
     res.exit_code = 2;
     res.error = std::string("output directory ") + res.out_dir + ": " + e.what();
@@ -284,85 +380,28 @@ RunResult run_scenario(ScenarioDocument& doc, const RunOptions& opt, std::ostrea
     return res;
   }
 
-  // 3. Steps.
-  const double dt = sim->scenario().dt_s;
-  const double eps_t = 1e-9 * dt;
-  auto element_step = [&](long n, double t) {
-    return elements && n % op.elements_every_n_steps == 0 && t >= op.elements_t_start_s - eps_t &&
-           t <= op.elements_t_end_s + eps_t;
-  };
   ProgressBar bar(opt.progress, sim->total_steps(), sim->scenario().duration_s);
   try {
-    track_peaks(res.peaks, sim->tyre_output());
-    hub->row(*sim);
-    if (element_step(0, 0.0)) elements->rows(0, 0.0);
-    if (vtk) vtk->write_step(*sim);
-    while (!sim->done()) {
-      sim->step();
-      track_peaks(res.peaks, sim->tyre_output());
-      const long n = sim->step_index();
-      const auto to = Clock::now();
-      if (n % op.every_n_steps == 0 || sim->done()) hub->row(*sim);
-      if (element_step(n, sim->t())) elements->rows(n, sim->t());
-      if (vtk) {
-        vtk->track(*sim);
-        if (n % op.vtk_every_n_steps == 0 || sim->done()) vtk->write_step(*sim);
-      }
-      rec.output_s += std::chrono::duration<double>(Clock::now() - to).count();
-      bar.update(n, sim->t());
-    }
+    run_steps(*sim, writers, bar, rec);
     bar.finish();
     res.steps = sim->step_index();
     res.simulated_s = sim->t();
-    hub->commit();
-    rec.add(dir, kHubCsv);
-    if (elements) {
-      elements->commit();
-      rec.add(dir, kElementsCsv);
-    }
-    if (vtk) {
-      const auto to = Clock::now();
-      vtk->commit(*sim);
-      rec.output_s += std::chrono::duration<double>(Clock::now() - to).count();
-      rec.add(dir, kRunPvd);
-      rec.written.push_back(
-          {std::string(kVtkDir) + "/", vtk->vtk_dir_bytes(), vtk->files_in_vtk_dir()});
-      rec.outputs.push_back(std::string(kVtkDir) + "/");
-    }
-    if (const terrain::SoilGrid* soil = sim->soil()) {
-      // The rut (current surface over the touched columns, 2 columns of margin).
-      const std::string asc = soil->esri_ascii(2);
-      if (!asc.empty()) {
-        PartialFile f((dir / kSoilFinalAsc).string());
-        f.write(asc);
-        f.commit();
-        rec.add(dir, kSoilFinalAsc);
-      }
-    }
-    write_toml_file((dir / kResolvedToml).string(), doc.resolved());
-    rec.add(dir, kResolvedToml);
-    rec.outputs.push_back(kRunJson);
-    res.wall_s = wall();
-    write_json_file((dir / kRunJson).string(), run_json(rec));
-    std::error_code ec;
-    rec.written.push_back({kRunJson, fs::file_size(dir / kRunJson, ec), 1});
+    commit_outputs(dir, *sim, doc, writers, rec);
   } catch (const std::exception& e) {
     bar.finish();
     res.exit_code = 1;
     res.error = e.what();
     res.steps = sim->step_index();
     res.simulated_s = sim->t();
-    res.wall_s = wall();
+    res.wall_s = rec.wall();
     err << "beamtire: run failed: " << res.error << "\n"
         << "beamtire: partial outputs left as " << (dir / kHubCsv).string() << ".partial"
-        << (vtk ? std::string(" (VTK steps written: ") + kRunPvd + ".partial)" : std::string())
+        << (writers.vtk ? std::string(" (VTK steps written: ") + kRunPvd + ".partial)"
+                        : std::string())
         << "; status in " << (dir / kRunJson).string() << "\n";
     rec.outputs = toml::array{};
     rec.written.clear();
-    try {
-      write_json_file((dir / kRunJson).string(), run_json(rec));
-    } catch (const std::exception&) {
-    }
+    try_write_run_json(dir, rec);
     return res;
   }
   print_summary(out, res, *sim, opt, rec);

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "engine/ground_factory.h"
+#include "engine/outputs.h"
 #include "engine/tyre_factory.h"
 
 namespace bt::engine {
@@ -17,18 +18,20 @@ namespace {
 
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
+// The [slip_sweep] section (keys and meaning in slip_sweep.h).
 struct SweepParams {
-  std::vector<std::string> laws;
-  double load_N = 3000.0;
-  double speed_mps = 1.0;
-  double kappa_min = -0.5, kappa_max = 0.5;
-  int kappa_points = 21;
-  double alpha_max_deg = 10.0;
-  int alpha_points = 21;
-  double camber_deg = 0.0;
-  double dt_s = 0.002;
-  double settle_m = 0.5;
-  double average_m = 0.1;
+  std::vector<std::string> laws;  // friction laws, in the order they are swept
+  double load_N = 3000.0;         // vertical load the hub height carries
+  double speed_mps = 1.0;         // hub speed along x
+  double kappa_min = -0.5;        // longitudinal slip grid ...
+  double kappa_max = 0.5;
+  int kappa_points = 21;        // ... with this many points (0: no kappa sweep)
+  double alpha_max_deg = 10.0;  // slip-angle grid from -max to +max ...
+  int alpha_points = 21;        // ... with this many points (0: no alpha sweep)
+  double camber_deg = 0.0;      // inclination during both sweeps
+  double dt_s = 0.002;          // rolling step between points
+  double settle_m = 0.5;        // distance rolled at each point
+  double average_m = 0.1;       // its last part, over which forces are averaged
 };
 
 SweepParams read_sweep(SectionReader& s) {
@@ -92,129 +95,183 @@ double height_for_load(TyreModel& tyre, const contact::Ground& ground, RimState 
   return 0.5 * (lo + hi);
 }
 
+// The averaged TYDEX-W loads at one sweep point.
+struct PointLoads {
+  Eigen::Vector3d F_N = Eigen::Vector3d::Zero();
+  double Mz_Nm = 0.0;
+  double sinkage_m = 0.0;
+};
+
+// One law's tyre rolled from point to point at the hub height that carries the load;
+// its state (stick, soil) carries over from one point to the next.
+class PointRoller {
+ public:
+  PointRoller(TyreModel& tyre, const contact::Ground& ground, bool on_soil, const SweepParams& P,
+              std::string law)
+      : tyre_(tyre), ground_(ground), on_soil_(on_soil), P_(P), law_(std::move(law)) {
+    rim_.camber_rad = P.camber_deg * kDeg;
+    h_ = height_for_load(tyre, ground, rim_, P.load_N, 0.3);
+    rim_.p_W = Eigen::Vector3d(0.0, 0.0, h_);
+    const double V = P.speed_mps;
+    settle_steps_ = std::max(1L, std::lround(P.settle_m / (V * P.dt_s)));
+    avg_steps_ = std::max(1L, std::min(settle_steps_, std::lround(P.average_m / (V * P.dt_s))));
+  }
+
+  // Rolls settle_m at (kappa, alpha) and averages the loads over the last average_m.
+  PointLoads roll(double kappa, double alpha_rad) {
+    const double V = P_.speed_mps;
+    rim_.yaw_rad = -alpha_rad;
+    rim_.v_W = Eigen::Vector3d(V, 0.0, 0.0);
+    rim_.omega_radps = (1.0 + kappa) * V / h_;
+    PointLoads sum;
+    for (long k = 0; k < settle_steps_; ++k) {
+      const TyreOutput to = advance(kappa, alpha_rad);
+      if (k >= settle_steps_ - avg_steps_) {
+        sum.F_N += to.F_H;
+        sum.Mz_Nm += to.M_H.z();
+        sum.sinkage_m += to.sinkage_m;
+      }
+    }
+    const double n = static_cast<double>(avg_steps_);
+    sum.F_N /= n;
+    sum.Mz_Nm /= n;
+    sum.sinkage_m /= n;
+    return sum;
+  }
+
+ private:
+  // One step of rolling: the rim moved, the tyre evaluated and committed.
+  TyreOutput advance(double kappa, double alpha_rad) {
+    StepContext sc;
+    sc.dt_s = P_.dt_s;
+    sc.step = ++step_;
+    sc.t_s = static_cast<double>(step_) * P_.dt_s;
+    rim_.p_W += P_.dt_s * rim_.v_W;
+    rim_.phi_rad += P_.dt_s * rim_.omega_radps;
+    TyreOutput to;
+    if (on_soil_) carry_load_on_soil(sc, to);
+    tyre_.evaluate(rim_, ground_, sc, to, nullptr);
+    tyre_.commit(rim_, ground_, sc);
+    if (!to.F_H.allFinite() || !std::isfinite(to.M_H.z())) {
+      std::ostringstream m;
+      m << "slip sweep: non-finite tyre force (law " << law_ << ", kappa " << kappa << ", alpha "
+        << alpha_rad / kDeg << " deg)";
+      throw std::runtime_error(m.str());
+    }
+    return to;
+  }
+
+  // On soil the hub height is free: Newton on z so that the tyre carries load_N (the
+  // classic fixed-load curves of terramechanics; trial evaluations leave the soil
+  // untouched).
+  void carry_load_on_soil(const StepContext& sc, TyreOutput& to) {
+    for (int it = 0; it < 20; ++it) {
+      TyreJacobian J;
+      tyre_.evaluate(rim_, ground_, sc, to, &J);
+      const double r = to.F_W.z() - P_.load_N;
+      if (std::abs(r) <= 1e-6 * P_.load_N) break;
+      const double kz = J.valid && J.dQ_dq(2, 2) < 0.0 ? J.dQ_dq(2, 2) : -1e5;
+      rim_.p_W.z() -= std::clamp(r / kz, -0.005, 0.005);
+    }
+  }
+
+  TyreModel& tyre_;
+  const contact::Ground& ground_;
+  bool on_soil_;
+  const SweepParams& P_;
+  std::string law_;
+  RimState rim_;
+  double h_ = 0.0;  // hub height that carries the load (m)
+  long settle_steps_ = 1, avg_steps_ = 1, step_ = 0;
+};
+
+// What a sweep reads from the document before it rolls anything.
+struct SweepSetup {
+  SweepParams P;
+  std::unique_ptr<terrain::SoilGrid> soil;  // the first law's soil; null on rigid ground
+  std::unique_ptr<contact::Ground> ground;
+  std::string dir;  // output folder
+};
+
+TyreBuildContext tyre_context(ScenarioDocument& d, const SlipSweepOptions& opt,
+                              const SweepParams& P, terrain::SoilGrid* soil) {
+  TyreBuildContext ctx;
+  ctx.scenario_dir = opt.scenario_dir;
+  ctx.dt_s = P.dt_s;
+  ctx.document = &d;
+  ctx.soil = soil;
+  return ctx;
+}
+
+// Every section read and checked on the document itself (errors name the file).
+SweepSetup read_setup(ScenarioDocument& doc, const SlipSweepOptions& opt) {
+  SweepSetup su;
+  SectionReader sw = doc.section("slip_sweep");
+  su.P = read_sweep(sw);
+  SectionReader gr = doc.section("ground");
+  su.ground = make_ground(gr, opt.scenario_dir, &doc, &su.soil);
+  gr.finish();
+  SectionReader o = doc.section("output");
+  su.dir = o.string("dir", "out");
+  o.finish();
+  if (!opt.out_dir.empty()) su.dir = opt.out_dir;
+  const TyreBuildContext ctx = tyre_context(doc, opt, su.P, su.soil.get());
+  SectionReader ty = doc.section("tyre");
+  make_tyre(ty, ctx);
+  ty.finish();
+  doc.finish({"slip_sweep", "tyre", "ground", "soil", "friction", "output"});
+  return su;
+}
+
+// One law's kappa and alpha sweeps as CSV rows; returns the number of rows.
+long sweep_law(const ScenarioDocument& doc, const SlipSweepOptions& opt, SweepSetup& su,
+               const std::string& law, std::ostream& csv) {
+  const SweepParams& P = su.P;
+  ScenarioDocument d = doc;
+  d.apply_override("friction.law=\"" + law + "\"");
+  // On soil every law starts on fresh soil (and each point rolls onto virgin soil).
+  std::unique_ptr<terrain::SoilGrid> soil;
+  if (su.soil) {
+    SectionReader g2 = d.section("ground");
+    su.ground = make_ground(g2, opt.scenario_dir, &d, &soil);
+  }
+  SectionReader ty = d.section("tyre");
+  std::unique_ptr<TyreModel> tyre = make_tyre(ty, tyre_context(d, opt, P, soil.get()));
+  PointRoller roller(*tyre, *su.ground, soil != nullptr, P, law);
+  auto row = [&](const PointLoads& l) {
+    csv << l.F_N.x() << "," << l.F_N.y() << "," << l.F_N.z() << "," << l.Mz_Nm << "," << l.sinkage_m
+        << "\n";
+  };
+  for (int k = 0; k < P.kappa_points; ++k) {
+    const double kappa = grid(P.kappa_min, P.kappa_max, P.kappa_points, k);
+    csv << "kappa," << law << "," << kappa << ",0,";
+    row(roller.roll(kappa, 0.0));
+  }
+  for (int k = 0; k < P.alpha_points; ++k) {
+    const double a = grid(-P.alpha_max_deg, P.alpha_max_deg, P.alpha_points, k);
+    csv << "alpha," << law << ",0," << a << ",";
+    row(roller.roll(0.0, a * kDeg));
+  }
+  return static_cast<long>(P.kappa_points) + P.alpha_points;
+}
+
 }  // namespace
 
 int run_slip_sweep(ScenarioDocument& doc, const SlipSweepOptions& opt, std::ostream& out,
                    std::ostream& err) {
   try {
-    SectionReader sw = doc.section("slip_sweep");
-    const SweepParams P = read_sweep(sw);
-    SectionReader gr = doc.section("ground");
-    std::unique_ptr<terrain::SoilGrid> soil0;
-    std::unique_ptr<contact::Ground> ground = make_ground(gr, opt.scenario_dir, &doc, &soil0);
-    gr.finish();
-    SectionReader o = doc.section("output");
-    std::string dir = o.string("dir", "out");
-    o.finish();
-    if (!opt.out_dir.empty()) dir = opt.out_dir;
-
-    // Validate [tyre] and [friction] once on the document itself (errors name the file).
-    {
-      TyreBuildContext ctx;
-      ctx.scenario_dir = opt.scenario_dir;
-      ctx.dt_s = P.dt_s;
-      ctx.document = &doc;
-      ctx.soil = soil0.get();
-      SectionReader ty = doc.section("tyre");
-      make_tyre(ty, ctx);
-      ty.finish();
-    }
-    doc.finish({"slip_sweep", "tyre", "ground", "soil", "friction", "output"});
-
-    std::filesystem::create_directories(dir);
-    const std::string path = (std::filesystem::path(dir) / "slip_sweep.csv").string();
-    std::ofstream csv(path);
-    if (!csv) throw std::runtime_error("cannot write " + path);
+    SweepSetup su = read_setup(doc, opt);
+    std::filesystem::create_directories(su.dir);
+    const std::string path = (std::filesystem::path(su.dir) / "slip_sweep.csv").string();
+    PartialFile file(path);
+    std::ostringstream csv;
     csv << "sweep,law,kappa,alpha_deg,Fx_N,Fy_N,Fz_N,Mz_Nm,sinkage_m\n" << std::setprecision(10);
-
-    const double V = P.speed_mps;
-    const long settle_steps = std::max(1L, std::lround(P.settle_m / (V * P.dt_s)));
-    const long avg_steps =
-        std::max(1L, std::min(settle_steps, std::lround(P.average_m / (V * P.dt_s))));
     long rows = 0;
-    for (const std::string& law : P.laws) {
-      ScenarioDocument d = doc;
-      d.apply_override("friction.law=\"" + law + "\"");
-      TyreBuildContext ctx;
-      ctx.scenario_dir = opt.scenario_dir;
-      ctx.dt_s = P.dt_s;
-      ctx.document = &d;
-      // On soil every law starts on fresh soil (and each point rolls onto virgin soil).
-      std::unique_ptr<terrain::SoilGrid> soil;
-      if (soil0) {
-        SectionReader g2 = d.section("ground");
-        ground = make_ground(g2, opt.scenario_dir, &d, &soil);
-      }
-      ctx.soil = soil.get();
-      SectionReader ty = d.section("tyre");
-      std::unique_ptr<TyreModel> tyre = make_tyre(ty, ctx);
-
-      RimState rim;
-      rim.camber_rad = P.camber_deg * kDeg;
-      const double h = height_for_load(*tyre, *ground, rim, P.load_N, 0.3);
-      rim.p_W = Eigen::Vector3d(0.0, 0.0, h);
-      long step = 0;
-      // Rolls at (kappa, alpha) and returns the averaged TYDEX-W loads.
-      auto point = [&](double kappa, double alpha) {
-        rim.yaw_rad = -alpha;
-        rim.v_W = Eigen::Vector3d(V, 0.0, 0.0);
-        rim.omega_radps = (1.0 + kappa) * V / h;
-        Eigen::Vector3d F = Eigen::Vector3d::Zero();
-        double Mz = 0.0, sink = 0.0;
-        for (long k = 0; k < settle_steps; ++k) {
-          StepContext sc;
-          sc.dt_s = P.dt_s;
-          sc.step = ++step;
-          sc.t_s = static_cast<double>(step) * P.dt_s;
-          rim.p_W += P.dt_s * rim.v_W;
-          rim.phi_rad += P.dt_s * rim.omega_radps;
-          TyreOutput to;
-          if (soil) {
-            // On soil the hub height is free: Newton on z so that the tyre carries load_N
-            // (the classic fixed-load curves of terramechanics; trial evaluations leave
-            // the soil untouched).
-            for (int it = 0; it < 20; ++it) {
-              TyreJacobian J;
-              tyre->evaluate(rim, *ground, sc, to, &J);
-              const double r = to.F_W.z() - P.load_N;
-              if (std::abs(r) <= 1e-6 * P.load_N) break;
-              const double kz = J.valid && J.dQ_dq(2, 2) < 0.0 ? J.dQ_dq(2, 2) : -1e5;
-              rim.p_W.z() -= std::clamp(r / kz, -0.005, 0.005);
-            }
-          }
-          tyre->evaluate(rim, *ground, sc, to, nullptr);
-          tyre->commit(rim, *ground, sc);
-          if (!to.F_H.allFinite() || !std::isfinite(to.M_H.z())) {
-            std::ostringstream m;
-            m << "slip sweep: non-finite tyre force (law " << law << ", kappa " << kappa
-              << ", alpha " << alpha / kDeg << " deg)";
-            throw std::runtime_error(m.str());
-          }
-          if (k >= settle_steps - avg_steps) {
-            F += to.F_H;
-            Mz += to.M_H.z();
-            sink += to.sinkage_m;
-          }
-        }
-        F /= static_cast<double>(avg_steps);
-        Mz /= static_cast<double>(avg_steps);
-        sink /= static_cast<double>(avg_steps);
-        csv << F.x() << "," << F.y() << "," << F.z() << "," << Mz << "," << sink << "\n";
-        ++rows;
-      };
-      for (int k = 0; k < P.kappa_points; ++k) {
-        const double kappa = grid(P.kappa_min, P.kappa_max, P.kappa_points, k);
-        csv << "kappa," << law << "," << kappa << ",0,";
-        point(kappa, 0.0);
-      }
-      for (int k = 0; k < P.alpha_points; ++k) {
-        const double a = grid(-P.alpha_max_deg, P.alpha_max_deg, P.alpha_points, k);
-        csv << "alpha," << law << ",0," << a << ",";
-        point(0.0, a * kDeg);
-      }
-    }
-    out << "beamtire slip-sweep: " << P.laws.size() << " law(s), load " << P.load_N << " N, speed "
-        << V << " m/s; " << rows << " points in " << path << "\n";
+    for (const std::string& law : su.P.laws) rows += sweep_law(doc, opt, su, law, csv);
+    file.write(csv.str());
+    file.commit();
+    out << "beamtire slip-sweep: " << su.P.laws.size() << " law(s), load " << su.P.load_N
+        << " N, speed " << su.P.speed_mps << " m/s; " << rows << " points in " << path << "\n";
     return 0;
   } catch (const ScenarioError& e) {
     err << "beamtire: error: " << e.what() << "\n";

@@ -65,19 +65,6 @@ std::string worker_name() {
   return "rank " + std::to_string(rank) + " on " + std::string(host, static_cast<std::size_t>(len));
 }
 
-SweepRow safe_run(const SweepPlan& plan, int index, int threads, const std::string& worker) {
-  SweepRow row;
-  try {
-    row = run_planned_case(plan, index, threads);
-  } catch (const std::exception& e) {
-    row.index = index;
-    row.message = e.what();
-    row.results.assign(sweep_result_columns().size(), std::nullopt);
-  }
-  row.worker = worker;
-  return row;
-}
-
 // Ranks > 0: ask for a case, run it, send its row with the next request.
 void worker_loop(const SweepPlan& plan, int threads) {
   const std::string me = worker_name();
@@ -87,7 +74,7 @@ void worker_loop(const SweepPlan& plan, int threads) {
     int index = -1;
     MPI_Recv(&index, 1, MPI_INT, 0, kTagCase, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
     if (index < 0) return;
-    msg = encode(safe_run(plan, index, threads, me));
+    msg = encode(run_planned_case_or_fail(plan, index, threads, me));
   }
 }
 
@@ -112,7 +99,8 @@ void dispatcher_loop(SweepPlan& plan, int ranks, bool own_worker, int threads,
   const std::string me = worker_name();  // MPI calls stay on this thread
   if (own_worker) {
     local = std::thread([&]() {
-      for (int i = take(); i >= 0; i = take()) store(safe_run(plan, i, threads, me));
+      for (int i = take(); i >= 0; i = take())
+        store(run_planned_case_or_fail(plan, i, threads, me));
     });
   }
   int active = ranks - 1;

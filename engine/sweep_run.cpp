@@ -80,6 +80,20 @@ SweepRow run_planned_case(const SweepPlan& plan, int index, int threads) {
                         case_dir(plan, index), threads);
 }
 
+SweepRow run_planned_case_or_fail(const SweepPlan& plan, int index, int threads,
+                                  const std::string& worker) {
+  SweepRow row;
+  try {
+    row = run_planned_case(plan, index, threads);
+  } catch (const std::exception& e) {
+    row.index = index;
+    row.message = e.what();
+    row.results.assign(sweep_result_columns().size(), std::nullopt);
+  }
+  row.worker = worker;
+  return row;
+}
+
 SweepProgress::SweepProgress(bool bar, int total, int workers, int threads)
     : bar_(bar), total_(total), start_(Clock::now()) {
   std::fprintf(stderr, "beamtire sweep: %d case%s to run, %d at once, %d thread%s each\n", total,
@@ -175,15 +189,7 @@ int run_sweep_local(const SweepOptions& opt, std::ostream& out, std::ostream& er
   auto work = [&](int job) {
     for (int k = next++; k < todo; k = next++) {
       const int i = plan.todo[static_cast<std::size_t>(k)];
-      SweepRow row;
-      try {
-        row = run_planned_case(plan, i, threads);
-      } catch (const std::exception& e) {
-        row.index = i;
-        row.message = e.what();
-        row.results.assign(sweep_result_columns().size(), std::nullopt);
-      }
-      row.worker = "job " + std::to_string(job);
+      SweepRow row = run_planned_case_or_fail(plan, i, threads, "job " + std::to_string(job));
       const std::lock_guard<std::mutex> lock(m);
       progress.case_done(row, sweep_case_dir_name(i, n));
       plan.rows[static_cast<std::size_t>(i)] = std::move(row);

@@ -39,6 +39,10 @@ SweepPlan plan_sweep(const SweepOptions& opt);
 
 // Case `index` of the plan into its folder.
 SweepRow run_planned_case(const SweepPlan& plan, int index, int threads);
+// The same, with an exception turned into the case's failed row (message, empty
+// results), so one case cannot stop the sweep; `worker` names who ran it.
+SweepRow run_planned_case_or_fail(const SweepPlan& plan, int index, int threads,
+                                  const std::string& worker);
 
 // Counts finished cases on stderr: a bar on a terminal, else a line per case.
 class SweepProgress {

@@ -76,15 +76,15 @@ void VtkSeriesWriter::write_step(const Simulation& sim) {
     rows->fill_fields(fields_);
     const std::size_t ne = fields_.pressure_Pa.size();
     vtk::PolyData pd;
-    pd.points = {"", vtk::Type::Float32, 3, fields_.tip_W.data(), ne};
+    pd.points = {"", vtk::ScalarType::float32, 3, fields_.tip_W.data(), ne};
     vtk::Cells& c = quads_ ? pd.polys : pd.lines;
     c = {conn_.data(), offs_.data(), offs_.size()};
-    pd.point_data = {{"displacement_m", vtk::Type::Float32, 3, fields_.u_W.data(), ne},
-                     {"force_N", vtk::Type::Float32, 3, fields_.F_W.data(), ne},
-                     {"pressure_Pa", vtk::Type::Float32, 1, fields_.pressure_Pa.data(), ne},
-                     {"in_contact", vtk::Type::UInt8, 1, fields_.in_contact.data(), ne}};
+    pd.point_data = {{"displacement_m", vtk::ScalarType::float32, 3, fields_.u_W.data(), ne},
+                     {"force_N", vtk::ScalarType::float32, 3, fields_.F_W.data(), ne},
+                     {"pressure_Pa", vtk::ScalarType::float32, 1, fields_.pressure_Pa.data(), ne},
+                     {"in_contact", vtk::ScalarType::uint8, 1, fields_.in_contact.data(), ne}};
     for (const auto& [name, v] : fields_.extra)
-      pd.point_data.push_back({name, vtk::Type::Float32, 1, v.data(), v.size()});
+      pd.point_data.push_back({name, vtk::ScalarType::float32, 1, v.data(), v.size()});
     const std::string file = std::string("tyre_") + num + ".vtp";
     const std::size_t b = vtk::write_polydata((vdir / file).string(), pd);
     bytes_ += b;
@@ -103,12 +103,12 @@ void VtkSeriesWriter::write_step(const Simulation& sim) {
     const double w = r.omega_radps;
     const std::int32_t conn[1] = {0}, offs[1] = {1};
     vtk::PolyData pd;
-    pd.points = {"", vtk::Type::Float64, 3, p, 1};
+    pd.points = {"", vtk::ScalarType::float64, 3, p, 1};
     pd.verts = {conn, offs, 1};
-    pd.point_data = {{"force_N", vtk::Type::Float64, 3, F, 1},
-                     {"moment_Nm", vtk::Type::Float64, 3, M, 1},
-                     {"velocity_mps", vtk::Type::Float64, 3, v, 1},
-                     {"omega_radps", vtk::Type::Float64, 1, &w, 1}};
+    pd.point_data = {{"force_N", vtk::ScalarType::float64, 3, F, 1},
+                     {"moment_Nm", vtk::ScalarType::float64, 3, M, 1},
+                     {"velocity_mps", vtk::ScalarType::float64, 3, v, 1},
+                     {"omega_radps", vtk::ScalarType::float64, 1, &w, 1}};
     const std::string file = std::string("hub_") + num + ".vtp";
     bytes_ += vtk::write_polydata((vdir / file).string(), pd);
     ++files_;
@@ -182,11 +182,11 @@ std::size_t write_display_mesh(const std::string& path, const contact::DisplayMe
   std::vector<std::int32_t> object(m.object.begin(), m.object.end());
   object.resize(m.triangles.size(), 0);
   vtk::PolyData pd;
-  pd.points = {"", vtk::Type::Float64, 3, m.vertices_m.data(), m.vertices_m.size()};
+  pd.points = {"", vtk::ScalarType::float64, 3, m.vertices_m.data(), m.vertices_m.size()};
   pd.polys = {conn.data(), offs.data(), offs.size()};
-  pd.cell_data = {{"object", vtk::Type::Int32, 1, object.data(), object.size()}};
+  pd.cell_data = {{"object", vtk::ScalarType::int32, 1, object.data(), object.size()}};
   for (const auto& [name, v] : m.point_fields)
-    pd.point_data.push_back({name, vtk::Type::Float32, 1, v.data(), v.size()});
+    pd.point_data.push_back({name, vtk::ScalarType::float32, 1, v.data(), v.size()});
   return vtk::write_polydata(path, pd);
 }
 

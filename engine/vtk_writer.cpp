@@ -11,28 +11,28 @@ static_assert(std::endian::native == std::endian::little,
 
 namespace {
 
-const char* type_name(Type t) {
+const char* type_name(ScalarType t) {
   switch (t) {
-    case Type::Float32:
+    case ScalarType::float32:
       return "Float32";
-    case Type::Float64:
+    case ScalarType::float64:
       return "Float64";
-    case Type::Int32:
+    case ScalarType::int32:
       return "Int32";
-    case Type::UInt8:
+    case ScalarType::uint8:
       return "UInt8";
   }
   return "?";
 }
 
-std::size_t type_size(Type t) {
+std::size_t type_size(ScalarType t) {
   switch (t) {
-    case Type::Float32:
-    case Type::Int32:
+    case ScalarType::float32:
+    case ScalarType::int32:
       return 4;
-    case Type::Float64:
+    case ScalarType::float64:
       return 8;
-    case Type::UInt8:
+    case ScalarType::uint8:
       return 1;
   }
   return 0;
@@ -47,7 +47,7 @@ struct Block {
 class Layout {
  public:
   // Declares an array in the XML and reserves its block; returns the XML element.
-  std::string array(const std::string& name, Type type, int components, const void* data,
+  std::string array(const std::string& name, ScalarType type, int components, const void* data,
                     std::size_t values) {
     const std::uint64_t bytes = static_cast<std::uint64_t>(values) * type_size(type);
     std::string x = "<DataArray type=\"";
@@ -79,7 +79,7 @@ void check(const Array& a, std::size_t tuples, const std::string& path) {
 std::size_t write_polydata(const std::string& path, const PolyData& pd) {
   const std::size_t np = pd.points.tuples;
   if (pd.points.components != 3 ||
-      (pd.points.type != Type::Float32 && pd.points.type != Type::Float64)) {
+      (pd.points.type != ScalarType::float32 && pd.points.type != ScalarType::float64)) {
     throw std::runtime_error(path + ": points must be 3-component Float32 or Float64");
   }
   for (const Array& a : pd.point_data) check(a, np, path);
@@ -110,8 +110,8 @@ std::size_t write_polydata(const std::string& path, const PolyData& pd) {
     x += std::string("<") + tag + ">\n";
     const std::size_t n_conn =
         c->count > 0 ? static_cast<std::size_t>(c->offsets[c->count - 1]) : 0;
-    x += L.array("connectivity", Type::Int32, 1, c->connectivity, n_conn);
-    x += L.array("offsets", Type::Int32, 1, c->offsets, c->count);
+    x += L.array("connectivity", ScalarType::int32, 1, c->connectivity, n_conn);
+    x += L.array("offsets", ScalarType::int32, 1, c->offsets, c->count);
     x += std::string("</") + tag + ">\n";
   }
   x += "</Piece>\n</PolyData>\n<AppendedData encoding=\"raw\">\n_";

@@ -15,12 +15,13 @@
 
 namespace bt::engine::vtk {
 
-enum class Type { Float32, Float64, Int32, UInt8 };
+// The element type of a data array, as the VTK XML "type" attribute names it.
+enum class ScalarType : std::uint8_t { float32, float64, int32, uint8 };
 
 // A named array of `tuples` x `components` values of `type` (not owned).
 struct Array {
   std::string name;
-  Type type = Type::Float32;
+  ScalarType type = ScalarType::float32;
   int components = 1;
   const void* data = nullptr;
   std::size_t tuples = 0;
