@@ -1,5 +1,6 @@
 // Small helpers the test files share: the source tree, scratch folders, whole files,
-// and running the `beamtire` program.
+// and running the `beamtire` program. The program's path is BT_BEAMTIRE_EXE, defined for
+// the test executables that run it (bt_add_test(... RUNS_PROGRAM) in tests/CMakeLists.txt).
 #pragma once
 
 #include <sys/wait.h>
@@ -17,6 +18,11 @@ namespace bt::test {
 inline std::string source_dir() {
   const char* s = std::getenv("BT_SOURCE_DIR");
   return s != nullptr ? s : BT_SOURCE_DIR;
+}
+
+// A file of the source tree by its path relative to the top, e.g. "examples/pull.toml".
+inline std::string source_path(const std::string& rel) {
+  return (std::filesystem::path(source_dir()) / rel).string();
 }
 
 // A fresh scratch folder temp/<prefix><pid>_<name> (emptied; created when `create`).
@@ -39,6 +45,7 @@ inline std::string slurp(const std::filesystem::path& p) {
 struct CliResult {
   int status = 0;   // exit status, -1 when killed
   std::string err;  // what it wrote on stderr
+  std::string out;  // what it wrote on stdout (run_beamtire only)
 };
 
 // Runs `exe args` through the shell (args may redirect stdout), capturing stderr.
@@ -53,5 +60,26 @@ inline CliResult run_cli(const std::string& exe, const std::string& args) {
   fs::remove(err);
   return r;
 }
+
+#ifdef BT_BEAMTIRE_EXE
+inline std::string beamtire_exe() {
+  return BT_BEAMTIRE_EXE;
+}
+
+// Runs `prefix beamtire args` (prefix: e.g. an environment assignment), capturing stdout
+// and stderr through files in `scratch`.
+inline CliResult run_beamtire(const std::string& args, const std::filesystem::path& scratch,
+                              const std::string& prefix = "") {
+  const std::filesystem::path out = scratch / "stdout.txt", err = scratch / "stderr.txt";
+  const std::string cmd =
+      prefix + beamtire_exe() + " " + args + " >" + out.string() + " 2>" + err.string();
+  const int rc = std::system(cmd.c_str());
+  CliResult r;
+  r.status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  r.out = slurp(out);
+  r.err = slurp(err);
+  return r;
+}
+#endif
 
 }  // namespace bt::test

@@ -1,37 +1,29 @@
-
 bt_add_test(engine_test
-  SOURCES scenario_reader_test.cpp spring_tyre_test.cpp rig_test.cpp rig_table_test.cpp run_test.cpp
+  SOURCES scenario_reader_test.cpp tyre_spring_test.cpp rig_test.cpp run_test.cpp
           tree_format_test.cpp
   LIBS bt_engine nlohmann_json::nlohmann_json)
 
 # End to end through the program itself.
-bt_add_test(engine_cli_test
-  SOURCES cli_test.cpp
+bt_add_test(engine_cli_test RUNS_PROGRAM
+  SOURCES cli_run_test.cpp
   LIBS bt_engine)
-target_compile_definitions(engine_cli_test PRIVATE
-  BEAMTIRE_EXE="$<TARGET_FILE:beamtire_cli>")
-add_dependencies(engine_cli_test beamtire_cli)
 
 # Deformable soil scenarios through the engine.
 bt_add_test(engine_soil_test
-  SOURCES soil_scenario_test.cpp
+  SOURCES soil_factory_test.cpp
   LIBS bt_engine)
 
 # `beamtire sweep` end to end, with mpirun when the MPI form is built.
-bt_add_test(engine_sweep_test
-  SOURCES sweep_test.cpp
+bt_add_test(engine_sweep_test RUNS_PROGRAM
+  SOURCES sweep_run_test.cpp
   LIBS bt_engine)
-target_compile_definitions(engine_sweep_test PRIVATE
-  BEAMTIRE_EXE="$<TARGET_FILE:beamtire_cli>")
 if(BEAMTIRE_MPI)
   target_compile_definitions(engine_sweep_test PRIVATE BT_MPIEXEC="${MPIEXEC_EXECUTABLE}")
 endif()
-add_dependencies(engine_sweep_test beamtire_cli)
 
-
-# What users get in OUT/: element forces against the hub, VTK, plots.
+# What users get in OUT/: element forces against the hub, VTK.
 bt_add_test(engine_output_test
-  SOURCES output_force_sum_test.cpp output_keys_test.cpp vtk_writer_test.cpp
+  SOURCES outputs_test.cpp vtk_writer_test.cpp
   LIBS bt_engine)
 
 # VTK files read back by VTK's own XML readers (python3-vtk9). Debian's interpreter
@@ -39,10 +31,10 @@ bt_add_test(engine_output_test
 find_program(BT_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 find_program(BT_PYTHON3 NAMES python3)
 add_test(NAME engine_vtk_readback
-         COMMAND ${BT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/vtk_readback_test.py
+         COMMAND ${BT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/vtk_series_test.py
                  $<TARGET_FILE:beamtire_cli> ${PROJECT_SOURCE_DIR}
                  $<TARGET_FILE:engine_output_test>)
 # `beamtire plot` on real example outputs (python3-matplotlib).
 add_test(NAME engine_plot
-         COMMAND ${BT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/plot_test.py
+         COMMAND ${BT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/cli_plot_test.py
                  $<TARGET_FILE:beamtire_cli> ${PROJECT_SOURCE_DIR})

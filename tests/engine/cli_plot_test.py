@@ -6,7 +6,7 @@ Also: soil plots from a hand-made hub.csv with sinkage_m and a soil_final.asc, a
 folder handed to plot_sweep.py (and a clear error when it is missing), and exit 2 for
 a folder with nothing to plot.
 
-usage: plot_test.py BEAMTIRE_EXE SOURCE_DIR
+usage: cli_plot_test.py BEAMTIRE_EXE SOURCE_DIR
 """
 import os
 import shutil

@@ -1,10 +1,7 @@
 // The `beamtire` program end to end: a spring scenario into a temporary directory, the
 // built-in default, a bad scenario (non-zero exit, no hub.csv), and the help texts.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -22,26 +19,21 @@ fs::path temp_dir(const std::string& name) {
 
 using bt::test::slurp;
 
-// Runs the program with arguments; returns the exit status, stdout and stderr in files.
+// Runs the program with arguments; returns the exit status, with stdout and stderr.
 int run(const std::string& args, const fs::path& dir, std::string* out = nullptr,
         std::string* err = nullptr) {
-  const std::string cmd = std::string(BEAMTIRE_EXE) + " " + args + " >" +
-                          (dir / "stdout.txt").string() + " 2>" + (dir / "stderr.txt").string();
-  const int status = std::system(cmd.c_str());
-  if (out != nullptr) *out = slurp(dir / "stdout.txt");
-  if (err != nullptr) *err = slurp(dir / "stderr.txt");
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  const bt::test::CliResult r = bt::test::run_beamtire(args, dir);
+  if (out != nullptr) *out = r.out;
+  if (err != nullptr) *err = r.err;
+  return r.status;
 }
 
-std::string source(const std::string& rel) {
-  const char* env = std::getenv("BT_SOURCE_DIR");
-  return (fs::path(env != nullptr ? env : BT_SOURCE_DIR) / rel).string();
-}
+using bt::test::source_path;
 
 TEST(Cli, RunsSpringScenarioIntoOutputDirectory) {
   const fs::path d = temp_dir("spring");
   std::string out, err;
-  const int rc = run("run " + source("examples/spring_drop.toml") + " --out " +
+  const int rc = run("run " + source_path("examples/spring_drop.toml") + " --out " +
                          (d / "out").string() + " --set scenario.duration_s=0.2 --threads 1",
                      d, &out, &err);
   ASSERT_EQ(rc, 0) << err;
@@ -79,8 +71,8 @@ TEST(Cli, BadScenarioExitsNonZeroAndWritesNoHubCsv) {
   EXPECT_EQ(run("run --set nodot=1 --out " + (d / "out").string(), d, &out, &err), 2);
   EXPECT_NE(err.find("key must be section.key"), std::string::npos) << err;
   // A slip-sweep file given to `run` names the command that runs it.
-  EXPECT_EQ(run("run " + source("examples/slip_sweep.toml") + " --out " + (d / "out").string(), d,
-                &out, &err),
+  EXPECT_EQ(run("run " + source_path("examples/slip_sweep.toml") + " --out " + (d / "out").string(),
+                d, &out, &err),
             2);
   EXPECT_NE(err.find("beamtire slip-sweep FILE"), std::string::npos) << err;
   EXPECT_FALSE(fs::exists(d / "out" / "hub.csv"));
@@ -94,9 +86,11 @@ TEST(Cli, BuiltInDefaultIsTheExampleFile) {
   ASSERT_EQ(run("run --out " + (d / "a").string() + fast, d, &out, &err), 0) << err;
   EXPECT_NE(out.find("built-in default"), std::string::npos) << out;
   // The same scenario given as a file resolves identically.
-  const std::string example =
-      fs::exists(source("examples/drop.toml")) ? "examples/drop.toml" : "examples/spring_drop.toml";
-  ASSERT_EQ(run("run " + source(example) + " --out " + (d / "b").string() + fast, d, &out, &err), 0)
+  const std::string example = fs::exists(source_path("examples/drop.toml"))
+                                  ? "examples/drop.toml"
+                                  : "examples/spring_drop.toml";
+  ASSERT_EQ(
+      run("run " + source_path(example) + " --out " + (d / "b").string() + fast, d, &out, &err), 0)
       << err;
   EXPECT_EQ(slurp(d / "a" / "scenario.toml"), slurp(d / "b" / "scenario.toml"));
   fs::remove_all(d);

@@ -23,15 +23,14 @@
 #include "engine/run.h"
 #include "engine/scenario_reader.h"
 
+#include "tests/test_support.h"
+
 namespace bt::engine {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string source_dir() {
-  const char* s = std::getenv("BT_SOURCE_DIR");
-  return s != nullptr ? s : ".";
-}
+using bt::test::source_dir;
 
 // A CSV file with a header: column index by name, rows as numbers.
 struct Csv {

@@ -8,11 +8,14 @@
 
 #include <filesystem>
 #include <fstream>
-#include <nlohmann/json.hpp>
+#include <regex>
 #include <set>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
 #include "engine/outputs.h"
+#include "engine/scenario_reader.h"
 #include "engine/simulation.h"
 
 #include "tests/test_support.h"
@@ -207,8 +210,7 @@ TEST(Run, NewtonFailureIsAnErrorByDefault) {
 // re-evaluate); a model without stages writes none.
 TEST(Run, BeamTyreStageTimesAreInRunJson) {
   const fs::path out = temp_dir("stages");
-  const char* env = std::getenv("BT_SOURCE_DIR");
-  const fs::path file = fs::path(env != nullptr ? env : BT_SOURCE_DIR) / "examples" / "pull.toml";
+  const fs::path file = fs::path(bt::test::source_dir()) / "examples" / "pull.toml";
   ScenarioDocument doc = ScenarioDocument::from_file(file.string());
   doc.apply_override("scenario.duration_s=0.05");
   RunOptions opt;
@@ -268,8 +270,7 @@ bool is_run_scenario(const fs::path& p) {
 
 // Every example scenario must load: all its keys known, typed and in range.
 TEST(Examples, EveryExampleScenarioLoads) {
-  const char* env = std::getenv("BT_SOURCE_DIR");
-  const fs::path dir = fs::path(env != nullptr ? env : BT_SOURCE_DIR) / "examples";
+  const fs::path dir = fs::path(bt::test::source_dir()) / "examples";
   int n = 0;
   for (const auto& entry : fs::directory_iterator(dir)) {
     if (!is_run_scenario(entry.path())) continue;
@@ -315,8 +316,7 @@ std::vector<double> trajectory(const fs::path& file, int threads, long max_steps
 
 // Style habit from Box2D: a worker count must not change a single bit of the result.
 TEST(Examples, OneAndTwoThreadsGiveBitIdenticalRuns) {
-  const char* env = std::getenv("BT_SOURCE_DIR");
-  const fs::path dir = fs::path(env != nullptr ? env : BT_SOURCE_DIR) / "examples";
+  const fs::path dir = fs::path(bt::test::source_dir()) / "examples";
   for (const auto& entry : fs::directory_iterator(dir)) {
     if (!is_run_scenario(entry.path())) continue;
     SCOPED_TRACE(entry.path().string());
@@ -369,4 +369,129 @@ elements_t_end_s = 0.02
 }
 
 }  // namespace
+}  // namespace bt::engine
+
+// [output] vtk keys: bad values are file:line:key errors (exit 2) before anything is
+// written; a run that fails leaves run.pvd only as run.pvd.partial; a finished run
+// lists what it wrote, with sizes, and run.json keeps the peaks the summary prints.
+namespace bt::engine {
+namespace output_keys {
+
+namespace fs = std::filesystem;
+
+fs::path temp_dir(const std::string& name) {
+  const fs::path d =
+      fs::temp_directory_path() / ("bt_output_keys_" + std::to_string(getpid()) + "_" + name);
+  fs::remove_all(d);
+  return d;
+}
+
+// A short drop of a small beam tyre.
+const char* kDrop = R"([scenario]
+kind = "drop"
+duration_s = 0.05
+dt_s = 0.001
+[rig]
+mass_kg = 20.0
+[rig.z]
+motion = "free"
+initial_m = 0.30
+[tyre]
+model = "beam"
+n_circ = 60
+n_lat = 4
+[output]
+)";
+
+RunResult run_text(const std::string& output_keys, const fs::path& out, std::string* summary,
+                   std::string* errors = nullptr) {
+  ScenarioDocument doc = ScenarioDocument::from_string(kDrop + output_keys, "case.toml");
+  RunOptions opt;
+  opt.out_dir = out.string();
+  opt.scenario_label = "case.toml";
+  std::ostringstream o, e;
+  RunResult r = run_scenario(doc, opt, o, e);
+  if (summary) *summary = o.str();
+  if (errors) *errors = e.str();
+  return r;
+}
+
+TEST(OutputKeys, BadVtkKeysNameFileLineAndKey) {
+  const fs::path out = temp_dir("bad");
+  std::string s;
+  RunResult r = run_text("vtk = \"yes\"\n", out, &s);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.error.find("case.toml:15"), std::string::npos) << r.error;
+  EXPECT_NE(r.error.find("output.vtk"), std::string::npos) << r.error;
+  r = run_text("vtk = true\nvtk_every_n_steps = 0\n", out, &s);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.error.find("case.toml:16"), std::string::npos) << r.error;
+  EXPECT_NE(r.error.find("output.vtk_every_n_steps"), std::string::npos) << r.error;
+  r = run_text("vtk_every_n_step = 5\n", out, &s);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.error.find("case.toml:15: unknown key 'output.vtk_every_n_step'"), std::string::npos)
+      << r.error;
+  EXPECT_FALSE(fs::exists(out / "run.pvd"));
+  EXPECT_FALSE(fs::exists(out / "vtk"));
+  fs::remove_all(out);
+}
+
+TEST(OutputKeys, FailedRunLeavesNoCompletePvd) {
+  const fs::path out = temp_dir("failed");
+  // A complete run first: its run.pvd must not survive the failed run below.
+  std::string s, e;
+  ASSERT_EQ(run_text("vtk = true\n", out, &s).exit_code, 0);
+  ASSERT_TRUE(fs::exists(out / "run.pvd"));
+  // 3 t on a 60 x 4 tyre compresses the tread through the rim: the run stops.
+  ScenarioDocument doc = ScenarioDocument::from_string(
+      std::string(kDrop) + "vtk = true\nvtk_every_n_steps = 1\n", "case.toml");
+  doc.apply_override("rig.mass_kg=3000");
+  doc.apply_override("scenario.duration_s=0.4");
+  RunOptions opt;
+  opt.out_dir = out.string();
+  std::ostringstream o, err;
+  const RunResult r = run_scenario(doc, opt, o, err);
+  EXPECT_EQ(r.exit_code, 1) << err.str();
+  EXPECT_FALSE(fs::exists(out / "run.pvd"));
+  ASSERT_TRUE(fs::exists(out / "run.pvd.partial"));
+  std::ifstream in(out / "run.pvd.partial");
+  std::stringstream text;
+  text << in.rdbuf();
+  EXPECT_EQ(text.str().find("</VTKFile>"), std::string::npos) << "partial collection is closed";
+  EXPECT_NE(text.str().find("tyre_000001.vtp"), std::string::npos);
+  fs::remove_all(out);
+}
+
+TEST(OutputKeys, SummaryListsFilesWithSizesAndRunJsonKeepsItsPeaks) {
+  const fs::path out = temp_dir("summary");
+  std::string s;
+  ASSERT_EQ(run_text("vtk = true\nvtk_every_n_steps = 10\nelements = true\n", out, &s).exit_code,
+            0);
+  // Every file named with its size as on disk (3 significant digits).
+  for (const char* f : {"hub.csv", "elements.csv", "run.pvd", "scenario.toml", "run.json"}) {
+    const std::regex re(std::string(f) + " ([0-9.]+) (B|kB|MB)");
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(s, m, re)) << f << " not in: " << s;
+    const double unit = m[2] == "B" ? 1.0 : m[2] == "kB" ? 1e3 : 1e6;
+    const double bytes = static_cast<double>(fs::file_size(out / f));
+    EXPECT_NEAR(std::stod(m[1]) * unit, bytes, 0.006 * bytes) << f;
+  }
+  // vtk/: steps 0, 10, ..., 50 -> 6 tyre + 6 hub files + ground.vtp.
+  EXPECT_NE(s.find("vtk/ (13 files)"), std::string::npos) << s;
+  // Peaks: the summary's numbers are run.json's (4 significant digits printed).
+  std::ifstream in(out / "run.json");
+  std::stringstream j;
+  j << in.rdbuf();
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(s, m, std::regex("peak forces: Fz ([-0-9.e+]+) N")));
+  const double fz_summary = std::stod(m[1]);
+  std::string js = j.str();
+  ASSERT_TRUE(std::regex_search(js, m, std::regex("\"Fz_max_N\": ([-0-9.e+]+)")));
+  EXPECT_NEAR(std::stod(m[1]), fz_summary, 5e-4 * fz_summary);
+  EXPECT_GT(fz_summary, 100.0);
+  EXPECT_NE(js.find("\"output_bytes\""), std::string::npos);
+  fs::remove_all(out);
+}
+
+}  // namespace output_keys
 }  // namespace bt::engine

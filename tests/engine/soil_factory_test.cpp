@@ -16,12 +16,13 @@
 #include "engine/slip_sweep.h"
 #include "terrain/grid_io.h"
 
+#include "tests/test_support.h"
+
 namespace bt::engine {
 namespace {
 
 std::string example(const std::string& name) {
-  const char* env = std::getenv("BT_SOURCE_DIR");
-  return std::string(env != nullptr ? env : BT_SOURCE_DIR) + "/examples/" + name;
+  return bt::test::source_path("examples/" + name);
 }
 
 ScenarioDocument load(const std::string& name, const std::vector<std::string>& sets = {}) {

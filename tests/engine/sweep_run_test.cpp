@@ -37,19 +37,14 @@ void write(const fs::path& p, const std::string& text) {
   out << text;
 }
 
-std::string source(const std::string& rel) {
-  const char* env = std::getenv("BT_SOURCE_DIR");
-  return (fs::path(env != nullptr ? env : BT_SOURCE_DIR) / rel).string();
-}
+using bt::test::source_path;
 
-// Runs `prefix beamtire args`; returns the exit status, with stdout and stderr.
+// Runs `prefix beamtire args`; returns the exit status, with stderr.
 int run(const std::string& args, const fs::path& dir, std::string* err = nullptr,
         const std::string& prefix = "") {
-  const std::string cmd = prefix + std::string(BEAMTIRE_EXE) + " " + args + " >" +
-                          (dir / "stdout.txt").string() + " 2>" + (dir / "stderr.txt").string();
-  const int status = std::system(cmd.c_str());
-  if (err != nullptr) *err = slurp(dir / "stderr.txt");
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  const bt::test::CliResult r = bt::test::run_beamtire(args, dir, prefix);
+  if (err != nullptr) *err = r.err;
+  return r.status;
 }
 
 // One CSV record with RFC 4180 quoting ("a, b" and "" inside quotes).
@@ -113,7 +108,7 @@ Table read_table(const fs::path& p) {
 
 // A 3 x 3 sweep of the beam tyre pull (examples/pull.toml), shortened to 0.1 s.
 fs::path pull_sweep(const fs::path& d) {
-  write(d / "sweep.toml", "[sweep]\nbase = \"" + source("examples/pull.toml") +
+  write(d / "sweep.toml", "[sweep]\nbase = \"" + source_path("examples/pull.toml") +
                               "\"\n"
                               "[[sweep.axis]]\nkey = \"rig.x.velocity_mps\"\n"
                               "values = [0.25, 0.5, 1.0]\n"
@@ -168,7 +163,7 @@ TEST(Sweep, SameResultsWithOneTwoJobsAndMpiAndEqualToSingleRuns) {
   // Each case equals the single run with the same --set values.
   for (int r = 0; r < 9; ++r) {
     const std::string out = (d / ("single" + std::to_string(r))).string();
-    ASSERT_EQ(run("run " + source("examples/pull.toml") + " --out " + out + kShort +
+    ASSERT_EQ(run("run " + source_path("examples/pull.toml") + " --out " + out + kShort +
                       " --set rig.x.velocity_mps=" + v[r / 3] + " --set friction.mu=" + mu[r % 3],
                   d, &err),
               0)
@@ -212,7 +207,7 @@ TEST(Sweep, SameResultsWithOneTwoJobsAndMpiAndEqualToSingleRuns) {
 TEST(Sweep, FailingCaseIsRecordedAndTheOthersComplete) {
   const fs::path d = temp_dir("fail");
   // dt = 0.1 s is far too long for the spring tyre's drop: Newton does not converge.
-  write(d / "sweep.toml", "[sweep]\nbase = \"" + source("examples/spring_drop.toml") +
+  write(d / "sweep.toml", "[sweep]\nbase = \"" + source_path("examples/spring_drop.toml") +
                               "\"\n[[sweep.axis]]\nkey = \"scenario.dt_s\"\n"
                               "values = [0.001, 0.1, 0.002]\n");
   std::string err;
@@ -300,7 +295,7 @@ TEST(Sweep, BadSweepFilesAreFileLineKeyErrorsAndNothingRuns) {
   };
   for (const BadCase& c : cases) {
     const fs::path file = d / (std::string(c.name) + ".toml");
-    write(file, "[sweep]\nbase = \"" + source("examples/pull.toml") + "\"\n" + c.sweep);
+    write(file, "[sweep]\nbase = \"" + source_path("examples/pull.toml") + "\"\n" + c.sweep);
     const fs::path out = d / ("out_" + std::string(c.name));
     std::string err;
     EXPECT_EQ(run("sweep " + file.string() + " --out " + out.string(), d, &err), 2) << c.name;
@@ -325,7 +320,7 @@ TEST(Sweep, LongitudinalSlipSweepGivesThePrescribedSlip) {
   for (const double k : kappa) csv << (1 + k) * v / r << "\n";
   write(d / "kappa.csv", csv.str());
   write(d / "sweep.toml",
-        "[sweep]\nbase = \"" + source("examples/pull.toml") + "\"\ncases = \"kappa.csv\"\n");
+        "[sweep]\nbase = \"" + source_path("examples/pull.toml") + "\"\ncases = \"kappa.csv\"\n");
   std::string err;
   ASSERT_EQ(run("sweep " + (d / "sweep.toml").string() + " --out " + (d / "out").string() +
                     " --jobs 2 --set rig.phi.motion=rate --set scenario.duration_s=0.1",
@@ -405,9 +400,9 @@ TEST(Sweep, MpiRankThatDiesLosesNoFinishedCase) {
     const std::string log = (d / "mpirun.log").string();
     std::freopen(log.c_str(), "w", stdout);
     std::freopen(log.c_str(), "a", stderr);
-    execl(BT_MPIEXEC, BT_MPIEXEC, "-n", "2", "--oversubscribe", "--allow-run-as-root", BEAMTIRE_EXE,
-          "sweep", sweep.c_str(), "--out", out.c_str(), "--set", "scenario.duration_s=3.0",
-          static_cast<char*>(nullptr));
+    execl(BT_MPIEXEC, BT_MPIEXEC, "-n", "2", "--oversubscribe", "--allow-run-as-root",
+          bt::test::beamtire_exe().c_str(), "sweep", sweep.c_str(), "--out", out.c_str(), "--set",
+          "scenario.duration_s=3.0", static_cast<char*>(nullptr));
     _exit(127);
   }
   // Wait for two finished cases, then kill one rank.

@@ -10,7 +10,7 @@ times and file list.
 A deformable ground's surface file (a display mesh with point fields) is written by
 the engine_output_test binary (VtkWriter.DisplayMeshWithPointFields) and read here.
 
-usage: vtk_readback_test.py BEAMTIRE_EXE SOURCE_DIR [ENGINE_OUTPUT_TEST_EXE]
+usage: vtk_series_test.py BEAMTIRE_EXE SOURCE_DIR [ENGINE_OUTPUT_TEST_EXE]
 """
 import csv
 import math

@@ -1,6 +1,6 @@
 // The VTK writer's display-mesh path (ground.vtp, and soil_NNNNNN.vtp for a ground
 // whose surface changes) with per-vertex point fields. With BT_VTK_TEST_OUT set, the
-// file is left there for tests/engine/vtk_readback_test.py to read with VTK's reader.
+// file is left there for tests/engine/vtk_series_test.py to read with VTK's reader.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
