@@ -70,7 +70,13 @@ TEST(FrictionScenario, EveryLawRunsBothScenariosFromStandstill) {
         Simulation sim(doc);
         while (!sim.done()) sim.step();  // throws RunError on NaN or Newton failure
         EXPECT_TRUE(sim.tyre_output().F_W.allFinite());
-        EXPECT_GT(sim.rim().omega_radps * (file[0] == 'p' ? 1.0 : 0.0) + sim.rim().v_W.x(), 0.0);
+        // The free coordinate has moved forward: the towed wheel (pull, v_x prescribed)
+        // is spun up by the ground, the driven wheel (spin_up, omega prescribed) rolls on.
+        if (file[0] == 'p') {
+          EXPECT_GT(sim.rim().omega_radps, 0.0);
+        } else {
+          EXPECT_GT(sim.rim().v_W.x(), 0.0);
+        }
       } catch (const ScenarioError& e) {
         ADD_FAILURE() << e.what();
       }
