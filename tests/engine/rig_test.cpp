@@ -343,11 +343,6 @@ times_s = [0.5, 1.5, 2.0, 3.0]
 rates_radps = [1.0, 3.0, -1.0, -1.0]
 )";
 
-std::unique_ptr<Simulation> make(const std::string& text) {
-  ScenarioDocument doc = ScenarioDocument::from_string(text, "table_test.toml");
-  return std::make_unique<Simulation>(doc);
-}
-
 std::string error_of(const std::string& text) {
   try {
     make(text);
@@ -401,31 +396,31 @@ velocities_mps = [0.0, 4.0]
 TEST(RigTable, BadTablesAreErrorsWithFileLineAndKey) {
   const std::string head = "[scenario]\nkind = \"drop\"\n[rig.phi]\nmotion = \"table\"\n";
   EXPECT_EQ(error_of(head + "times_s = [0.0, 1.0, 1.0]\nrates_radps = [0.0, 1.0, 2.0]\n"),
-            "table_test.toml:5: key 'rig.phi.times_s': must be strictly increasing (element 2)");
+            "rig_test.toml:5: key 'rig.phi.times_s': must be strictly increasing (element 2)");
   EXPECT_EQ(error_of(head + "times_s = [0.0, 2.0, 1.0]\nrates_radps = [0.0, 1.0, 2.0]\n"),
-            "table_test.toml:5: key 'rig.phi.times_s': must be strictly increasing (element 2)");
+            "rig_test.toml:5: key 'rig.phi.times_s': must be strictly increasing (element 2)");
   EXPECT_EQ(error_of(head + "times_s = [0.0, 1.0, 2.0]\nrates_radps = [0.0, 1.0]\n"),
-            "table_test.toml:6: key 'rig.phi.rates_radps': must have as many values as times_s "
+            "rig_test.toml:6: key 'rig.phi.rates_radps': must have as many values as times_s "
             "(3), has 2");
   EXPECT_EQ(error_of(head + "times_s = [0.0]\nrates_radps = [1.0]\n"),
-            "table_test.toml:5: key 'rig.phi.times_s': expected an array of at least 2 numbers");
+            "rig_test.toml:5: key 'rig.phi.times_s': expected an array of at least 2 numbers");
   EXPECT_EQ(error_of(head + "times_s = [0.0, nan]\nrates_radps = [1.0, 2.0]\n"),
-            "table_test.toml:5: key 'rig.phi.times_s': values must be finite");
+            "rig_test.toml:5: key 'rig.phi.times_s': values must be finite");
   EXPECT_EQ(error_of(head + "times_s = [0.0, 1.0]\nrates_radps = [1.0, inf]\n"),
-            "table_test.toml:6: key 'rig.phi.rates_radps': values must be finite");
+            "rig_test.toml:6: key 'rig.phi.rates_radps': values must be finite");
   EXPECT_EQ(error_of(head + "times_s = [0.0, 1.0]\nrates_radps = [1.0, \"a\"]\n"),
-            "table_test.toml:6: key 'rig.phi.rates_radps': array element is not a number");
+            "rig_test.toml:6: key 'rig.phi.rates_radps': array element is not a number");
   EXPECT_EQ(error_of(head + "times_s = [-1.0, 1.0]\nrates_radps = [1.0, 2.0]\n"),
-            "table_test.toml:5: key 'rig.phi.times_s': must start at t >= 0");
+            "rig_test.toml:5: key 'rig.phi.times_s': must start at t >= 0");
   EXPECT_EQ(error_of(head + "times_s = [0.0, 1.0]\n"),
-            "table_test.toml:3: key 'rig.phi.rates_radps': is required with motion = \"table\"");
+            "rig_test.toml:3: key 'rig.phi.rates_radps': is required with motion = \"table\"");
   EXPECT_EQ(error_of(head + "times_s = [0.0, 1.0]\nrates_radps = [1.0, 2.0]\nrate_radps = 1.0\n"),
-            "table_test.toml:7: key 'rig.phi.rate_radps': is not used with motion = \"table\" "
+            "rig_test.toml:7: key 'rig.phi.rate_radps': is not used with motion = \"table\" "
             "(use rates_radps)");
   // Table keys on a coordinate that is not tabled are errors, not silently ignored.
   EXPECT_EQ(error_of("[scenario]\nkind = \"drop\"\n[rig.x]\nmotion = \"rate\"\n"
                      "times_s = [0.0, 1.0]\n"),
-            "table_test.toml:5: key 'rig.x.times_s': is only used with motion = \"table\"");
+            "rig_test.toml:5: key 'rig.x.times_s': is only used with motion = \"table\"");
 }
 
 // Manoeuvre A in one run (examples/mf_accel_brake.toml): Omega tabled 0 -> 13.3 m/s / R_e
@@ -492,12 +487,12 @@ TEST(RigYawTable, BadTablesAreErrorsWithFileLineAndKey) {
   const std::string head = "[scenario]\nkind = \"drop\"\n[rig]\n";
   EXPECT_EQ(error_of(head + "yaw_deg = 1.0\n[rig.yaw]\ntimes_s = [0.0, 1.0]\nangles_deg = [0.0, "
                             "1.0]\n"),
-            "table_test.toml:4: key 'rig.yaw_deg': is not used with a [rig.yaw] table");
+            "rig_test.toml:4: key 'rig.yaw_deg': is not used with a [rig.yaw] table");
   EXPECT_EQ(error_of(head + "[rig.yaw]\ntimes_s = [0.0, 1.0]\nangles_deg = [0.0, 1.0, 2.0]\n"),
-            "table_test.toml:6: key 'rig.yaw.angles_deg': must have as many values as times_s "
+            "rig_test.toml:6: key 'rig.yaw.angles_deg': must have as many values as times_s "
             "(2), has 3");
   EXPECT_EQ(error_of(head + "[rig.yaw]\ntimes_s = [0.0, 1.0]\nangles_deg = [0.0, 95.0]\n"),
-            "table_test.toml:6: key 'rig.yaw.angles_deg': element 1 must be in [-90, 90]");
+            "rig_test.toml:6: key 'rig.yaw.angles_deg': element 1 must be in [-90, 90]");
   EXPECT_NE(error_of(head + "[rig.yaw]\ntimes_s = [0.0, 1.0]\n").find("angles_deg"),
             std::string::npos);
 }

@@ -379,13 +379,6 @@ namespace output_keys {
 
 namespace fs = std::filesystem;
 
-fs::path temp_dir(const std::string& name) {
-  const fs::path d =
-      fs::temp_directory_path() / ("bt_output_keys_" + std::to_string(getpid()) + "_" + name);
-  fs::remove_all(d);
-  return d;
-}
-
 // A short drop of a small beam tyre.
 const char* kDrop = R"([scenario]
 kind = "drop"

@@ -89,9 +89,8 @@ TEST(SpringTyre, ForceAlongNormalOfInclinedGround) {
   EXPECT_NEAR((out.M_W - (out.p_contact_W - rim.p_W).cross(out.F_W)).norm(), 0.0, 1e-9);
 }
 
-// Generalized forces Q = (F_x, F_y, F_z, T_spin) as the rig forms them.
-Eigen::Vector4d generalized(SpringTyre& tyre, const contact::Ground& g, const Eigen::Vector4d& q,
-                            const Eigen::Vector4d& v, double yaw, double camber) {
+// The rim at generalized coordinates q = (x, y, z, phi) and their rates v.
+RimState rim_at(const Eigen::Vector4d& q, const Eigen::Vector4d& v, double yaw, double camber) {
   RimState rim;
   rim.p_W = q.head<3>();
   rim.phi_rad = q[3];
@@ -99,6 +98,13 @@ Eigen::Vector4d generalized(SpringTyre& tyre, const contact::Ground& g, const Ei
   rim.omega_radps = v[3];
   rim.yaw_rad = yaw;
   rim.camber_rad = camber;
+  return rim;
+}
+
+// Generalized forces Q = (F_x, F_y, F_z, T_spin) as the rig forms them.
+Eigen::Vector4d generalized(SpringTyre& tyre, const contact::Ground& g, const Eigen::Vector4d& q,
+                            const Eigen::Vector4d& v, double yaw, double camber) {
+  const RimState rim = rim_at(q, v, yaw, camber);
   TyreOutput out;
   tyre.evaluate(rim, g, {}, out, nullptr);
   const Eigen::Vector3d y_C = wheel_frame(yaw, camber).col(1);
@@ -110,13 +116,7 @@ TEST(SpringTyre, AnalyticJacobianMatchesFiniteDifferences) {
   const contact::PlaneGround ground(Eigen::Vector3d(0.15, -0.1, 1.0), 0.01);
   const double yaw = 0.2, camber = 0.1;
   const Eigen::Vector4d q(0.1, -0.05, 0.29, 0.3), v(0.4, 0.1, -0.2, 1.0);
-  RimState rim;
-  rim.p_W = q.head<3>();
-  rim.phi_rad = q[3];
-  rim.v_W = v.head<3>();
-  rim.omega_radps = v[3];
-  rim.yaw_rad = yaw;
-  rim.camber_rad = camber;
+  const RimState rim = rim_at(q, v, yaw, camber);
   TyreOutput out;
   TyreJacobian jac;
   tyre.evaluate(rim, ground, {}, out, &jac);
