@@ -72,7 +72,8 @@ Eigen::Matrix2d amplification(double w, double h, double b, double g) {
 
 TEST(Newmark, NumericalDampingMatchesSpectralRadius) {
   const double w = 2.0 * M_PI, h = 0.05;
-  for (double g : {0.55, 0.6, 0.7}) {
+  // gamma = 1/2 (beta = 1/4): spectral radius 1, the method itself adds no damping.
+  for (double g : {0.5, 0.55, 0.6, 0.7}) {
     const double b = 0.25 * (g + 0.5) * (g + 0.5);
     LinearOscillator osc(w * w, 0.0, 0.0, true);
     NewmarkIntegrator nm(Eigen::MatrixXd::Identity(1, 1), {b, g});
@@ -80,7 +81,10 @@ TEST(Newmark, NumericalDampingMatchesSpectralRadius) {
     const Eigen::EigenSolver<Eigen::Matrix2d> es(amplification(w, h, b, g));
     const double rho = std::abs(es.eigenvalues()[0]);
     ASSERT_NEAR(rho, std::abs(es.eigenvalues()[1]), 1e-12);  // complex pair: oscillatory
-    ASSERT_LT(rho, 1.0);
+    ASSERT_LE(rho, 1.0 + 1e-14);
+    if (g > 0.5) {
+      ASSERT_LT(rho, 1.0 - 1e-3);
+    }
     const Eigen::Matrix2cd Vinv = es.eigenvectors().inverse();
     auto modal = [&]() {
       const Eigen::Vector2cd z = Vinv * Eigen::Vector2cd(nm.q()[0], nm.v()[0]);
@@ -92,9 +96,6 @@ TEST(Newmark, NumericalDampingMatchesSpectralRadius) {
     const double measured = std::log(modal() / z0) / steps;
     EXPECT_NEAR(measured, std::log(rho), 1e-9 * std::abs(std::log(rho)) + 1e-12) << "gamma " << g;
   }
-  // gamma = 1/2 has no numerical damping at all.
-  const Eigen::EigenSolver<Eigen::Matrix2d> es(amplification(w, h, 0.25, 0.5));
-  EXPECT_NEAR(std::abs(es.eigenvalues()[0]), 1.0, 1e-14);
 }
 
 // Damped oscillator q'' + 2 z w q' + w^2 q = 0 with its closed-form solution.
