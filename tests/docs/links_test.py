@@ -10,7 +10,9 @@ Checked in README.md and docs/*.md:
     occurs in that file;
   - a reference `path:function` (e.g. `engine/run.cpp:run_scenario`): the file exists and
     the name occurs in it;
-  - a path into the repository in a code span (`tests/engine/run_test.cpp`): it exists.
+  - a path into the repository in a code span (`tests/engine/run_test.cpp`): it exists;
+  - a member in a code span without a link (`Rig::set_step`): some source file holds
+    both the class and the member name.
 Exits 1 listing every broken reference with its page and line.
 """
 import re
@@ -54,6 +56,25 @@ def check_name(name: str, target: Path, where: str, errors: list) -> None:
         errors.append(f"{where}: `{name}` does not occur in {target.name}")
 
 
+SOURCES: list = []  # texts of the C++ sources, read once
+
+
+def sources(top: Path) -> list:
+    if not SOURCES:
+        for folder in TOP_FOLDERS[:6]:
+            for f in sorted((top / folder).rglob("*")):
+                if f.suffix in (".cpp", ".h"):
+                    SOURCES.append(f.read_text(encoding="utf-8", errors="replace"))
+    return SOURCES
+
+
+def check_member(name: str, top: Path, where: str, errors: list) -> None:
+    cls, member = name.rstrip("()").split("::")[-2:]
+    words = [re.compile(r"\b" + re.escape(w.lstrip("~")) + r"\b") for w in (cls, member)]
+    if not any(all(w.search(text) for w in words) for text in sources(top)):
+        errors.append(f"{where}: `{name}`: no source file holds {cls} and {member}")
+
+
 def check_page(page: Path, top: Path, errors: list) -> int:
     checked = 0
     fence = False
@@ -80,8 +101,14 @@ def check_page(page: Path, top: Path, errors: list) -> int:
             code = re.fullmatch(r"`([^`]+)`", text.strip())
             if code and dest.is_file() and IDENT.match(code.group(1)):
                 check_name(code.group(1), dest, where, errors)
+        linked = {t for t, _ in links}
         for m in CODE.finditer(line):
             span = m.group(1).strip()
+            if (re.fullmatch(r"[A-Z]\w*::~?[A-Za-z_]\w*(\(\))?", span)
+                    and f"`{span}`" not in linked):
+                checked += 1
+                check_member(span, top, where, errors)
+                continue
             ref = re.fullmatch(r"([\w./-]+\.\w+):(~?[A-Za-z_][\w:~]*)", span)
             if ref and ref.group(1).split("/")[0] in TOP_FOLDERS:
                 checked += 1
