@@ -19,3 +19,14 @@ else()
   message(WARNING "no python3 with matplotlib: scripts.plot_sweep test not added "
                   "(install python3-matplotlib)")
 endif()
+
+# scripts/check_function_size.py (standard library only): its own cases, then the rule
+# that no function in engine/ and integrators/ is longer than 150 lines.
+find_program(BT_SCRIPTS_PYTHON3 NAMES python3)
+if(BT_SCRIPTS_PYTHON3)
+  add_test(NAME scripts.check_function_size
+           COMMAND ${BT_SCRIPTS_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_function_size_test.py)
+  add_test(NAME scripts.function_size_engine
+           COMMAND ${BT_SCRIPTS_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/check_function_size.py
+                   --max 150 ${PROJECT_SOURCE_DIR}/engine ${PROJECT_SOURCE_DIR}/integrators)
+endif()
