@@ -5,6 +5,10 @@ add_library(bt_beamtire STATIC
   tread_net_parallel.cpp
   parallel.cpp
   beam_tyre.cpp
+  beam_tyre_state.cpp
+  beam_tyre_candidates.cpp
+  beam_tyre_tangential.cpp
+  beam_tyre_jacobian.cpp
   soil_contact.cpp
   element_csv.cpp
   # friction laws

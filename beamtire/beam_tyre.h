@@ -29,7 +29,7 @@
 // right moment (rolling resistance with damping). The part of N n across the element's
 // ray is taken by the element's support directly (not by the tangential net); a
 // friction law adds its own tangential forces through the net. |n . e_r| is floored at
-// 0.2 (rays grazing a surface at more than 78 degrees).
+// kGrazingCosFloor (normal_reaction.h: rays grazing a surface at more than 78 degrees).
 //
 // Loads. The rim receives the sum of the ground forces on the contact elements
 // (massless tread), applied at the contact points; the moment is about the hub centre
@@ -50,6 +50,7 @@
 #include <vector>
 
 #include "beamtire/beam_params.h"
+#include "beamtire/beam_tyre_state.h"
 #include "beamtire/soil_contact.h"
 #include "beamtire/stage_timers.h"
 #include "beamtire/tangential_law.h"
@@ -124,7 +125,7 @@ class BeamTyre {
   const BeamTyreParams& params() const { return p_; }
   int n_circ() const { return p_.n_circ; }
   int n_lat() const { return p_.n_lat; }
-  int size() const { return n_; }
+  int size() const { return lay_.n; }
 
   // Not owned; null for frictionless contact.
   void set_tangential_law(TangentialLaw* law) { law_ = law; }
@@ -144,10 +145,10 @@ class BeamTyre {
   // Accepts the step ending at `pose` (re-evaluates if it differs from the last
   // evaluation) and commits damper and friction history.
   void commit(const RimPose& pose, const contact::Ground& ground, double dt_s);
-  const BeamResult& result() const { return res_; }
+  const BeamResult& result() const { return last_.res; }
 
   // Element state of the last evaluation (0 outside the solved window).
-  double u_m(Dir d, int e) const { return u_[static_cast<int>(d)][static_cast<std::size_t>(e)]; }
+  double u_m(Dir d, int e) const { return el_.u[static_cast<int>(d)][static_cast<std::size_t>(e)]; }
   // Ground force on element e (world; zero unless in contact): the normal reaction
   // N_e n_e plus the tangential forces set by a friction law.
   Eigen::Vector3d ground_force_W(int e) const;
@@ -159,9 +160,9 @@ class BeamTyre {
   // obstacle reaction (d = r, equal to force_N(r)) or the friction law's tangential
   // force (d = theta, z).
   double net_force_N(Dir d, int e) const {
-    return f_[static_cast<int>(d)][static_cast<std::size_t>(e)];
+    return el_.f[static_cast<int>(d)][static_cast<std::size_t>(e)];
   }
-  bool in_contact(int e) const { return contact_flag_[static_cast<std::size_t>(e)] != 0; }
+  bool in_contact(int e) const { return el_.contact[static_cast<std::size_t>(e)] != 0; }
   // Everything an output row needs, with one evaluation of the element frame. F and
   // F_W are the same vector (ground_force_W) in element and world axes; p_W is where
   // it acts (the ray point hub + z_j y_C + (r_ref + u_r) e_r, the arm of sum_wrench),
@@ -185,16 +186,16 @@ class BeamTyre {
   // Element unit vectors (world) and deformed tip position for the last pose.
   void frame_W(int e, Eigen::Vector3d& e_r, Eigen::Vector3d& e_theta, Eigen::Vector3d& e_z) const {
     const auto i = static_cast<std::size_t>(e / p_.n_lat);
-    const double c = cos0_[i] * cphi_ - sin0_[i] * sphi_;
-    const double s = sin0_[i] * cphi_ + cos0_[i] * sphi_;
-    e_r = c * pose_.R_WC.col(0) - s * pose_.R_WC.col(2);
-    e_theta = -s * pose_.R_WC.col(0) - c * pose_.R_WC.col(2);
-    e_z = pose_.R_WC.col(1);
+    const double c = lay_.cos0[i] * last_.cphi - lay_.sin0[i] * last_.sphi;
+    const double s = lay_.sin0[i] * last_.cphi + lay_.cos0[i] * last_.sphi;
+    e_r = c * last_.pose.R_WC.col(0) - s * last_.pose.R_WC.col(2);
+    e_theta = -s * last_.pose.R_WC.col(0) - c * last_.pose.R_WC.col(2);
+    e_z = last_.pose.R_WC.col(1);
   }
   Eigen::Vector3d tip_W(int e) const;
-  const RimPose& last_pose() const { return pose_; }
+  const RimPose& last_pose() const { return last_.pose; }
   // Contact elements of the last evaluation (global indices).
-  const std::vector<int>& contact_elements() const { return contact_list_; }
+  const std::vector<int>& contact_elements() const { return last_.contact_list; }
 
   // Wall time per stage, summed over every evaluation since construction.
   const StageTimes& stage_times() const { return stages_; }
@@ -217,72 +218,45 @@ class BeamTyre {
                                                      Eigen::Vector3d& F, Eigen::Vector3d& M,
                                                      Eigen::Vector3d& cop, Eigen::Vector3d& nsum,
                                                      double& wsum) const;
-  // Patch summary (centre of pressure, TYDEX W frame and loads, extent) from res_'s
+  // Patch summary (centre of pressure, TYDEX W frame and loads, extent) from last_.res's
   // wrench and the normal-load-weighted sums.
   void sum_patch(const RimPose& pose, const Eigen::Vector3d& cop, const Eigen::Vector3d& nsum,
                  double wsum);
   void jacobian(const RimPose& pose, BeamJacobian& jac);
   void jacobian_soil(const RimPose& pose, BeamJacobian& jac);
-  // Adds contact element e's terms to dQ/dq (jac_b_ filled for the contact set).
+  // Adds contact element e's terms to dQ/dq (jac_.b filled for the contact set).
   [[gnu::always_inline]] inline void add_jacobian_term(const Eigen::Vector3d& y_C, int e,
                                                        Eigen::Matrix4d& J) const;
 
-  BeamTyreParams p_;
-  int n_;
+  void flush_rays(const contact::Ground& ground);
+
+  // The last evaluation: its pose (and cos, sin of the spin angle), step, result and
+  // contact set.
+  struct Evaluation {
+    RimPose pose;
+    double cphi = 1.0, sphi = 0.0;
+    double dt_s = -1.0;
+    bool evaluated = false;
+    BeamResult res;
+    std::vector<int> contact_list;  // contact elements (global indices)
+  };
+
+  // Fixed by the parameters.
+  const BeamTyreParams p_;
+  const TyreLayout lay_;
+  // Solver and collaborators.
   TreadNet net_;
-  DirectionStiffness s_[3];
-  int halo_[3];  // without damping
   TangentialLaw* law_ = nullptr;
   std::unique_ptr<Tangential> tangential_;
   std::unique_ptr<SoilContact> soil_;
   std::vector<SoilContact::ElementState> soil_state_;  // per element, contact ones valid
-  std::vector<double> soil_jac_;                       // Jacobian scratch (4 N)
-
-  // Column geometry (N_c): reference angle cos/sin; lateral positions (N_l).
-  std::vector<double> cos0_, sin0_, zlat_;
-
-  // Per-element state, structure of arrays (N each).
-  std::vector<double> u_[3];         // displacements of the last evaluation
-  std::vector<double> f_[3];         // ground forces of the last evaluation
-  std::vector<double> u_commit_[3];  // committed displacements
-  std::vector<double> bound_;        // radial obstacle bound t - r_ref (m); valid for candidates
-  std::vector<double> rhs_;          // radial damping history term (N)
-  std::vector<std::uint8_t> type_r_, active_r_, contact_flag_;
-  // Tangential node conditions, shared by both directions (one solve at a time).
-  std::vector<std::uint8_t> type_t_;
-  std::vector<double> value_t_, rhs_t_;
-  std::vector<std::uint32_t> stamp_[3];  // per column: evaluation that last used it
-
-  // Candidates (capacity N): element, hit distance and normal.
-  std::vector<int> cand_e_;
-  std::vector<double> cand_t_;
-  std::vector<Eigen::Vector3d> cand_n_;
-  std::vector<int> cand_of_;  // per element: index into cand_* or -1 (reset after use)
-  // Rays are cast in batches of at most kRayBatch (capacity of rays_).
-  static constexpr std::size_t kRayBatch = 4096;
-  std::vector<contact::Ray> rays_;
-  std::vector<contact::RayHit> hits_;
-  std::vector<int> ray_e_;
-  void flush_rays(const contact::Ground& ground);
-  int rays_cast_ = 0;
-  std::vector<int> sector_stack_;
-
-  std::vector<int> seeds_;
-  std::vector<double> jac_b_;         // Jacobian scratch (4 N: dd_e/dq, q = x, y, z, phi)
-  std::vector<int> tcommit_cols_[2];  // columns holding committed tangential displacement
-  double k0_eff_ = 0.0;               // radial on-site stiffness of the last solve (with c / dt)
-  int halo_eff_ = 0;
-  ColumnWindow win_[3], old_win_[3];
-  std::vector<int> live_cols_;  // columns with committed radial displacement (damping)
-  std::vector<int> contact_list_;
-
+  // Mutable state of the evaluations.
+  ElementFields el_;
+  CandidateSet cand_;
+  SolveWindows win_;
+  JacobianScratch jac_;
+  Evaluation last_;
   StageTimes stages_;
-  std::uint32_t eval_count_ = 0;
-  RimPose pose_;
-  double cphi_ = 1.0, sphi_ = 0.0;  // cos, sin of pose_.phi_rad
-  double dt_last_ = -1.0;
-  bool evaluated_ = false;
-  BeamResult res_;
 };
 
 }  // namespace bt::beamtire

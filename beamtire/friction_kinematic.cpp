@@ -18,8 +18,7 @@ KinematicLaw::KinematicLaw(const FrictionParams& p, const BeamTyreParams& tyre, 
 }
 
 void KinematicLaw::solve_dir(TangentialSolve& s, int d) {
-  s.solve(static_cast<TangentialDir>(d), w_.mode[d].data(), w_.value[d].data(), w_.force[d].data(),
-          nullptr);
+  s.solve(static_cast<Dir>(d), w_.mode[d].data(), w_.value[d].data(), w_.force[d].data(), nullptr);
   ++solves_;
 }
 
@@ -91,7 +90,7 @@ void KinematicLaw::apply(TangentialSolve& s) {
     if (active_[d] && n_sliding_ == 0 && std::abs(U_[d]) > 1e4 * s_tol_m_) {
       for (std::size_t k = 0; k < nn; ++k) w_.resp[d][k] = w_.force[d][k] / U_[d];
     } else {
-      response_.compute(s, static_cast<TangentialDir>(d), w_.stuck.data(), w_.resp[d].data(),
+      response_.compute(s, static_cast<Dir>(d), w_.stuck.data(), w_.resp[d].data(),
                         w_.transmit[d].data());
     }
   }
@@ -128,14 +127,7 @@ void KinematicLaw::add_jacobian(const TangentialSolve& s, Eigen::Matrix4d& dQ_dq
     dQ_dq.block<3, 3>(0, 0) += (G[0] * dU0_dr + G[1] * dU1_dr) * n_W.transpose();
     dQ_dq.block<1, 3>(3, 0) += (GT * dU0_dr) * n_W.transpose();
   }
-  add_frame_rotation_jacobian(s, dQ_dq);
-  if (n_sliding_ > 0) {
-    add_sliding_load_jacobian(s, w_.sliding.data(), w_.dir[0].data(), w_.dir[1].data(),
-                              w_.transmit[0].data(), w_.transmit[1].data(), p_.mu, k_r_axial_,
-                              dQ_dq);
-    add_soil_shear_rate_jacobian(s, w_.sliding.data(), w_.dir[0].data(), w_.dir[1].data(),
-                                 w_.transmit[0].data(), w_.transmit[1].data(), dQ_dv);
-  }
+  add_shared_law_jacobian(s, w_, n_sliding_ > 0, p_.mu, k_r_axial_, dQ_dq, dQ_dv);
 }
 
 }  // namespace bt::beamtire

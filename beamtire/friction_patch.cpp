@@ -50,8 +50,8 @@ UniformResponse::UniformResponse(const BeamTyreParams& p) : nc_(p.n_circ), nl_(p
   flag_.assign(static_cast<std::size_t>(nc_ * nl_), 0);
 }
 
-void UniformResponse::compute(const TangentialSolve& s, TangentialDir dir,
-                              const std::uint8_t* in_set, double* rho, double* transmit) {
+void UniformResponse::compute(const TangentialSolve& s, Dir dir, const std::uint8_t* in_set,
+                              double* rho, double* transmit) {
   const int d = static_cast<int>(dir);
   const int n = s.count();
   for (int k = 0; k < n; ++k) {
@@ -85,7 +85,7 @@ double lever_m(const TangentialSolve& s, const ContactElement& c) {
 
 void add_frame_rotation_jacobian(const TangentialSolve& s, Eigen::Matrix4d& dQ_dq) {
   Eigen::Vector3d d = Eigen::Vector3d::Zero();
-  for (int k = 0; k < s.count(); ++k) d -= s.force_N(TangentialDir::theta, k) * s.element(k).e_r_W;
+  for (int k = 0; k < s.count(); ++k) d -= s.force_N(Dir::theta, k) * s.element(k).e_r_W;
   dQ_dq.block<3, 1>(0, 3) += d;
 }
 
@@ -139,6 +139,17 @@ void add_sliding_load_jacobian(const TangentialSolve& s, const std::uint8_t* sli
     dQ_dq.block<3, 4>(0, 0) += t * dFn.transpose();
     dQ_dq.block<1, 4>(3, 0) += (at * lever) * dFn.transpose();
   }
+}
+
+void add_shared_law_jacobian(const TangentialSolve& s, const TangentialScratch& w, bool any_sliding,
+                             double mu, double k_r_axial_Npm, Eigen::Matrix4d& dQ_dq,
+                             Eigen::Matrix4d& dQ_dv) {
+  add_frame_rotation_jacobian(s, dQ_dq);
+  if (!any_sliding) return;
+  add_sliding_load_jacobian(s, w.sliding.data(), w.dir[0].data(), w.dir[1].data(),
+                            w.transmit[0].data(), w.transmit[1].data(), mu, k_r_axial_Npm, dQ_dq);
+  add_soil_shear_rate_jacobian(s, w.sliding.data(), w.dir[0].data(), w.dir[1].data(),
+                               w.transmit[0].data(), w.transmit[1].data(), dQ_dv);
 }
 
 }  // namespace bt::beamtire

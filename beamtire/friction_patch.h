@@ -36,7 +36,7 @@ class UniformResponse {
   // its prescribed force that reaches the rim, (k_0 + sum_free k_link (1 - lambda)) /
   // (k_0 + sum_free k_link (1 - lambda) + sum_members k_link): the rest is taken by the
   // ground under the members it pulls (1 for members).
-  void compute(const TangentialSolve& s, TangentialDir d, const std::uint8_t* in_set, double* rho,
+  void compute(const TangentialSolve& s, Dir d, const std::uint8_t* in_set, double* rho,
                double* transmit = nullptr);
 
  private:
@@ -92,5 +92,10 @@ void add_sliding_load_jacobian(const TangentialSolve& s, const std::uint8_t* sli
                                const double* dir_theta, const double* dir_z,
                                const double* transmit_theta, const double* transmit_z, double mu,
                                double k_r_axial_Npm, Eigen::Matrix4d& dQ_dq);
+// What every Coulomb-limited law adds after its own stick terms: the frame rotation and,
+// when some element slides, the sliding-load and the soil shear-rate terms above.
+void add_shared_law_jacobian(const TangentialSolve& s, const TangentialScratch& w, bool any_sliding,
+                             double mu, double k_r_axial_Npm, Eigen::Matrix4d& dQ_dq,
+                             Eigen::Matrix4d& dQ_dv);
 
 }  // namespace bt::beamtire

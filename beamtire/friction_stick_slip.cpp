@@ -32,8 +32,7 @@ void StickSlipLaw::reset() {
 }
 
 void StickSlipLaw::solve_dir(TangentialSolve& s, int d) {
-  s.solve(static_cast<TangentialDir>(d), w_.mode[d].data(), w_.value[d].data(), w_.force[d].data(),
-          nullptr);
+  s.solve(static_cast<Dir>(d), w_.mode[d].data(), w_.value[d].data(), w_.force[d].data(), nullptr);
   ++solves_;
 }
 
@@ -55,8 +54,8 @@ void StickSlipLaw::apply(TangentialSolve& s) {
     if (has_stick_[e]) {
       X = Eigen::Vector3d(X_[0][e], X_[1][e], X_[2][e]);
     } else {
-      X = c.p_W + s.committed_u(TangentialDir::theta, c.element) * c.e_theta_W;
-      if (p_.lateral) X += s.committed_u(TangentialDir::z, c.element) * c.e_z_W;
+      X = c.p_W + s.committed_u(Dir::theta, c.element) * c.e_theta_W;
+      if (p_.lateral) X += s.committed_u(Dir::z, c.element) * c.e_z_W;
     }
     Xk_[kk] = X;
     const Eigen::Vector3d d = X - c.p_W;
@@ -111,7 +110,7 @@ void StickSlipLaw::apply(TangentialSolve& s) {
     }
   }
   for (int d = 0; d < 2; ++d)
-    response_.compute(s, static_cast<TangentialDir>(d), w_.stuck.data(), w_.resp[d].data(),
+    response_.compute(s, static_cast<Dir>(d), w_.stuck.data(), w_.resp[d].data(),
                       w_.transmit[d].data());
 }
 
@@ -126,8 +125,8 @@ void StickSlipLaw::commit(TangentialSolve& s) {
     if (w_.sliding[kk]) {
       // Dragged: the stick point follows the tip.
       X = c.p_W;
-      if (active_[0]) X += s.u_m(TangentialDir::theta, k) * c.e_theta_W;
-      if (active_[1]) X += s.u_m(TangentialDir::z, k) * c.e_z_W;
+      if (active_[0]) X += s.u_m(Dir::theta, k) * c.e_theta_W;
+      if (active_[1]) X += s.u_m(Dir::z, k) * c.e_z_W;
     }
     X_[0][e] = X.x();
     X_[1][e] = X.y();
@@ -159,14 +158,7 @@ void StickSlipLaw::add_jacobian(const TangentialSolve& s, Eigen::Matrix4d& dQ_dq
       dQ_dq.block<3, 3>(0, 0) -= w_.resp[1][kk] * c.e_z_W * c.e_z_W.transpose();
     }
   }
-  add_frame_rotation_jacobian(s, dQ_dq);
-  if (n_sliding_ > 0) {
-    add_sliding_load_jacobian(s, w_.sliding.data(), w_.dir[0].data(), w_.dir[1].data(),
-                              w_.transmit[0].data(), w_.transmit[1].data(), p_.mu, k_r_axial_,
-                              dQ_dq);
-    add_soil_shear_rate_jacobian(s, w_.sliding.data(), w_.dir[0].data(), w_.dir[1].data(),
-                                 w_.transmit[0].data(), w_.transmit[1].data(), dQ_dv);
-  }
+  add_shared_law_jacobian(s, w_, n_sliding_ > 0, p_.mu, k_r_axial_, dQ_dq, dQ_dv);
 }
 
 }  // namespace bt::beamtire

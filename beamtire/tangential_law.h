@@ -29,9 +29,10 @@
 #include <Eigen/Core>
 #include <cstdint>
 
+#include "beamtire/beam_params.h"
+
 namespace bt::beamtire {
 
-enum class TangentialDir : int { theta = 0, z = 1 };
 enum class TangentialMode : std::uint8_t { force = 0, displacement = 1 };
 
 // Read-only description of one contact element for the law.
@@ -76,14 +77,14 @@ class TangentialSolve {
   virtual double r_ref_m() const = 0;
   // Tangential displacement of any element at the last commit (0 if never in contact
   // or never solved), e.g. to continue a stick displacement.
-  virtual double committed_u(TangentialDir d, int element) const = 0;
+  virtual double committed_u(Dir d, int element) const = 0;
   // Solves the net in one direction for the current contact set (see the file comment).
   // Arrays have count() entries; force_out / disp_out may be null.
-  virtual void solve(TangentialDir d, const TangentialMode* mode, const double* value,
-                     double* force_out, double* disp_out) = 0;
+  virtual void solve(Dir d, const TangentialMode* mode, const double* value, double* force_out,
+                     double* disp_out) = 0;
   // Results of the last solve() in direction d for contact element k (0 if none yet).
-  virtual double force_N(TangentialDir d, int k) const = 0;
-  virtual double u_m(TangentialDir d, int k) const = 0;
+  virtual double force_N(Dir d, int k) const = 0;
+  virtual double u_m(Dir d, int k) const = 0;
 };
 
 class TangentialLaw {

@@ -103,8 +103,10 @@ TreadNet::TreadNet(int n_circ, int n_lat) : nc_(n_circ), nl_(n_lat) {
 bool TreadNet::column_free(int i, const NodeSpec& spec) const {
   const int base = i * nl_;
   for (int j = 0; j < nl_; ++j) {
-    const std::uint8_t t = spec.type[base + j];
-    if (t == kFixed || t == kSoil || (t == kObstacle && spec.active[base + j])) return false;
+    const NodeType t = spec.type[base + j];
+    if (t == NodeType::fixed || t == NodeType::soil ||
+        (t == NodeType::obstacle && spec.active[base + j]))
+      return false;
   }
   return true;
 }
@@ -185,7 +187,7 @@ double TreadNet::strip_back(int i, const double* a, double* vcol, const NodeSpec
     // An inactive obstacle node pushed through its bound joins the active set; the
     // next sweep treats its column as constrained.
     const int e = i * nl + j;
-    if (spec.type[e] == kObstacle && v > spec.value[e]) {
+    if (spec.type[e] == NodeType::obstacle && v > spec.value[e]) {
       spec.active[e] = 1;
       changed = true;
     }
@@ -214,7 +216,7 @@ double TreadNet::relax_column(const DirectionStiffness& s, int i, const double* 
                               bool& changed) {
   const int base = i * nl_;
   double* u = u_all + base;
-  const std::uint8_t* type = spec.type + base;
+  const NodeType* type = spec.type + base;
   const double* value = spec.value + base;
   bool constrained = false;
   for (int j = 0; j < nl_; ++j) {
@@ -222,11 +224,11 @@ double TreadNet::relax_column(const DirectionStiffness& s, int i, const double* 
     b_[j] = (spec.rhs ? spec.rhs[base + j] : 0.0) + s.k_c * circ;
     const int deg = (j > 0) + (j < nl_ - 1);
     diag_[j] = s.k_0 + 2.0 * s.k_c + s.k_l * deg;
-    constrained |= type[j] != kFree;
+    constrained |= type[j] != NodeType::free;
   }
   const double kl = s.k_l;
   for (int j = 0; j < nl_; ++j) {
-    if (type[j] == kSoil) return relax_soil_column(s, i, spec, u_all);
+    if (type[j] == NodeType::soil) return relax_soil_column(s, i, spec, u_all);
   }
   // Thomas algorithm on the column; rows with fixed_[j] set read x_j = value_j.
   auto solve_line = [&](bool any_fixed) {
@@ -259,8 +261,9 @@ double TreadNet::relax_column(const DirectionStiffness& s, int i, const double* 
   }
   bool has_obstacle = false, all_held = true;
   for (int j = 0; j < nl_; ++j) {
-    fixed_[j] = type[j] == kFixed || (type[j] == kObstacle && spec.active[base + j]);
-    has_obstacle |= type[j] == kObstacle;
+    fixed_[j] =
+        type[j] == NodeType::fixed || (type[j] == NodeType::obstacle && spec.active[base + j]);
+    has_obstacle |= type[j] == NodeType::obstacle;
     all_held &= fixed_[j] != 0;
   }
   if (all_held) {
@@ -268,7 +271,7 @@ double TreadNet::relax_column(const DirectionStiffness& s, int i, const double* 
     // pushes everywhere; release nodes it would pull and fall through to the line solve.
     bool release = false;
     for (int j = 0; j < nl_; ++j) {
-      if (type[j] != kObstacle) continue;
+      if (type[j] != NodeType::obstacle) continue;
       double lat = 0.0;
       if (j > 0) lat += value[j - 1];
       if (j < nl_ - 1) lat += value[j + 1];
@@ -289,7 +292,7 @@ double TreadNet::relax_column(const DirectionStiffness& s, int i, const double* 
     solve_line(true);
     bool moved = false;
     for (int j = 0; j < nl_; ++j) {
-      if (type[j] != kObstacle) continue;
+      if (type[j] != NodeType::obstacle) continue;
       if (fixed_[j]) {
         double lat = 0.0;
         if (j > 0) lat += x_[j - 1];
@@ -309,7 +312,7 @@ double TreadNet::relax_column(const DirectionStiffness& s, int i, const double* 
   for (int j = 0; j < nl_; ++j) {
     change = std::max(change, std::abs(x_[j] - u[j]));
     u[j] = x_[j];
-    if (type[j] == kObstacle && spec.active[base + j] != fixed_[j]) {
+    if (type[j] == NodeType::obstacle && spec.active[base + j] != fixed_[j]) {
       spec.active[base + j] = fixed_[j];
       changed = true;
     }
@@ -325,13 +328,13 @@ double TreadNet::relax_soil_column(const DirectionStiffness& s, int i, const Nod
   // residual's max norm decreases (g is only piecewise smooth).
   const int base = i * nl_;
   double* u = u_all + base;
-  const std::uint8_t* type = spec.type + base;
+  const NodeType* type = spec.type + base;
   const double* value = spec.value + base;
   const double kl = s.k_l;
   auto residual = [&](const double* x, bool with_slope) {
     double rmax = 0.0;
     for (int j = 0; j < nl_; ++j) {
-      if (type[j] == kFixed) {
+      if (type[j] == NodeType::fixed) {
         res_[j] = 0.0;
         dg_[j] = 0.0;
         continue;
@@ -340,7 +343,7 @@ double TreadNet::relax_soil_column(const DirectionStiffness& s, int i, const Nod
       if (j > 0) lat += x[j - 1];
       if (j < nl_ - 1) lat += x[j + 1];
       double g = 0.0, dg = 0.0;
-      if (type[j] == kSoil) g = spec.reaction->reaction(base + j, x[j], dg);
+      if (type[j] == NodeType::soil) g = spec.reaction->reaction(base + j, x[j], dg);
       g_[j] = g;
       if (with_slope) dg_[j] = dg;
       res_[j] = diag_[j] * x[j] - kl * lat - b_[j] + g;
@@ -348,7 +351,7 @@ double TreadNet::relax_soil_column(const DirectionStiffness& s, int i, const Nod
     }
     return rmax;
   };
-  for (int j = 0; j < nl_; ++j) x_[j] = type[j] == kFixed ? value[j] : u[j];
+  for (int j = 0; j < nl_; ++j) x_[j] = type[j] == NodeType::fixed ? value[j] : u[j];
   double r0 = residual(x_.data(), true);
   // Stop when a step would move no node by more than a small fraction of the solve's
   // tolerance scale: the residual over the smallest diagonal is that step's size.
@@ -360,7 +363,7 @@ double TreadNet::relax_soil_column(const DirectionStiffness& s, int i, const Nod
     // Thomas on (T + diag dg) dx = -R, fixed rows dx = 0.
     double cprev = 0.0, dprev = 0.0;
     for (int j = 0; j < nl_; ++j) {
-      const bool fx = type[j] == kFixed;
+      const bool fx = type[j] == NodeType::fixed;
       const double a = (fx || j == 0) ? 0.0 : -kl;
       const double c = (fx || j == nl_ - 1) ? 0.0 : -kl;
       const double d = fx ? 1.0 : diag_[j] + dg_[j];
@@ -394,7 +397,7 @@ double TreadNet::relax_soil_column(const DirectionStiffness& s, int i, const Nod
     u[j] = x_[j];
     // The soil's reaction is continuous in u (up to the viscous onset), so a flip of a
     // node's contact flag is no structural change: convergence is judged on |Δu| alone.
-    if (type[j] == kSoil) spec.active[base + j] = g_[j] > 0.0;
+    if (type[j] == NodeType::soil) spec.active[base + j] = g_[j] > 0.0;
   }
   return change;
 }
@@ -431,8 +434,8 @@ SolveStats TreadNet::solve(const DirectionStiffness& s, const ColumnWindow& w, c
   w.for_each_column([&](int i) {
     const int base = i * nl_;
     for (int j = 0; j < nl_; ++j) {
-      const std::uint8_t t = spec.type[base + j];
-      if (t == kFixed || (t == kObstacle && spec.active[base + j]))
+      const NodeType t = spec.type[base + j];
+      if (t == NodeType::fixed || (t == NodeType::obstacle && spec.active[base + j]))
         u[base + j] = spec.value[base + j];
     }
   });
@@ -483,13 +486,14 @@ SolveStats TreadNet::solve(const DirectionStiffness& s, const ColumnWindow& w, c
       const double* un = (m < len - 1 || ring) ? u + w.wrap(i + 1) * nl_ : nullptr;
       const int base = i * nl_;
       for (int j = 0; j < nl_; ++j) {
-        const std::uint8_t t = spec.type[base + j];
-        if (t == kSoil) {
+        const NodeType t = spec.type[base + j];
+        if (t == NodeType::soil) {
           double dg = 0.0;
           f[base + j] = -spec.reaction->reaction(base + j, u[base + j], dg);
           continue;
         }
-        const bool held = t == kFixed || (t == kObstacle && spec.active[base + j]);
+        const bool held =
+            t == NodeType::fixed || (t == NodeType::obstacle && spec.active[base + j]);
         f[base + j] =
             held ? apply_row(s, u + base, up, un, j) - (spec.rhs ? spec.rhs[base + j] : 0.0) : 0.0;
       }

@@ -36,10 +36,10 @@
 
 namespace bt::beamtire {
 
-enum NodeType : std::uint8_t { kFree = 0, kFixed = 1, kObstacle = 2, kSoil = 3 };
+enum class NodeType : std::uint8_t { free = 0, fixed = 1, obstacle = 2, soil = 3 };
 
 // The reaction of a soil node: g(u) >= 0 (N) pushing the node toward smaller u, with its
-// derivative dg/du >= 0. Called from the solver for kSoil nodes only.
+// derivative dg/du >= 0. Called from the solver for NodeType::soil nodes only.
 class NodeReaction {
  public:
   virtual ~NodeReaction() = default;
@@ -82,11 +82,11 @@ class ColumnWindow {
 
 // The node conditions and data of one direction; all arrays have N_c N_l entries.
 struct NodeSpec {
-  const std::uint8_t* type = nullptr;      // NodeType per element
+  const NodeType* type = nullptr;          // per element
   const double* value = nullptr;           // fixed value or obstacle bound (m)
   const double* rhs = nullptr;             // extra on-site force (N); null = 0
   std::uint8_t* active = nullptr;          // obstacle and soil nodes: in contact (in/out)
-  const NodeReaction* reaction = nullptr;  // soil nodes' law (required if any kSoil)
+  const NodeReaction* reaction = nullptr;  // soil nodes' law (required if any NodeType::soil)
 };
 
 struct SolveStats {

@@ -109,10 +109,12 @@ void BM_FreeRun(benchmark::State& state) {
   net.set_parallel_min_elements(parallel ? 0 : (1L << 62));
   const DirectionStiffness s{100.0, 100.0, 5.0};  // soft: a long-range halo
   const auto n = static_cast<std::size_t>(nc) * static_cast<std::size_t>(nl);
-  std::vector<std::uint8_t> type(n, kFree), active(n, 0);
+  std::vector<NodeType> type(n, NodeType::free);
+  std::vector<std::uint8_t> active(n, 0);
   std::vector<double> value(n, 0.0), u(n, 0.0), f(n, 0.0);
   for (int j = 0; j < nl; ++j) {  // held columns 0 and L + 1
-    type[static_cast<std::size_t>(j)] = type[static_cast<std::size_t>((L + 1) * nl + j)] = kFixed;
+    type[static_cast<std::size_t>(j)] = type[static_cast<std::size_t>((L + 1) * nl + j)] =
+        NodeType::fixed;
     value[static_cast<std::size_t>(j)] = 1e-3;
     value[static_cast<std::size_t>((L + 1) * nl + j)] = 1e-3 * (1.0 + j);
   }

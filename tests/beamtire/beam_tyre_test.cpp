@@ -181,7 +181,7 @@ class UniformLaw final : public TangentialLaw {
     std::vector<TangentialMode> mode(static_cast<std::size_t>(n), mode_);
     for (int d = 0; d < 2; ++d) {
       std::vector<double> value(static_cast<std::size_t>(n), v_[d]);
-      s.solve(static_cast<TangentialDir>(d), mode.data(), value.data(), nullptr, nullptr);
+      s.solve(static_cast<Dir>(d), mode.data(), value.data(), nullptr, nullptr);
     }
   }
 
@@ -235,9 +235,9 @@ class PartLaw final : public TangentialLaw {
       mode[k] = disp ? TangentialMode::displacement : TangentialMode::force;
       value[k] = disp ? 1e-3 * std::sin(0.3 * static_cast<double>(k)) : 0.2;
     }
-    s.solve(TangentialDir::theta, mode.data(), value.data(), nullptr, nullptr);
+    s.solve(Dir::theta, mode.data(), value.data(), nullptr, nullptr);
     for (std::size_t k = 0; k < n; ++k) value[k] = -0.5e-3;
-    s.solve(TangentialDir::z, mode.data(), value.data(), nullptr, nullptr);
+    s.solve(Dir::z, mode.data(), value.data(), nullptr, nullptr);
   }
 };
 

@@ -46,14 +46,15 @@ Eigen::MatrixXd dense_A(int nc, int nl, const DirectionStiffness& s) {
 
 struct Arrays {
   explicit Arrays(int n)
-      : type(static_cast<std::size_t>(n), kFree),
+      : type(static_cast<std::size_t>(n), NodeType::free),
         active(static_cast<std::size_t>(n), 0),
         value(static_cast<std::size_t>(n), 0.0),
         rhs(static_cast<std::size_t>(n), 0.0),
         u(static_cast<std::size_t>(n), 0.0),
         f(static_cast<std::size_t>(n), 0.0) {}
   NodeSpec spec() { return {type.data(), value.data(), rhs.data(), active.data()}; }
-  std::vector<std::uint8_t> type, active;
+  std::vector<NodeType> type;
+  std::vector<std::uint8_t> active;
   std::vector<double> value, rhs, u, f;
 };
 
@@ -143,7 +144,7 @@ TEST(TreadNet, ObstacleProblemSatisfiesComplementarityAgainstDenseCheck) {
   for (int i = 8; i < 20; ++i)
     for (int j = 0; j < nl; ++j) {
       const int e = i * nl + j;
-      a.type[e] = kObstacle;
+      a.type[e] = NodeType::obstacle;
       a.value[e] = -0.01 * std::sin(std::numbers::pi * (i - 8) / 12.0) * (1.0 + 0.3 * j) +
                    0.004 * std::cos(1.7 * i);
     }
@@ -155,7 +156,7 @@ TEST(TreadNet, ObstacleProblemSatisfiesComplementarityAgainstDenseCheck) {
   int held = 0;
   for (int e = 0; e < nc * nl; ++e) {
     EXPECT_LE(f[e], 1e-12);
-    if (a.type[e] == kObstacle) {
+    if (a.type[e] == NodeType::obstacle) {
       EXPECT_LE(u[e], a.value[e] + 1e-14);
       EXPECT_NEAR(f[e] * (a.value[e] - u[e]), 0.0, 1e-12);
       held += a.active[e];

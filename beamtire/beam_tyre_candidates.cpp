@@ -1,0 +1,162 @@
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <stdexcept>
+
+#include "beamtire/beam_tyre.h"
+
+namespace bt::beamtire {
+
+namespace {
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+
+// Is some angle alpha + 2 pi k inside [a, b]?
+bool angle_in(double alpha, double a, double b) {
+  return std::ceil((a - alpha) / kTwoPi) <= std::floor((b - alpha) / kTwoPi);
+}
+}  // namespace
+
+// Sectors of the wheel (column ranges) are culled with the ground's broad phase;
+// surviving leaves cast one ray per element, all in one batch.
+void BeamTyre::find_candidates(const RimPose& pose, const contact::Ground& ground) {
+  for (int e : cand_.elem) {
+    cand_.of[static_cast<std::size_t>(e)] = -1;
+    el_.type_r[static_cast<std::size_t>(e)] = NodeType::free;
+  }
+  cand_.elem.clear();
+  cand_.t_m.clear();
+  cand_.normal_W.clear();
+  cand_.rays.clear();
+  cand_.ray_e.clear();
+  win_.seeds.clear();
+  cand_.rays_cast = 0;
+
+  const int nc = p_.n_circ, nl = p_.n_lat;
+  const double r = p_.r_ref_m, half_b = 0.5 * p_.width_m;
+  const Eigen::Vector3d x_C = pose.R_WC.col(0), y_C = pose.R_WC.col(1), z_C = pose.R_WC.col(2);
+  const double cp = last_.cphi, sp = last_.sphi;
+  constexpr int kLeaf = 4;
+  const int top = std::min(nc, 8);
+  cand_.sector_stack.clear();
+  for (int k = top - 1; k >= 0; --k) {
+    cand_.sector_stack.push_back(static_cast<int>(static_cast<long>(nc) * k / top));
+    cand_.sector_stack.push_back(static_cast<int>(static_cast<long>(nc) * (k + 1) / top));
+  }
+  while (!cand_.sector_stack.empty()) {
+    const int b = cand_.sector_stack.back();
+    cand_.sector_stack.pop_back();
+    const int a = cand_.sector_stack.back();
+    cand_.sector_stack.pop_back();
+    // Bounding box of the sector's rays in the wheel plane: the hub and the arc of
+    // tips at radius r between the first and last element angle. Point at angle psi:
+    // r (cos psi, -sin psi) in (x_C, z_C).
+    const double pa = kTwoPi * a / nc + pose.phi_rad;
+    const double pb = kTwoPi * (b - 1) / nc + pose.phi_rad;
+    const auto ia = static_cast<std::size_t>(a), ib = static_cast<std::size_t>(b - 1);
+    const double ca = lay_.cos0[ia] * cp - lay_.sin0[ia] * sp,
+                 sa = lay_.sin0[ia] * cp + lay_.cos0[ia] * sp;
+    const double cb = lay_.cos0[ib] * cp - lay_.sin0[ib] * sp,
+                 sb = lay_.sin0[ib] * cp + lay_.cos0[ib] * sp;
+    double xlo = std::min({0.0, r * ca, r * cb});
+    double xhi = std::max({0.0, r * ca, r * cb});
+    double zlo = std::min({0.0, -r * sa, -r * sb});
+    double zhi = std::max({0.0, -r * sa, -r * sb});
+    if (angle_in(0.0, pa, pb)) xhi = r;
+    if (angle_in(std::numbers::pi, pa, pb)) xlo = -r;
+    if (angle_in(0.5 * std::numbers::pi, pa, pb)) zlo = -r;
+    if (angle_in(1.5 * std::numbers::pi, pa, pb)) zhi = r;
+    contact::Aabb box;
+    box.lo_W = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+    box.hi_W = -box.lo_W;
+    for (int cx = 0; cx < 2; ++cx)
+      for (int cy = 0; cy < 2; ++cy)
+        for (int cz = 0; cz < 2; ++cz) {
+          const Eigen::Vector3d q = pose.p_W + (cx ? xhi : xlo) * x_C +
+                                    (cy ? half_b : -half_b) * y_C + (cz ? zhi : zlo) * z_C;
+          box.lo_W = box.lo_W.cwiseMin(q);
+          box.hi_W = box.hi_W.cwiseMax(q);
+        }
+    const double pad = 1e-9 * (1.0 + r);
+    box.lo_W.array() -= pad;
+    box.hi_W.array() += pad;
+    if (!ground.may_touch(box)) continue;
+    if (b - a > kLeaf) {
+      const int m = a + (b - a) / 2;
+      cand_.sector_stack.push_back(m);
+      cand_.sector_stack.push_back(b);
+      cand_.sector_stack.push_back(a);
+      cand_.sector_stack.push_back(m);
+      continue;
+    }
+    for (int i = a; i < b; ++i) {
+      const auto ii = static_cast<std::size_t>(i);
+      const double c = lay_.cos0[ii] * cp - lay_.sin0[ii] * sp;
+      const double s = lay_.sin0[ii] * cp + lay_.cos0[ii] * sp;
+      const Eigen::Vector3d dir = c * x_C - s * z_C;
+      for (int j = 0; j < nl; ++j) {
+        contact::Ray ray;
+        ray.origin_W = pose.p_W + lay_.zlat[static_cast<std::size_t>(j)] * y_C;
+        ray.dir_W = dir;
+        ray.t_max_m = r;
+        cand_.rays.push_back(ray);
+        cand_.ray_e.push_back(i * nl + j);
+        if (cand_.rays.size() == cand_.rays.capacity()) flush_rays(ground);
+      }
+    }
+  }
+  flush_rays(ground);
+  last_.res.rays = cand_.rays_cast;
+  last_.res.candidates = static_cast<int>(cand_.elem.size());
+}
+
+void BeamTyre::flush_rays(const contact::Ground& ground) {
+  if (cand_.rays.empty()) return;
+  const double r = p_.r_ref_m;
+  const int nl = p_.n_lat;
+  ground.cast_rays(cand_.rays.data(), cand_.hits.data(), cand_.rays.size());
+  cand_.rays_cast += static_cast<int>(cand_.rays.size());
+  for (std::size_t k = 0; k < cand_.rays.size(); ++k) {
+    const contact::RayHit& h = cand_.hits[k];
+    if (!(h.t_m < r)) continue;
+    if (!std::isfinite(h.t_m) || h.t_m < 0.0)
+      throw std::runtime_error("beam tyre: ground returned an invalid ray hit distance");
+    const int e = cand_.ray_e[k];
+    const auto ee = static_cast<std::size_t>(e);
+    if (soil_) {
+      // On soil the element bears on the vertical columns under it (soil_contact.h).
+      SoilElementGeom g;
+      g.element = e;
+      g.origin_W = cand_.rays[k].origin_W;
+      g.e_r_W = cand_.rays[k].dir_W;
+      Eigen::Vector3d er, et, ez;
+      frame_W(e, er, et, ez);
+      g.e_theta_W = et;
+      g.t_hit_m = h.t_m;
+      const Eigen::Vector3d arm = g.origin_W - last_.pose.p_W + h.t_m * er;
+      const Eigen::Vector3d v = last_.pose.v_W + last_.pose.omega_radps * ez.cross(arm);
+      g.v_z_mps = v.z();
+      g.v_t_mps = std::hypot(v.x(), v.y());
+      if (!soil_->add(g)) continue;
+      cand_.of[ee] = static_cast<int>(cand_.elem.size());
+      cand_.elem.push_back(e);
+      cand_.t_m.push_back(h.t_m);
+      cand_.normal_W.push_back(Eigen::Vector3d::UnitZ());
+      el_.type_r[ee] = NodeType::soil;
+      el_.bound[ee] = h.t_m - r;
+      win_.seeds.push_back(e / nl);
+      continue;
+    }
+    cand_.of[ee] = static_cast<int>(cand_.elem.size());
+    cand_.elem.push_back(e);
+    cand_.t_m.push_back(h.t_m);
+    cand_.normal_W.push_back(h.normal_W);
+    el_.type_r[ee] = NodeType::obstacle;
+    el_.bound[ee] = h.t_m - r;
+    win_.seeds.push_back(e / nl);
+  }
+  cand_.rays.clear();
+  cand_.ray_e.clear();
+}
+
+}  // namespace bt::beamtire

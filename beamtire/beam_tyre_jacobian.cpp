@@ -1,0 +1,185 @@
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "beamtire/beam_tyre.h"
+#include "beamtire/beam_tyre_tangential.h"
+#include "beamtire/normal_reaction.h"
+#include "beamtire/parallel.h"
+
+namespace bt::beamtire {
+
+// dQ/dq from the contact set's stiffness A'_CC (see BeamJacobian) and the local ground
+// plane of each contact ray: with penetration d = r_ref - t along the ray from o in
+// direction dir, t = (c - n.o) / (n.dir) gives dd/do = n / (n.dir) and
+// dd/ddir = t n / (n.dir), ddir/dphi = y_C x dir.
+void BeamTyre::jacobian(const RimPose& pose, BeamJacobian& jac) {
+  jac = BeamJacobian{};
+  if (soil_) {
+    jacobian_soil(pose, jac);
+    if (law_) law_->add_jacobian(*tangential_, jac.dQ_dq, jac.dQ_dv);
+    return;
+  }
+  const Eigen::Vector3d y_C = pose.R_WC.col(1);
+  // All four columns in two passes over the contact set. b_e = dd_e/dq (4 per
+  // element); only contact elements' entries are read (neighbours are gated by
+  // el_.contact), so the scratch needs no reset.
+  double* const b = jac_.b.data();
+  const long n_contact = static_cast<long>(last_.contact_list.size());
+  parallel::for_each(n_contact, n_contact > parallel::kSumChunk, [&](long k) {
+    const int e = last_.contact_list[static_cast<std::size_t>(k)];
+    const auto ee = static_cast<std::size_t>(e);
+    const auto c = static_cast<std::size_t>(cand_.of[ee]);
+    const Eigen::Vector3d& n = cand_.normal_W[c];
+    Eigen::Vector3d er, et, ez;
+    frame_W(e, er, et, ez);
+    const double nd = n.dot(er);
+    double* be = b + 4 * ee;
+    if (!(std::abs(nd) > 1e-12)) {
+      be[0] = be[1] = be[2] = be[3] = 0.0;
+      return;
+    }
+    for (int q = 0; q < 3; ++q) be[q] = n[q] / nd;
+    be[3] = cand_.t_m[c] * n.dot(y_C.cross(er)) / nd;
+  });
+  // Chunked sum in a fixed order, as in sum_wrench().
+  const long n_chunks = std::max(1L, (n_contact + parallel::kSumChunk - 1) / parallel::kSumChunk);
+  std::vector<Eigen::Matrix4d> partial(static_cast<std::size_t>(n_chunks));
+  parallel::for_each(n_chunks, n_chunks > 1, [&](long ch) {
+    Eigen::Matrix4d& J = partial[static_cast<std::size_t>(ch)];
+    J.setZero();
+    const long k1 = std::min(n_contact, (ch + 1) * parallel::kSumChunk);
+    for (long k = ch * parallel::kSumChunk; k < k1; ++k)
+      add_jacobian_term(y_C, last_.contact_list[static_cast<std::size_t>(k)], J);
+  });
+  Eigen::Matrix4d J = partial[0];
+  for (std::size_t ch = 1; ch < partial.size(); ++ch) J += partial[ch];
+  jac.dQ_dq = J;
+  if (law_) law_->add_jacobian(*tangential_, jac.dQ_dq, jac.dQ_dv);
+}
+
+// On soil (soil_contact.h) a contact element settles where the net balances the
+// columns' reaction g(u, q) = -e_r,z N(s), s = z0 - (p_z + (r_ref + u) e_r,z). With the
+// contact set fixed, (A'_CC + diag kappa) du/dq = -dg/dq|_u, kappa = e_r,z^2 dN/ds
+// (neighbours outside the set held, as in jacobian()); then dN/dq = dN/ds ds/dq.
+void BeamTyre::jacobian_soil(const RimPose& pose, BeamJacobian& jac) {
+  const Eigen::Vector3d y_C = pose.R_WC.col(1);
+  const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  const int nl = p_.n_lat, nc = p_.n_circ;
+  const double kc = lay_.s[2].k_c, kl = lay_.s[2].k_l;
+  double* const X = jac_.soil.data();
+  for (int e : last_.contact_list) {
+    double* xe = X + 4 * static_cast<std::size_t>(e);
+    xe[0] = xe[1] = xe[2] = xe[3] = 0.0;
+  }
+  auto member = [&](std::size_t e) { return el_.contact[e] != 0; };
+  double xmax = 0.0;
+  // A Newton Jacobian needs a few digits, not the solver tolerance.
+  for (int sweep = 0; sweep < 200; ++sweep) {
+    double change = 0.0;
+    for (int e : last_.contact_list) {
+      const auto ee = static_cast<std::size_t>(e);
+      const int i = e / nl, j = e % nl;
+      const SoilContact::ElementState& st = soil_state_[ee];
+      Eigen::Vector3d er, et, ez;
+      frame_W(e, er, et, ez);
+      const double erz = er.z(), etz = et.z(), rt = p_.r_ref_m + el_.u[2][ee];
+      const double dNds = st.dN_ds;
+      Eigen::Vector4d rhs(0.0, 0.0, -erz * dNds, -(erz * dNds * rt * etz - etz * st.normal_N));
+      const int deg = (j > 0) + (j < nl - 1);
+      const double diag = win_.k0_eff + 2.0 * kc + kl * deg + erz * erz * dNds;
+      const auto ep = static_cast<std::size_t>(((i + 1) % nc) * nl + j);
+      const auto em = static_cast<std::size_t>(((i + nc - 1) % nc) * nl + j);
+      if (member(ep)) rhs += kc * Eigen::Map<const Eigen::Vector4d>(X + 4 * ep);
+      if (member(em)) rhs += kc * Eigen::Map<const Eigen::Vector4d>(X + 4 * em);
+      if (j > 0 && member(ee - 1)) rhs += kl * Eigen::Map<const Eigen::Vector4d>(X + 4 * (ee - 1));
+      if (j < nl - 1 && member(ee + 1))
+        rhs += kl * Eigen::Map<const Eigen::Vector4d>(X + 4 * (ee + 1));
+      Eigen::Map<Eigen::Vector4d> xe(X + 4 * ee);
+      const Eigen::Vector4d xn = rhs / diag;
+      change = std::max(change, (xn - xe).cwiseAbs().maxCoeff());
+      xmax = std::max(xmax, xn.cwiseAbs().maxCoeff());
+      xe = xn;
+    }
+    if (change <= 1e-7 * xmax || change == 0.0) break;
+  }
+  Eigen::Matrix4d J = Eigen::Matrix4d::Zero();
+  Eigen::Matrix4d Jv = Eigen::Matrix4d::Zero();
+  const double R = soil_->damping_Pa_s_per_m();
+  int k = 0;
+  for (int e : last_.contact_list) {
+    const auto ee = static_cast<std::size_t>(e);
+    const SoilContact::ElementState& st = soil_state_[ee];
+    Eigen::Vector3d er, et, ez;
+    frame_W(e, er, et, ez);
+    const double erz = er.z(), etz = et.z(), rt = p_.r_ref_m + el_.u[2][ee];
+    const Eigen::Map<const Eigen::Vector4d> xe(X + 4 * ee);
+    Eigen::Vector4d ds = -erz * xe;
+    ds[2] -= 1.0;
+    ds[3] -= rt * etz;
+    const Eigen::Vector4d dN = st.dN_ds * ds;
+    if (law_) tangential_->set_normal_gradient(k, dN);
+    ++k;
+    const double yen = y_C.dot(er.cross(up)), yet = y_C.dot(et.cross(up));
+    J.row(2) += dN.transpose();
+    J.row(3) += rt * yen * dN.transpose() + st.normal_N * yen * xe.transpose();
+    J(3, 3) += st.normal_N * rt * yet;
+    if (R > 0.0 && st.loaded_area_m2 > 0.0) {
+      // Viscous pressure R (-v_z) of the rim-fixed point v = v_hub + omega y_C x arm.
+      const Eigen::Vector3d arm = lay_.zlat[static_cast<std::size_t>(e % nl)] * y_C + rt * er;
+      // The viscous pressure loads the element through its radial beam: the share the
+      // tip passes on is k_0 / (k_0 + kappa), kappa the soil's radial stiffness.
+      const double kappa = erz * erz * st.dN_ds;
+      const double dN_dvz = -R * st.loaded_area_m2 * win_.k0_eff / (win_.k0_eff + kappa);
+      const double dN_dw = dN_dvz * y_C.cross(arm).z();
+      Jv(2, 2) += dN_dvz;
+      Jv(2, 3) += dN_dw;
+      Jv(3, 2) += rt * yen * dN_dvz;
+      Jv(3, 3) += rt * yen * dN_dw;
+    }
+  }
+  jac.dQ_dq = J;
+  jac.dQ_dv = Jv;
+}
+
+void BeamTyre::add_jacobian_term(const Eigen::Vector3d& y_C, int e, Eigen::Matrix4d& J) const {
+  const int nl = p_.n_lat, nc = p_.n_circ;
+  const double kc = lay_.s[2].k_c, kl = lay_.s[2].k_l;
+  const double* const b = jac_.b.data();
+  const auto ee = static_cast<std::size_t>(e);
+  const int i = e / nl, j = e % nl;
+  // (A'_CC b)_e: neighbours outside the contact set count as held at zero.
+  const int deg = (j > 0) + (j < nl - 1);
+  const Eigen::Map<const Eigen::Vector4d> be(b + 4 * ee);
+  Eigen::Vector4d Ab = (win_.k0_eff + 2.0 * kc + kl * deg) * be;
+  const int ip = i + 1 == nc ? 0 : i + 1, im = i == 0 ? nc - 1 : i - 1;  // no division
+  const auto ep = static_cast<std::size_t>(ip * nl + j), em = static_cast<std::size_t>(im * nl + j);
+  if (el_.contact[ep]) Ab -= kc * Eigen::Map<const Eigen::Vector4d>(b + 4 * ep);
+  if (el_.contact[em]) Ab -= kc * Eigen::Map<const Eigen::Vector4d>(b + 4 * em);
+  if (j > 0 && el_.contact[ee - 1]) Ab -= kl * Eigen::Map<const Eigen::Vector4d>(b + 4 * (ee - 1));
+  if (j < nl - 1 && el_.contact[ee + 1])
+    Ab -= kl * Eigen::Map<const Eigen::Vector4d>(b + 4 * (ee + 1));
+  Eigen::Vector3d er, et, ez;
+  frame_W(e, er, et, ez);
+  // f_r = (A'u)_e - rhs with u_C = -d_C: df_r/dq = -A'_CC b, and N = -f_r / |n.e_r|,
+  // so dN/dq = A'b / |n.e_r| - N d|n.e_r|/dq / |n.e_r|; only the spin angle turns
+  // e_r (de_r/dphi = e_theta), and only above the grazing floor does |n.e_r| vary.
+  const Eigen::Vector3d& n = cand_.normal_W[static_cast<std::size_t>(cand_.of[ee])];
+  const double nd = n.dot(er), and_ = ray_normal_cos(nd);
+  const double N = normal_reaction(el_.f[2][ee], nd);
+  Eigen::Vector4d dN = Ab / and_;
+  if (std::abs(nd) > kGrazingCosFloor) dN[3] -= N * n.dot(et) / nd;
+  // The lever arm (r_ref + u_r) e_r turns with phi and shortens with the
+  // penetration: d arm/dq = -b e_r (+ (r_ref + u_r) e_theta for phi). Torque about
+  // y_C: T = y_C . (arm x F); the lateral part z_j y_C of the arm drops out.
+  const double rt = p_.r_ref_m + el_.u[2][ee];
+  const Eigen::Vector3d arm = lay_.zlat[static_cast<std::size_t>(j)] * y_C + rt * er;
+  const double yan = y_C.dot(arm.cross(n));  // d T / d N
+  const double yen = y_C.dot(er.cross(n));
+  const double ytn = y_C.dot(et.cross(n));
+  J.topRows<3>() += n * dN.transpose();
+  J.row(3) += yan * dN.transpose() - (N * yen) * be.transpose();
+  J(3, 3) += N * rt * ytn;
+}
+
+}  // namespace bt::beamtire

@@ -1,0 +1,82 @@
+// The beam tyre's data (beam_tyre.h), grouped by lifetime: the layout, fixed once the
+// parameters are known, and the mutable state of the evaluations: per-element fields,
+// the candidate search, the solve windows and the Jacobian's scratch.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "beamtire/beam_params.h"
+#include "beamtire/tread_net.h"
+#include "contact/ground.h"
+
+namespace bt::beamtire {
+
+// Fixed after construction: element count, the three directions' stiffness and halo
+// (without damping), and the column and layer geometry.
+struct TyreLayout {
+  explicit TyreLayout(const BeamTyreParams& p);
+  int n = 0;                 // elements, N_c N_l
+  DirectionStiffness s[3];   // per Dir
+  int halo[3] = {0, 0, 0};   // columns kept beyond a loaded one, per Dir
+  std::vector<double> cos0;  // N_c: cos of the reference angle 2 pi i / N_c
+  std::vector<double> sin0;  // N_c: its sin
+  std::vector<double> zlat;  // N_l: lateral position of layer j (m)
+};
+
+// Per-element state, structure of arrays (N each).
+struct ElementFields {
+  explicit ElementFields(std::size_t n);
+  std::vector<double> u[3];         // (m) displacements of the last evaluation, per Dir
+  std::vector<double> f[3];         // (N) ground forces of the last evaluation
+  std::vector<double> u_commit[3];  // (m) committed displacements
+  // Radial solve: obstacle bound t - r_ref (m; valid for candidates), damping history
+  // term (N), node conditions and active flags.
+  std::vector<double> bound, rhs_r;
+  std::vector<NodeType> type_r;
+  std::vector<std::uint8_t> active_r;
+  std::vector<std::uint8_t> contact;  // in contact in the last evaluation
+  // Tangential node conditions, shared by both directions (one solve at a time).
+  std::vector<NodeType> type_t;
+  std::vector<double> value_t, rhs_t;
+};
+
+// The candidate search of one evaluation: elements whose ray meets the ground within
+// r_ref, with the hit distance and normal, and the ray batches that found them.
+struct CandidateSet {
+  // Rays are cast in batches of at most kRayBatch (capacity of rays).
+  static constexpr std::size_t kRayBatch = 4096;
+  explicit CandidateSet(std::size_t n);
+  std::vector<int> elem;                  // element
+  std::vector<double> t_m;                // (m) hit distance along the ray
+  std::vector<Eigen::Vector3d> normal_W;  // ground normal at the hit
+  std::vector<int> of;  // per element: index into elem/t_m/normal_W or -1 (reset after use)
+  std::vector<contact::Ray> rays;  // the batch being filled
+  std::vector<contact::RayHit> hits;
+  std::vector<int> ray_e;  // element of each ray of the batch
+  int rays_cast = 0;
+  std::vector<int> sector_stack;  // column ranges still to cull
+};
+
+// The column windows of the three directions' solves and what builds them.
+struct SolveWindows {
+  SolveWindows(const BeamTyreParams& p, const TyreLayout& lay);
+  ColumnWindow now[3], old[3];          // per Dir: this and the previous solve's window
+  std::vector<std::uint32_t> stamp[3];  // per column: evaluation that last used it
+  std::uint32_t eval_count = 0;
+  std::vector<int> seeds;            // columns a window is built from
+  std::vector<int> live_cols;        // columns with committed radial displacement (damping)
+  std::vector<int> tcommit_cols[2];  // columns holding committed tangential displacement
+  double k0_eff = 0.0;               // radial on-site stiffness of the last solve (with c / dt)
+  int halo_eff = 0;                  // its halo
+};
+
+// Jacobian scratch, 4 entries per element (q = x, y, z, phi): dd_e/dq on rigid ground,
+// the contact set's du_e/dq on soil.
+struct JacobianScratch {
+  std::vector<double> b, soil;
+};
+
+}  // namespace bt::beamtire

@@ -1,0 +1,69 @@
+// The tangential solve the beam tyre hands to a friction law (tangential_law.h): the
+// contact set described to the law, and one net solve per call in a direction, with the
+// last solution scaled instead of re-solved while one displacement is prescribed on an
+// unchanged contact set. Private to the beam tyre (beam_tyre.cpp, beam_tyre_jacobian.cpp).
+#pragma once
+
+#include <vector>
+
+#include "beamtire/beam_tyre.h"
+
+namespace bt::beamtire {
+
+class BeamTyre::Tangential final : public TangentialSolve {
+ public:
+  explicit Tangential(BeamTyre& t);
+
+  // Describes the current contact set; called after the radial solve.
+  void prepare(const RimPose& pose, double dt_s);
+
+  int count() const override { return static_cast<int>(elems_.size()); }
+  const ContactElement& element(int k) const override {
+    return elems_[static_cast<std::size_t>(k)];
+  }
+  void set_normal_gradient(int k, const Eigen::Vector4d& dN_dq) {
+    elems_[static_cast<std::size_t>(k)].dN_dq = dN_dq;
+  }
+  const Eigen::Vector3d& hub_p_W() const override { return pose_->p_W; }
+  const Eigen::Vector3d& hub_v_W() const override { return pose_->v_W; }
+  double omega_radps() const override { return pose_->omega_radps; }
+  double dt_s() const override { return dt_; }
+  double r_ref_m() const override { return t_.p_.r_ref_m; }
+  double committed_u(Dir d, int e) const override {
+    return t_.el_.u_commit[static_cast<int>(d)][static_cast<std::size_t>(e)];
+  }
+  double force_N(Dir d, int k) const override {
+    return force_[static_cast<int>(d)][static_cast<std::size_t>(k)];
+  }
+  double u_m(Dir d, int k) const override {
+    return disp_[static_cast<int>(d)][static_cast<std::size_t>(k)];
+  }
+
+  void solve(Dir dir, const TangentialMode* mode, const double* value, double* force_out,
+             double* disp_out) override;
+
+  bool solved(int d) const { return solved_[d]; }
+  // The direction's solution was cleared (not solved this evaluation): nothing to
+  // scale next time.
+  void forget(int d) { last_U_[d] = 0.0; }
+
+ private:
+  BeamTyre& t_;
+  const RimPose* pose_ = nullptr;
+  double dt_ = 0.0;
+  std::vector<ContactElement> elems_;
+  std::vector<double> force_[2], disp_[2];
+  bool solved_[2] = {false, false};
+  // The last solve per direction, when it prescribed one displacement on the whole
+  // contact set: that value (0: none) and the contact set.
+  double last_U_[2] = {0.0, 0.0};
+  std::vector<int> last_set_[2];
+
+  // The common prescribed displacement when every element is displacement-driven to
+  // the same value, else 0.
+  double uniform_displacement(const TangentialMode* mode, const double* value) const;
+  // Scales the last solution of direction d by c (see solve()); exact U on the set.
+  void scale_last_solution(int d, double c, double U);
+};
+
+}  // namespace bt::beamtire
