@@ -40,11 +40,13 @@ void BeamTyre::set_soil(terrain::SoilGrid* grid) {
     soil_.reset();
     soil_state_.clear();
     jac_.soil.clear();
+    jac_.soil_dNv.clear();
     return;
   }
   soil_ = std::make_unique<SoilContact>(p_, *grid);
   soil_state_.assign(static_cast<std::size_t>(lay_.n), SoilContact::ElementState{});
-  jac_.soil.assign(4 * static_cast<std::size_t>(lay_.n), 0.0);
+  jac_.soil.assign(kSoilJacobianColumns * static_cast<std::size_t>(lay_.n), 0.0);
+  jac_.soil_dNv.reserve(2 * static_cast<std::size_t>(lay_.n));
 }
 
 std::size_t BeamTyre::state_bytes() const {
@@ -66,7 +68,7 @@ std::size_t BeamTyre::state_bytes() const {
   b += (lay_.cos0.capacity() + lay_.sin0.capacity() + lay_.zlat.capacity()) * sizeof(double);
   if (soil_) {
     b += soil_->state_bytes() + soil_state_.capacity() * sizeof(SoilContact::ElementState) +
-         jac_.soil.capacity() * sizeof(double);
+         (jac_.soil.capacity() + jac_.soil_dNv.capacity()) * sizeof(double);
   }
   return b;
 }

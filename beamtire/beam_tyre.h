@@ -224,6 +224,10 @@ class BeamTyre {
                  double wsum);
   void jacobian(const RimPose& pose, BeamJacobian& jac);
   void jacobian_soil(const RimPose& pose, BeamJacobian& jac);
+  // Adds the change of the tangential forces' spin-torque lever (du_dq: du_r/dq per
+  // element, the first 4 of every `stride`, times sign).
+  void add_tangential_lever_jacobian(const double* du_dq, int stride, double sign,
+                                     Eigen::Matrix4d& J) const;
   // Adds contact element e's terms to dQ/dq (jac_.b filled for the contact set).
   [[gnu::always_inline]] inline void add_jacobian_term(const Eigen::Vector3d& y_C, int e,
                                                        Eigen::Matrix4d& J) const;

@@ -17,7 +17,10 @@ void BeamTyre::jacobian(const RimPose& pose, BeamJacobian& jac) {
   jac = BeamJacobian{};
   if (soil_) {
     jacobian_soil(pose, jac);
-    if (law_) law_->add_jacobian(*tangential_, jac.dQ_dq, jac.dQ_dv);
+    if (law_) {
+      law_->add_jacobian(*tangential_, jac.dQ_dq, jac.dQ_dv);
+      add_tangential_lever_jacobian(jac_.soil.data(), kSoilJacobianColumns, 1.0, jac.dQ_dq);
+    }
     return;
   }
   const Eigen::Vector3d y_C = pose.R_WC.col(1);
@@ -55,29 +58,70 @@ void BeamTyre::jacobian(const RimPose& pose, BeamJacobian& jac) {
   Eigen::Matrix4d J = partial[0];
   for (std::size_t ch = 1; ch < partial.size(); ++ch) J += partial[ch];
   jac.dQ_dq = J;
-  if (law_) law_->add_jacobian(*tangential_, jac.dQ_dq, jac.dQ_dv);
+  if (law_) {
+    law_->add_jacobian(*tangential_, jac.dQ_dq, jac.dQ_dv);
+    add_tangential_lever_jacobian(b, 4, -1.0, jac.dQ_dq);
+  }
+}
+
+// The spin torque of a tangential force f_theta is r f_theta with the lever r = r_ref + u_r
+// (y_C . (e_r x e_theta) = 1), and u_r moves with the hub: dT/dq += f_theta du_r/dq. On
+// rigid ground u_r = -d (du_r/dq = -b), on soil du_r/dq is the soil solve's X. A law's
+// add_jacobian covers how f_theta itself changes, not its lever.
+void BeamTyre::add_tangential_lever_jacobian(const double* du_dq, int stride, double sign,
+                                             Eigen::Matrix4d& J) const {
+  if (!tangential_->solved(0)) return;
+  Eigen::Vector4d dT = Eigen::Vector4d::Zero();
+  for (int e : last_.contact_list) {
+    const auto ee = static_cast<std::size_t>(e);
+    dT += el_.f[0][ee] * Eigen::Map<const Eigen::Vector4d>(du_dq + stride * ee);
+  }
+  J.row(3) += sign * dT.transpose();
 }
 
 // On soil (soil_contact.h) a contact element settles where the net balances the
-// columns' reaction g(u, q) = -e_r,z N(s), s = z0 - (p_z + (r_ref + u) e_r,z). With the
-// contact set fixed, (A'_CC + diag kappa) du/dq = -dg/dq|_u, kappa = e_r,z^2 dN/ds
-// (neighbours outside the set held, as in jacobian()); then dN/dq = dN/ds ds/dq.
+// columns' reaction g(u, q, v) = -e_r,z (N(s) + N_v), s = z0 - (p_z + (r_ref + u) e_r,z),
+// N_v = A_loaded R max(0, -v_z) the viscous part, v_z = v_hub,z + omega (y_C x arm)_z the
+// sinking speed of the rim-fixed point. With the contact set fixed,
+// (A'_CC + diag kappa) du/dq = -dg/dq|_u, kappa = e_r,z^2 dN/ds (neighbours outside the
+// set held, as in jacobian()), for q = (x, y, z, phi) and the rates (v_z, omega); then
+// dN/dq = dN/ds ds/dq (+ dN_v/dq for the rates).
 void BeamTyre::jacobian_soil(const RimPose& pose, BeamJacobian& jac) {
+  using Vec6 = Eigen::Matrix<double, kSoilJacobianColumns, 1>;
+  constexpr std::size_t m = kSoilJacobianColumns;
   const Eigen::Vector3d y_C = pose.R_WC.col(1);
   const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
   const int nl = p_.n_lat, nc = p_.n_circ;
   const double kc = lay_.s[2].k_c, kl = lay_.s[2].k_l;
+  const double R = soil_->damping_Pa_s_per_m();
   double* const X = jac_.soil.data();
-  for (int e : last_.contact_list) {
-    double* xe = X + 4 * static_cast<std::size_t>(e);
-    xe[0] = xe[1] = xe[2] = xe[3] = 0.0;
+  // The direct viscous terms dN_v/d(v_z, omega) per contact element (in X's last two
+  // entries until the solve starts: read once into dNv_).
+  jac_.soil_dNv.resize(2 * last_.contact_list.size());
+  for (std::size_t k = 0; k < last_.contact_list.size(); ++k) {
+    const int e = last_.contact_list[k];
+    const auto ee = static_cast<std::size_t>(e);
+    std::fill_n(X + m * ee, m, 0.0);
+    const SoilContact::ElementState& st = soil_state_[ee];
+    double dvz = 0.0, dw = 0.0;
+    if (R > 0.0 && st.loaded_area_m2 > 0.0 && soil_->viscous_pressure_Pa(e) > 0.0) {
+      Eigen::Vector3d er, et, ez;
+      frame_W(e, er, et, ez);
+      const double rt = p_.r_ref_m + el_.u[2][ee];
+      const Eigen::Vector3d arm = lay_.zlat[static_cast<std::size_t>(e % nl)] * y_C + rt * er;
+      dvz = -R * st.loaded_area_m2;
+      dw = dvz * y_C.cross(arm).z();
+    }
+    jac_.soil_dNv[2 * k] = dvz;
+    jac_.soil_dNv[2 * k + 1] = dw;
   }
   auto member = [&](std::size_t e) { return el_.contact[e] != 0; };
   double xmax = 0.0;
   // A Newton Jacobian needs a few digits, not the solver tolerance.
   for (int sweep = 0; sweep < 200; ++sweep) {
     double change = 0.0;
-    for (int e : last_.contact_list) {
+    for (std::size_t k = 0; k < last_.contact_list.size(); ++k) {
+      const int e = last_.contact_list[k];
       const auto ee = static_cast<std::size_t>(e);
       const int i = e / nl, j = e % nl;
       const SoilContact::ElementState& st = soil_state_[ee];
@@ -85,18 +129,19 @@ void BeamTyre::jacobian_soil(const RimPose& pose, BeamJacobian& jac) {
       frame_W(e, er, et, ez);
       const double erz = er.z(), etz = et.z(), rt = p_.r_ref_m + el_.u[2][ee];
       const double dNds = st.dN_ds;
-      Eigen::Vector4d rhs(0.0, 0.0, -erz * dNds, -(erz * dNds * rt * etz - etz * st.normal_N));
+      Vec6 rhs;
+      rhs << 0.0, 0.0, -erz * dNds, -(erz * dNds * rt * etz - etz * st.normal_N),
+          erz * jac_.soil_dNv[2 * k], erz * jac_.soil_dNv[2 * k + 1];
       const int deg = (j > 0) + (j < nl - 1);
       const double diag = win_.k0_eff + 2.0 * kc + kl * deg + erz * erz * dNds;
       const auto ep = static_cast<std::size_t>(((i + 1) % nc) * nl + j);
       const auto em = static_cast<std::size_t>(((i + nc - 1) % nc) * nl + j);
-      if (member(ep)) rhs += kc * Eigen::Map<const Eigen::Vector4d>(X + 4 * ep);
-      if (member(em)) rhs += kc * Eigen::Map<const Eigen::Vector4d>(X + 4 * em);
-      if (j > 0 && member(ee - 1)) rhs += kl * Eigen::Map<const Eigen::Vector4d>(X + 4 * (ee - 1));
-      if (j < nl - 1 && member(ee + 1))
-        rhs += kl * Eigen::Map<const Eigen::Vector4d>(X + 4 * (ee + 1));
-      Eigen::Map<Eigen::Vector4d> xe(X + 4 * ee);
-      const Eigen::Vector4d xn = rhs / diag;
+      if (member(ep)) rhs += kc * Eigen::Map<const Vec6>(X + m * ep);
+      if (member(em)) rhs += kc * Eigen::Map<const Vec6>(X + m * em);
+      if (j > 0 && member(ee - 1)) rhs += kl * Eigen::Map<const Vec6>(X + m * (ee - 1));
+      if (j < nl - 1 && member(ee + 1)) rhs += kl * Eigen::Map<const Vec6>(X + m * (ee + 1));
+      Eigen::Map<Vec6> xe(X + m * ee);
+      const Vec6 xn = rhs / diag;
       change = std::max(change, (xn - xe).cwiseAbs().maxCoeff());
       xmax = std::max(xmax, xn.cwiseAbs().maxCoeff());
       xe = xn;
@@ -105,38 +150,34 @@ void BeamTyre::jacobian_soil(const RimPose& pose, BeamJacobian& jac) {
   }
   Eigen::Matrix4d J = Eigen::Matrix4d::Zero();
   Eigen::Matrix4d Jv = Eigen::Matrix4d::Zero();
-  const double R = soil_->damping_Pa_s_per_m();
-  int k = 0;
-  for (int e : last_.contact_list) {
+  for (std::size_t k = 0; k < last_.contact_list.size(); ++k) {
+    const int e = last_.contact_list[k];
     const auto ee = static_cast<std::size_t>(e);
     const SoilContact::ElementState& st = soil_state_[ee];
     Eigen::Vector3d er, et, ez;
     frame_W(e, er, et, ez);
     const double erz = er.z(), etz = et.z(), rt = p_.r_ref_m + el_.u[2][ee];
-    const Eigen::Map<const Eigen::Vector4d> xe(X + 4 * ee);
+    const Eigen::Map<const Vec6> x6(X + m * ee);
+    const Eigen::Vector4d xe = x6.head<4>();
     Eigen::Vector4d ds = -erz * xe;
     ds[2] -= 1.0;
     ds[3] -= rt * etz;
     const Eigen::Vector4d dN = st.dN_ds * ds;
-    if (law_) tangential_->set_normal_gradient(k, dN);
-    ++k;
+
     const double yen = y_C.dot(er.cross(up)), yet = y_C.dot(et.cross(up));
     J.row(2) += dN.transpose();
     J.row(3) += rt * yen * dN.transpose() + st.normal_N * yen * xe.transpose();
     J(3, 3) += st.normal_N * rt * yet;
-    if (R > 0.0 && st.loaded_area_m2 > 0.0) {
-      // Viscous pressure R (-v_z) of the rim-fixed point v = v_hub + omega y_C x arm.
-      const Eigen::Vector3d arm = lay_.zlat[static_cast<std::size_t>(e % nl)] * y_C + rt * er;
-      // The viscous pressure loads the element through its radial beam: the share the
-      // tip passes on is k_0 / (k_0 + kappa), kappa the soil's radial stiffness.
-      const double kappa = erz * erz * st.dN_ds;
-      const double dN_dvz = -R * st.loaded_area_m2 * win_.k0_eff / (win_.k0_eff + kappa);
-      const double dN_dw = dN_dvz * y_C.cross(arm).z();
-      Jv(2, 2) += dN_dvz;
-      Jv(2, 3) += dN_dw;
-      Jv(3, 2) += rt * yen * dN_dvz;
-      Jv(3, 3) += rt * yen * dN_dw;
-    }
+    // The rates (v_z, omega): dN = dN/ds (-e_r,z du/dv) + dN_v/dv; the lever moves
+    // with du/dv.
+    const Eigen::Vector2d xv = x6.tail<2>();
+    const Eigen::Vector2d dNv =
+        st.dN_ds * (-erz * xv) + Eigen::Vector2d(jac_.soil_dNv[2 * k], jac_.soil_dNv[2 * k + 1]);
+    if (law_) tangential_->set_soil_gradients(static_cast<int>(k), dN, xe, dNv);
+    Jv(2, 2) += dNv[0];
+    Jv(2, 3) += dNv[1];
+    Jv(3, 2) += rt * yen * dNv[0] + st.normal_N * yen * xv[0];
+    Jv(3, 3) += rt * yen * dNv[1] + st.normal_N * yen * xv[1];
   }
   jac.dQ_dq = J;
   jac.dQ_dv = Jv;

@@ -73,10 +73,14 @@ struct SolveWindows {
   int halo_eff = 0;                  // its halo
 };
 
-// Jacobian scratch, 4 entries per element (q = x, y, z, phi): dd_e/dq on rigid ground,
-// the contact set's du_e/dq on soil.
+// Columns of the soil Jacobian's solve: q = (x, y, z, phi) and the rates (v_z, omega).
+inline constexpr int kSoilJacobianColumns = 6;
+
+// Jacobian scratch per element: dd_e/dq on rigid ground (4 each), the contact set's
+// du_e/dq on soil (kSoilJacobianColumns each), and per contact element the viscous
+// dN_v/d(v_z, omega) (2 each).
 struct JacobianScratch {
-  std::vector<double> b, soil;
+  std::vector<double> b, soil, soil_dNv;
 };
 
 }  // namespace bt::beamtire

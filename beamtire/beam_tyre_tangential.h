@@ -21,8 +21,14 @@ class BeamTyre::Tangential final : public TangentialSolve {
   const ContactElement& element(int k) const override {
     return elems_[static_cast<std::size_t>(k)];
   }
-  void set_normal_gradient(int k, const Eigen::Vector4d& dN_dq) {
-    elems_[static_cast<std::size_t>(k)].dN_dq = dN_dq;
+  // On soil, from the soil Jacobian: dN/dq, du_r/dq and dN/d(v_z, omega) of contact
+  // element k.
+  void set_soil_gradients(int k, const Eigen::Vector4d& dN_dq, const Eigen::Vector4d& du_r_dq,
+                          const Eigen::Vector2d& dN_dv) {
+    ContactElement& c = elems_[static_cast<std::size_t>(k)];
+    c.dN_dv = dN_dv;
+    c.dN_dq = dN_dq;
+    c.du_r_dq = du_r_dq;
   }
   const Eigen::Vector3d& hub_p_W() const override { return pose_->p_W; }
   const Eigen::Vector3d& hub_v_W() const override { return pose_->v_W; }

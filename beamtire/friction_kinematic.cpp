@@ -122,10 +122,10 @@ void KinematicLaw::add_jacobian(const TangentialSolve& s, Eigen::Matrix4d& dQ_dq
   dQ_dv.block<1, 3>(3, 0) += GT * dU0_dv.transpose();
   dQ_dv(3, 3) += GT * dU0_dw;
   if (p_.radius == RollingRadius::loaded) {
-    // r = (hub - contact points) . n: dr/dq_j = n_j.
-    const Eigen::Vector3d n_W = slip_.x_H.cross(slip_.y_H);
-    dQ_dq.block<3, 3>(0, 0) += (G[0] * dU0_dr + G[1] * dU1_dr) * n_W.transpose();
-    dQ_dq.block<1, 3>(3, 0) += (GT * dU0_dr) * n_W.transpose();
+    // r = (hub - contact points) . n (patch_frame).
+    const Eigen::Vector4d dr_dq = loaded_radius_gradient(s, patch_frame(s));
+    dQ_dq.block<3, 4>(0, 0) += (G[0] * dU0_dr + G[1] * dU1_dr) * dr_dq.transpose();
+    dQ_dq.block<1, 4>(3, 0) += (GT * dU0_dr) * dr_dq.transpose();
   }
   add_shared_law_jacobian(s, w_, n_sliding_ > 0, p_.mu, k_r_axial_, dQ_dq, dQ_dv);
 }

@@ -35,6 +35,22 @@ PatchFrame patch_frame(const TangentialSolve& s) {
   return f;
 }
 
+Eigen::Vector4d loaded_radius_gradient(const TangentialSolve& s, const PatchFrame& f) {
+  Eigen::Vector4d g = Eigen::Vector4d::Zero();
+  if (!s.element(0).on_soil() || !(f.load_N > 0.0)) {
+    g.head<3>() = f.n_W;
+    return g;
+  }
+  const Eigen::Vector3d p_mean = s.hub_p_W() - f.loaded_radius_m * f.n_W;  // along n only
+  for (int k = 0; k < s.count(); ++k) {
+    const ContactElement& c = s.element(k);
+    g += c.normal_N * c.e_r_W.dot(f.n_W) * c.du_r_dq;
+    g[3] += c.normal_N * lever_m(s, c) * c.e_theta_W.dot(f.n_W);
+    g += (c.p_W - p_mean).dot(f.n_W) * c.dN_dq;
+  }
+  return -g / f.load_N;
+}
+
 UniformResponse::UniformResponse(const BeamTyreParams& p) : nc_(p.n_circ), nl_(p.n_lat) {
   for (int d = 0; d < 2; ++d) {
     k_[d] = direction(p.k, static_cast<Dir>(d));
@@ -98,7 +114,15 @@ void add_soil_shear_rate_jacobian(const TangentialSolve& s, const std::uint8_t* 
   for (int k = 0; k < s.count(); ++k) {
     if (!sliding[k]) continue;
     const ContactElement& c = s.element(k);
-    if (!c.on_soil() || !(c.shear_dlimit_dj > 0.0)) continue;
+    if (!c.on_soil()) continue;
+    const double at = dir_theta[k] * transmit_theta[k], az = dir_z[k] * transmit_z[k];
+    const Eigen::Vector3d t = at * c.e_theta_W + az * c.e_z_W;
+    const double lever = lever_m(s, c);
+    // The limit follows the normal force, which the viscous pressure makes rate dependent.
+    const Eigen::Vector2d dLn = c.shear_dlimit_dN * c.dN_dv;
+    dQ_dv.block<3, 2>(0, 2) += t * dLn.transpose();
+    dQ_dv.block<1, 2>(3, 2) += (at * lever) * dLn.transpose();
+    if (!(c.shear_dlimit_dj > 0.0)) continue;
     const Eigen::Vector3d vt(c.v_W.x(), c.v_W.y(), 0.0);
     const double speed = vt.norm();
     if (!(speed > 1e-9)) continue;  // |v_t| has no derivative at rest
@@ -106,9 +130,6 @@ void add_soil_shear_rate_jacobian(const TangentialSolve& s, const std::uint8_t* 
     const double g = c.shear_dlimit_dj * dt;
     const Eigen::Vector3d dL_dv = g * u;
     const double dL_dw = g * u.dot(c.e_z_W.cross(c.p_W - s.hub_p_W()));
-    const double at = dir_theta[k] * transmit_theta[k], az = dir_z[k] * transmit_z[k];
-    const Eigen::Vector3d t = at * c.e_theta_W + az * c.e_z_W;
-    const double lever = lever_m(s, c);
     dQ_dv.block<3, 3>(0, 0) += t * dL_dv.transpose();
     dQ_dv.block<3, 1>(0, 3) += t * dL_dw;
     dQ_dv.block<1, 3>(3, 0) += (at * lever) * dL_dv.transpose();

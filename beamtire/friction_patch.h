@@ -21,6 +21,12 @@ struct PatchFrame {
 
 // s.count() must be > 0.
 PatchFrame patch_frame(const TangentialSolve& s);
+// d(loaded_radius_m)/dq, q = (x, y, z, phi), for a Jacobian. On rigid ground the contact
+// points stay on the surface: (n_W, 0). On soil they move with the elements' u_r
+// (ContactElement::du_r_dq) and the weights with dN_dq; with the normal-weighted mean
+// contact point p and W = sum N_k: dr/dq = -(1/W) sum_k [N_k (e_r . n) du_r,k/dq +
+// N_k r_k (e_theta . n) e_phi + ((p_k - p) . n) dN_k/dq], r_k = r_ref + u_r,k.
+Eigen::Vector4d loaded_radius_gradient(const TangentialSolve& s, const PatchFrame& f);
 
 // Row sums of the net's Schur complement on a set S of contact elements with prescribed
 // tangential displacement, i.e. the ground force on each member when every member is
@@ -83,7 +89,9 @@ struct TangentialScratch {
 void add_frame_rotation_jacobian(const TangentialSolve& s, Eigen::Matrix4d& dQ_dq);
 // On soil: a sliding element's Janosi-Hanamoto limit grows with its shear displacement
 // j, which grows by |horizontal v_W| dt over the step: dL/dv = dL/dj dt d|v_t|/dv, with
-// v_W = v_hub + omega y_C x (p - hub). Adds those rate terms to dQ/dv.
+// v_W = v_hub + omega y_C x (p - hub); and the limit follows the normal force, whose
+// viscous part depends on (v_z, omega) (ContactElement::dN_dv). Adds those rate terms to
+// dQ/dv.
 void add_soil_shear_rate_jacobian(const TangentialSolve& s, const std::uint8_t* sliding,
                                   const double* dir_theta, const double* dir_z,
                                   const double* transmit_theta, const double* transmit_z,

@@ -82,6 +82,9 @@ class SoilContact final : public NodeReaction {
   ElementState state(int e, double u_m) const;
   double e_rz(int e) const { return erz_[static_cast<std::size_t>(e)]; }
   double damping_Pa_s_per_m() const { return grid_.params().damping_Pa_s_per_m; }
+  // Viscous pressure of candidate e in this evaluation (Pa): R max(0, -v_z), v_z the
+  // sinking speed of its rim-fixed point; 0 while that point rises.
+  double viscous_pressure_Pa(int e) const { return pd_[static_cast<std::size_t>(e)]; }
   double tip_height_m(int e, double u_m) const {
     const auto k = static_cast<std::size_t>(e);
     return oz_[k] + (r_ref_ + u_m) * erz_[k];

@@ -60,6 +60,11 @@ struct ContactElement {
   // q = (x, y, z, phi), from the soil Jacobian's contact-set solve (set before the law's
   // add_jacobian; zero otherwise).
   Eigen::Vector4d dN_dq = Eigen::Vector4d::Zero();
+  // ... and du_r/dq of its radial displacement (so of its lever r_ref + u_r and its
+  // contact point hub + z_j e_z + (r_ref + u_r) e_r); zero otherwise.
+  Eigen::Vector4d du_r_dq = Eigen::Vector4d::Zero();
+  // ... and dN/d(v_z, omega) of its normal force (the soil's viscous pressure).
+  Eigen::Vector2d dN_dv = Eigen::Vector2d::Zero();
   bool on_soil() const { return shear_limit_N >= 0.0; }
 };
 

@@ -4,8 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
 
 #include "beamtire/beam_tyre.h"
+#include "beamtire/friction_params.h"
 #include "contact/ground.h"
 #include "terrain/soil_grid.h"
 #include "terrain/soil_presets.h"
@@ -154,6 +156,85 @@ TEST(SoilContact, JacobianMatchesCentralDifferences) {
     // Vertical stiffness and spin-torque coupling: the terms Newton relies on.
     EXPECT_NEAR(J.dQ_dq(2, q), fd[2], 0.05 * std::abs(fd[2]) + 1.0) << "dFz/dq" << q;
     EXPECT_NEAR(J.dQ_dq(3, q), fd[3], 0.05 * std::abs(fd[3]) + 1.0) << "dT/dq" << q;
+  }
+}
+
+// The soil pull's state (examples/soil_pull.toml: thesis net, kinematic law capped by the
+// Janosi-Hanamoto strength, 5 mm columns): a rut rolled at 0.5 m/s with brake slip, then
+// every entry of dQ/dq against central differences of the whole evaluation.
+TEST(SoilContact, JacobianWithKinematicLawMatchesCentralDifferences) {
+  terrain::SoilParams sp = *terrain::find_soil_preset("chrono_default");
+  sp.cell_m = 0.005;
+  const contact::PlaneGround ground(Eigen::Vector3d::UnitZ(), 0.0);
+  BeamTyreParams p = rigid_wheel(360, 3);
+  p.k = ElementStiffness{};
+  terrain::SoilGrid soil(sp, 0.0);
+  BeamTyre tyre(p);
+  tyre.set_soil(&soil);
+  FrictionParams fp;
+  fp.law = FrictionLawKind::kinematic;
+  const std::unique_ptr<TangentialLaw> law = make_friction_law(fp, p);
+  tyre.set_tangential_law(law.get());
+  const double dt = 1e-3, v = 0.5, omega = 0.8 * v / 0.29;
+  RimPose s = pose_at(0.285);
+  s.v_W.x() = v;
+  s.omega_radps = omega;
+  for (int k = 0; k < 40; ++k) {
+    s.p_W.x() += v * dt;
+    s.phi_rad += omega * dt;
+    tyre.evaluate(s, ground, dt);
+    tyre.commit(s, ground, dt);
+  }
+  s.p_W.x() += v * dt;
+  s.phi_rad += omega * dt;
+  BeamJacobian J;
+  tyre.evaluate(s, ground, dt, &J);
+  auto Q = [&](int q, double h) {
+    RimPose t = s;
+    if (q < 3)
+      t.p_W[q] += h;
+    else
+      t.phi_rad += h;
+    const BeamResult& r = tyre.evaluate(t, ground, dt);
+    Eigen::Vector4d out;
+    out << r.F_W, r.M_W.dot(t.R_WC.col(1));
+    return out;
+  };
+  Eigen::Matrix4d fd;
+  for (int q = 0; q < 4; ++q) {
+    const double h = q < 3 ? 1e-6 : 1e-6 / 0.28;
+    fd.col(q) = (Q(q, h) - Q(q, -h)) / (2 * h);
+  }
+  auto Qv = [&](int q, double h) {
+    RimPose t = s;
+    if (q < 3)
+      t.v_W[q] += h;
+    else
+      t.omega_radps += h;
+    const BeamResult& r = tyre.evaluate(t, ground, dt);
+    Eigen::Vector4d out;
+    out << r.F_W, r.M_W.dot(t.R_WC.col(1));
+    return out;
+  };
+  Eigen::Matrix4d fdv;
+  for (int q = 0; q < 4; ++q) {
+    const double h = q < 3 ? 1e-6 : 1e-6 / 0.28;
+    fdv.col(q) = (Qv(q, h) - Qv(q, -h)) / (2 * h);
+  }
+  // The hub's height and spin (the soil pull's free coordinates) and their rates, to 5 %
+  // of each column's largest entry: a Newton iteration contracts by about that error times
+  // the stiffness terms' share of the Newmark matrix.
+  for (int q : {2, 3}) {
+    for (int row = 0; row < 4; ++row) {
+      EXPECT_NEAR(J.dQ_dq(row, q), fd(row, q), 0.05 * fd.col(q).cwiseAbs().maxCoeff())
+          << "dQ" << row << "/dq" << q << "\nanalytic\n"
+          << J.dQ_dq << "\nfd\n"
+          << fd;
+      EXPECT_NEAR(J.dQ_dv(row, q), fdv(row, q), 0.05 * fdv.col(q).cwiseAbs().maxCoeff())
+          << "dQ" << row << "/dv" << q << "\nanalytic\n"
+          << J.dQ_dv << "\nfd\n"
+          << fdv;
+    }
   }
 }
 
