@@ -205,6 +205,23 @@ void BeamTyre::solve_radial(double dt_s) {
       if (soil_) soil_state_[ee] = soil_->state(e, el_.u[2][ee]);
     }
   }
+  contact_frames();
+}
+
+void BeamTyre::contact_frames() {
+  const long n = static_cast<long>(last_.contact_list.size());
+  cf_.e_r.resize(static_cast<std::size_t>(n));
+  cf_.e_theta.resize(static_cast<std::size_t>(n));
+  cf_.normal_N.resize(static_cast<std::size_t>(n));
+  parallel::for_each(n, n > parallel::kSumChunk, [&](long k) {
+    const auto kk = static_cast<std::size_t>(k);
+    const int e = last_.contact_list[kk];
+    const auto ee = static_cast<std::size_t>(e);
+    Eigen::Vector3d ez;
+    frame_W(e, cf_.e_r[kk], cf_.e_theta[kk], ez);
+    const Eigen::Vector3d& nrm = cand_.normal_W[static_cast<std::size_t>(cand_.of[ee])];
+    cf_.normal_N[kk] = normal_reaction(el_.f[2][ee], nrm.dot(cf_.e_r[kk]));
+  });
 }
 
 void BeamTyre::sum_wrench(const RimPose& pose) {
@@ -226,7 +243,7 @@ void BeamTyre::sum_wrench(const RimPose& pose) {
     for (long k = ch * parallel::kSumChunk; k < k1; ++k) {
       const int e = last_.contact_list[static_cast<std::size_t>(k)];
       p.dmax = std::max(p.dmax, -el_.u[2][static_cast<std::size_t>(e)]);
-      add_wrench_term(pose, y_C, e, p.F, p.M, p.cop, p.nsum, p.wsum);
+      add_wrench_term(pose, y_C, static_cast<std::size_t>(k), e, p.F, p.M, p.cop, p.nsum, p.wsum);
     }
   });
   Eigen::Vector3d F = partial[0].F, M = partial[0].M;
@@ -265,15 +282,15 @@ void BeamTyre::sum_wrench(const RimPose& pose) {
   sum_patch(pose, cop, nsum, wsum);
 }
 
-void BeamTyre::add_wrench_term(const RimPose& pose, const Eigen::Vector3d& y_C, int e,
-                               Eigen::Vector3d& F, Eigen::Vector3d& M, Eigen::Vector3d& cop,
+void BeamTyre::add_wrench_term(const RimPose& pose, const Eigen::Vector3d& y_C, std::size_t k,
+                               int e, Eigen::Vector3d& F, Eigen::Vector3d& M, Eigen::Vector3d& cop,
                                Eigen::Vector3d& nsum, double& wsum) const {
   const auto ee = static_cast<std::size_t>(e);
-  Eigen::Vector3d er, et, ez;
-  frame_W(e, er, et, ez);
+  const Eigen::Vector3d& er = cf_.e_r[k];
+  const Eigen::Vector3d& et = cf_.e_theta[k];
   const Eigen::Vector3d& n = cand_.normal_W[static_cast<std::size_t>(cand_.of[ee])];
-  const double N = normal_reaction(el_.f[2][ee], n.dot(er));
-  const Eigen::Vector3d Fe = N * n + el_.f[0][ee] * et + el_.f[1][ee] * ez;
+  const double N = cf_.normal_N[k];
+  const Eigen::Vector3d Fe = N * n + el_.f[0][ee] * et + el_.f[1][ee] * y_C;
   const Eigen::Vector3d arm =
       lay_.zlat[static_cast<std::size_t>(e % p_.n_lat)] * y_C + (p_.r_ref_m + el_.u[2][ee]) * er;
   F += Fe;
@@ -323,8 +340,7 @@ void BeamTyre::sum_patch(const RimPose& pose, const Eigen::Vector3d& cop,
       for (long k = ch * parallel::kSumChunk; k < k1; ++k) {
         const int e = last_.contact_list[static_cast<std::size_t>(k)];
         const auto ee = static_cast<std::size_t>(e);
-        Eigen::Vector3d er, et, ez;
-        frame_W(e, er, et, ez);
+        const Eigen::Vector3d& er = cf_.e_r[static_cast<std::size_t>(k)];
         const Eigen::Vector3d q = lay_.zlat[static_cast<std::size_t>(e % p_.n_lat)] * y_C +
                                   (p_.r_ref_m + el_.u[2][ee]) * er + pose.p_W - pc.p_cop_W;
         const double x = q.dot(x_H), y = q.dot(y_H);

@@ -209,13 +209,15 @@ class BeamTyre {
   void find_candidates(const RimPose& pose, const contact::Ground& ground);
   void clear_stale(const ColumnWindow& old_w, const ColumnWindow& new_w, int dir);
   void solve_radial(double dt_s);
+  // Fills cf_ for the contact list.
+  void contact_frames();
   void sum_wrench(const RimPose& pose);
   // Adds contact element e's ground force and moment about the hub, and its weight in
   // the centre of pressure and mean normal.
   // (Inlined: called per contact element in the hot loops.)
   [[gnu::always_inline]] inline void add_wrench_term(const RimPose& pose,
-                                                     const Eigen::Vector3d& y_C, int e,
-                                                     Eigen::Vector3d& F, Eigen::Vector3d& M,
+                                                     const Eigen::Vector3d& y_C, std::size_t k,
+                                                     int e, Eigen::Vector3d& F, Eigen::Vector3d& M,
                                                      Eigen::Vector3d& cop, Eigen::Vector3d& nsum,
                                                      double& wsum) const;
   // Patch summary (centre of pressure, TYDEX W frame and loads, extent) from last_.res's
@@ -228,8 +230,9 @@ class BeamTyre {
   // element, the first 4 of every `stride`, times sign).
   void add_tangential_lever_jacobian(const double* du_dq, int stride, double sign,
                                      Eigen::Matrix4d& J) const;
-  // Adds contact element e's terms to dQ/dq (jac_.b filled for the contact set).
-  [[gnu::always_inline]] inline void add_jacobian_term(const Eigen::Vector3d& y_C, int e,
+  // Adds the terms of contact element k (of the contact list) to dQ/dq (jac_.b filled for the
+  // contact set).
+  [[gnu::always_inline]] inline void add_jacobian_term(const Eigen::Vector3d& y_C, std::size_t k,
                                                        Eigen::Matrix4d& J) const;
 
   void flush_rays(const contact::Ground& ground);
@@ -259,6 +262,7 @@ class BeamTyre {
   CandidateSet cand_;
   SolveWindows win_;
   JacobianScratch jac_;
+  ContactFrames cf_;
   Evaluation last_;
   StageTimes stages_;
 };

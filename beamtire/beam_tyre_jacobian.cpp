@@ -34,8 +34,7 @@ void BeamTyre::jacobian(const RimPose& pose, BeamJacobian& jac) {
     const auto ee = static_cast<std::size_t>(e);
     const auto c = static_cast<std::size_t>(cand_.of[ee]);
     const Eigen::Vector3d& n = cand_.normal_W[c];
-    Eigen::Vector3d er, et, ez;
-    frame_W(e, er, et, ez);
+    const Eigen::Vector3d& er = cf_.e_r[static_cast<std::size_t>(k)];
     const double nd = n.dot(er);
     double* be = b + 4 * ee;
     if (!(std::abs(nd) > 1e-12)) {
@@ -53,7 +52,7 @@ void BeamTyre::jacobian(const RimPose& pose, BeamJacobian& jac) {
     J.setZero();
     const long k1 = std::min(n_contact, (ch + 1) * parallel::kSumChunk);
     for (long k = ch * parallel::kSumChunk; k < k1; ++k)
-      add_jacobian_term(y_C, last_.contact_list[static_cast<std::size_t>(k)], J);
+      add_jacobian_term(y_C, static_cast<std::size_t>(k), J);
   });
   Eigen::Matrix4d J = partial[0];
   for (std::size_t ch = 1; ch < partial.size(); ++ch) J += partial[ch];
@@ -95,8 +94,7 @@ void BeamTyre::jacobian_soil(const RimPose& pose, BeamJacobian& jac) {
   const double kc = lay_.s[2].k_c, kl = lay_.s[2].k_l;
   const double R = soil_->damping_Pa_s_per_m();
   double* const X = jac_.soil.data();
-  // The direct viscous terms dN_v/d(v_z, omega) per contact element (in X's last two
-  // entries until the solve starts: read once into dNv_).
+  // The direct viscous terms dN_v/d(v_z, omega) per contact element.
   jac_.soil_dNv.resize(2 * last_.contact_list.size());
   for (std::size_t k = 0; k < last_.contact_list.size(); ++k) {
     const int e = last_.contact_list[k];
@@ -105,8 +103,7 @@ void BeamTyre::jacobian_soil(const RimPose& pose, BeamJacobian& jac) {
     const SoilContact::ElementState& st = soil_state_[ee];
     double dvz = 0.0, dw = 0.0;
     if (R > 0.0 && st.loaded_area_m2 > 0.0 && soil_->viscous_pressure_Pa(e) > 0.0) {
-      Eigen::Vector3d er, et, ez;
-      frame_W(e, er, et, ez);
+      const Eigen::Vector3d& er = cf_.e_r[k];
       const double rt = p_.r_ref_m + el_.u[2][ee];
       const Eigen::Vector3d arm = lay_.zlat[static_cast<std::size_t>(e % nl)] * y_C + rt * er;
       dvz = -R * st.loaded_area_m2;
@@ -125,9 +122,7 @@ void BeamTyre::jacobian_soil(const RimPose& pose, BeamJacobian& jac) {
       const auto ee = static_cast<std::size_t>(e);
       const int i = e / nl, j = e % nl;
       const SoilContact::ElementState& st = soil_state_[ee];
-      Eigen::Vector3d er, et, ez;
-      frame_W(e, er, et, ez);
-      const double erz = er.z(), etz = et.z(), rt = p_.r_ref_m + el_.u[2][ee];
+      const double erz = cf_.e_r[k].z(), etz = cf_.e_theta[k].z(), rt = p_.r_ref_m + el_.u[2][ee];
       const double dNds = st.dN_ds;
       Vec6 rhs;
       rhs << 0.0, 0.0, -erz * dNds, -(erz * dNds * rt * etz - etz * st.normal_N),
@@ -154,8 +149,8 @@ void BeamTyre::jacobian_soil(const RimPose& pose, BeamJacobian& jac) {
     const int e = last_.contact_list[k];
     const auto ee = static_cast<std::size_t>(e);
     const SoilContact::ElementState& st = soil_state_[ee];
-    Eigen::Vector3d er, et, ez;
-    frame_W(e, er, et, ez);
+    const Eigen::Vector3d& er = cf_.e_r[k];
+    const Eigen::Vector3d& et = cf_.e_theta[k];
     const double erz = er.z(), etz = et.z(), rt = p_.r_ref_m + el_.u[2][ee];
     const Eigen::Map<const Vec6> x6(X + m * ee);
     const Eigen::Vector4d xe = x6.head<4>();
@@ -183,7 +178,9 @@ void BeamTyre::jacobian_soil(const RimPose& pose, BeamJacobian& jac) {
   jac.dQ_dv = Jv;
 }
 
-void BeamTyre::add_jacobian_term(const Eigen::Vector3d& y_C, int e, Eigen::Matrix4d& J) const {
+void BeamTyre::add_jacobian_term(const Eigen::Vector3d& y_C, std::size_t k,
+                                 Eigen::Matrix4d& J) const {
+  const int e = last_.contact_list[k];
   const int nl = p_.n_lat, nc = p_.n_circ;
   const double kc = lay_.s[2].k_c, kl = lay_.s[2].k_l;
   const double* const b = jac_.b.data();
@@ -200,14 +197,14 @@ void BeamTyre::add_jacobian_term(const Eigen::Vector3d& y_C, int e, Eigen::Matri
   if (j > 0 && el_.contact[ee - 1]) Ab -= kl * Eigen::Map<const Eigen::Vector4d>(b + 4 * (ee - 1));
   if (j < nl - 1 && el_.contact[ee + 1])
     Ab -= kl * Eigen::Map<const Eigen::Vector4d>(b + 4 * (ee + 1));
-  Eigen::Vector3d er, et, ez;
-  frame_W(e, er, et, ez);
+  const Eigen::Vector3d& er = cf_.e_r[k];
+  const Eigen::Vector3d& et = cf_.e_theta[k];
   // f_r = (A'u)_e - rhs with u_C = -d_C: df_r/dq = -A'_CC b, and N = -f_r / |n.e_r|,
   // so dN/dq = A'b / |n.e_r| - N d|n.e_r|/dq / |n.e_r|; only the spin angle turns
   // e_r (de_r/dphi = e_theta), and only above the grazing floor does |n.e_r| vary.
   const Eigen::Vector3d& n = cand_.normal_W[static_cast<std::size_t>(cand_.of[ee])];
   const double nd = n.dot(er), and_ = ray_normal_cos(nd);
-  const double N = normal_reaction(el_.f[2][ee], nd);
+  const double N = cf_.normal_N[k];
   Eigen::Vector4d dN = Ab / and_;
   if (std::abs(nd) > kGrazingCosFloor) dN[3] -= N * n.dot(et) / nd;
   // The lever arm (r_ref + u_r) e_r turns with phi and shortens with the

@@ -73,6 +73,14 @@ struct SolveWindows {
   int halo_eff = 0;                  // its halo
 };
 
+// Per contact element of the last evaluation, in contact-list order: the element's unit
+// vectors e_r, e_theta (world; e_z is the spin axis) and its normal reaction N (N), computed
+// once after the radial solve for the stages that follow.
+struct ContactFrames {
+  std::vector<Eigen::Vector3d> e_r, e_theta;
+  std::vector<double> normal_N;
+};
+
 // Columns of the soil Jacobian's solve: q = (x, y, z, phi) and the rates (v_z, omega).
 inline constexpr int kSoilJacobianColumns = 6;
 

@@ -33,9 +33,12 @@ void BeamTyre::Tangential::prepare(const RimPose& pose, double dt_s) {
     c.element = e;
     c.i = e / t_.p_.n_lat;
     c.j = e % t_.p_.n_lat;
-    c.normal_N = t_.normal_force_N(e);
+    const auto kk = static_cast<std::size_t>(k);
+    c.normal_N = t_.cf_.normal_N[kk];
     c.psi_rad = kTwoPi * c.i / t_.p_.n_circ + pose.phi_rad;
-    t_.frame_W(e, c.e_r_W, c.e_theta_W, c.e_z_W);
+    c.e_r_W = t_.cf_.e_r[kk];
+    c.e_theta_W = t_.cf_.e_theta[kk];
+    c.e_z_W = y_C;
     const double r = t_.p_.r_ref_m + t_.el_.u[2][static_cast<std::size_t>(e)];
     const Eigen::Vector3d arm = t_.lay_.zlat[static_cast<std::size_t>(c.j)] * y_C + r * c.e_r_W;
     c.p_W = pose.p_W + arm;
