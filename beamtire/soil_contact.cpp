@@ -180,6 +180,14 @@ SoilContact::ElementState SoilContact::state(int e, double u_m) const {
   return st;
 }
 
+void SoilContact::apply_update(long ix, long iy, const ColumnUpdate& c) {
+  terrain::SoilCell& cell = grid_.touch(ix, iy);
+  const auto mean = static_cast<float>(c.target_sum_m / static_cast<double>(c.count));
+  cell.plastic_sinkage_m = std::max(cell.plastic_sinkage_m, mean);
+  cell.max_sinkage_m = std::max(cell.max_sinkage_m, static_cast<float>(c.s_max_m));
+  cell.max_pressure_Pa = std::max(cell.max_pressure_Pa, static_cast<float>(c.p_max_Pa));
+}
+
 void SoilContact::commit(const std::vector<int>& contact, const double* u_r, double patch_b_m) {
   const terrain::SoilParams& sp = grid_.params();
   updates_.clear();
@@ -211,26 +219,50 @@ void SoilContact::commit(const std::vector<int>& contact, const double* u_r, dou
   }
   // A column loaded by several samples (cells larger than elements) takes the mean of
   // their plastic levels: the deepest alone would leave its shallower neighbours
-  // unsupported. Columns are updated after all samples are read (order independent).
-  std::sort(updates_.begin(), updates_.end(), [](const Update& a, const Update& b) {
-    return a.ix != b.ix ? a.ix < b.ix : a.iy < b.iy;
-  });
-  for (std::size_t a = 0; a < updates_.size();) {
-    std::size_t b = a;
-    double sum = 0.0, smax = 0.0, pmax = 0.0;
-    for (; b < updates_.size() && updates_[b].ix == updates_[a].ix &&
-           updates_[b].iy == updates_[a].iy;
-         ++b) {
-      sum += updates_[b].target_m;
-      smax = std::max(smax, updates_[b].s_m);
-      pmax = std::max(pmax, updates_[b].p_Pa);
+  // unsupported. Columns are updated after all samples are read (order independent),
+  // in (ix, iy) order: merged on a dense box when the updates fill it well (one tyre's
+  // patch), else sorted.
+  long x0 = 0, x1 = -1, y0 = 0, y1 = -1;
+  for (const Update& u : updates_) {
+    if (x1 < x0) {
+      x0 = x1 = u.ix;
+      y0 = y1 = u.iy;
     }
-    terrain::SoilCell& cell = grid_.touch(updates_[a].ix, updates_[a].iy);
-    const auto mean = static_cast<float>(sum / static_cast<double>(b - a));
-    cell.plastic_sinkage_m = std::max(cell.plastic_sinkage_m, mean);
-    cell.max_sinkage_m = std::max(cell.max_sinkage_m, static_cast<float>(smax));
-    cell.max_pressure_Pa = std::max(cell.max_pressure_Pa, static_cast<float>(pmax));
-    a = b;
+    x0 = std::min(x0, u.ix);
+    x1 = std::max(x1, u.ix);
+    y0 = std::min(y0, u.iy);
+    y1 = std::max(y1, u.iy);
+  }
+  const long nx = x1 - x0 + 1, ny = y1 - y0 + 1;
+  auto merge = [](ColumnUpdate& c, const Update& u) {
+    c.target_sum_m += u.target_m;
+    c.s_max_m = std::max(c.s_max_m, u.s_m);
+    c.p_max_Pa = std::max(c.p_max_Pa, u.p_Pa);
+    ++c.count;
+  };
+  if (!updates_.empty() && nx * ny <= 4 * static_cast<long>(updates_.size()) + 64) {
+    merged_.assign(static_cast<std::size_t>(nx * ny), ColumnUpdate{});
+    for (const Update& u : updates_)
+      merge(merged_[static_cast<std::size_t>((u.ix - x0) * ny + (u.iy - y0))], u);
+    for (long ix = x0; ix <= x1; ++ix)
+      for (long iy = y0; iy <= y1; ++iy) {
+        const ColumnUpdate& c = merged_[static_cast<std::size_t>((ix - x0) * ny + (iy - y0))];
+        if (c.count > 0) apply_update(ix, iy, c);
+      }
+  } else {
+    std::sort(updates_.begin(), updates_.end(), [](const Update& a, const Update& b) {
+      return a.ix != b.ix ? a.ix < b.ix : a.iy < b.iy;
+    });
+    for (std::size_t a = 0; a < updates_.size();) {
+      ColumnUpdate c;
+      std::size_t b = a;
+      for (; b < updates_.size() && updates_[b].ix == updates_[a].ix &&
+             updates_[b].iy == updates_[a].iy;
+           ++b)
+        merge(c, updates_[b]);
+      apply_update(updates_[a].ix, updates_[a].iy, c);
+      a = b;
+    }
   }
   updates_.clear();
   for (int e : committed_list_) was_contact_[static_cast<std::size_t>(e)] = 0;

@@ -133,6 +133,14 @@ class SoilContact final : public NodeReaction {
     double target_m, s_m, p_Pa;
   };
   std::vector<Update> updates_;  // commit scratch
+  // A loaded column's updates merged (commit scratch over the updates' bounding box).
+  struct ColumnUpdate {
+    double target_sum_m = 0.0, s_max_m = 0.0, p_max_Pa = 0.0;
+    int count = 0;
+  };
+  std::vector<ColumnUpdate> merged_;
+  // Applies one column's merged update to the grid.
+  void apply_update(long ix, long iy, const ColumnUpdate& c);
 };
 
 }  // namespace bt::beamtire
