@@ -117,16 +117,31 @@ TEST(SoilContact, TrialEvaluationsLeaveTheSoilUnchanged) {
   EXPECT_NEAR(once.second, probed.second, 1e-9 * std::abs(once.second));
 }
 
+// The thesis net (360 x 3, per-element stiffnesses) on level chrono_default soil.
+struct ThesisTyreOnSoil {
+  ThesisTyreOnSoil(double cell_m, bool damped)
+      : soil(soil_params(cell_m, damped), 0.0), tyre(params()) {
+    tyre.set_soil(&soil);
+  }
+  static terrain::SoilParams soil_params(double cell_m, bool damped) {
+    terrain::SoilParams sp = *terrain::find_soil_preset("chrono_default");
+    sp.cell_m = cell_m;
+    if (!damped) sp.damping_Pa_s_per_m = 0.0;
+    return sp;
+  }
+  static BeamTyreParams params() {
+    BeamTyreParams p = rigid_wheel(360, 3);
+    p.k = ElementStiffness{};
+    return p;
+  }
+  terrain::SoilGrid soil;
+  BeamTyre tyre;
+};
+
 TEST(SoilContact, JacobianMatchesCentralDifferences) {
-  terrain::SoilParams sp = *terrain::find_soil_preset("chrono_default");
-  sp.cell_m = 0.01;
-  sp.damping_Pa_s_per_m = 0.0;
   const contact::PlaneGround ground(Eigen::Vector3d::UnitZ(), 0.0);
-  BeamTyreParams p = rigid_wheel(360, 3);
-  p.k = ElementStiffness{};
-  terrain::SoilGrid soil(sp, 0.0);
-  BeamTyre tyre(p);
-  tyre.set_soil(&soil);
+  ThesisTyreOnSoil rig(0.01, false);
+  BeamTyre& tyre = rig.tyre;
   // A rut first (accepted steps), then probe around the next state.
   RimPose s = pose_at(0.285);
   for (int k = 0; k < 20; ++k) {
@@ -163,14 +178,10 @@ TEST(SoilContact, JacobianMatchesCentralDifferences) {
 // Janosi-Hanamoto strength, 5 mm columns): a rut rolled at 0.5 m/s with brake slip, then
 // every entry of dQ/dq against central differences of the whole evaluation.
 TEST(SoilContact, JacobianWithKinematicLawMatchesCentralDifferences) {
-  terrain::SoilParams sp = *terrain::find_soil_preset("chrono_default");
-  sp.cell_m = 0.005;
   const contact::PlaneGround ground(Eigen::Vector3d::UnitZ(), 0.0);
-  BeamTyreParams p = rigid_wheel(360, 3);
-  p.k = ElementStiffness{};
-  terrain::SoilGrid soil(sp, 0.0);
-  BeamTyre tyre(p);
-  tyre.set_soil(&soil);
+  ThesisTyreOnSoil rig(0.005, true);
+  BeamTyre& tyre = rig.tyre;
+  const BeamTyreParams p = tyre.params();
   FrictionParams fp;
   fp.law = FrictionLawKind::kinematic;
   const std::unique_ptr<TangentialLaw> law = make_friction_law(fp, p);
@@ -189,38 +200,28 @@ TEST(SoilContact, JacobianWithKinematicLawMatchesCentralDifferences) {
   s.phi_rad += omega * dt;
   BeamJacobian J;
   tyre.evaluate(s, ground, dt, &J);
-  auto Q = [&](int q, double h) {
-    RimPose t = s;
-    if (q < 3)
-      t.p_W[q] += h;
-    else
-      t.phi_rad += h;
-    const BeamResult& r = tyre.evaluate(t, ground, dt);
-    Eigen::Vector4d out;
-    out << r.F_W, r.M_W.dot(t.R_WC.col(1));
-    return out;
+  // Central differences of (F_W, T_spin) in q = (x, y, z, phi) or, for rates, in their
+  // velocities.
+  auto central = [&](bool rates) {
+    Eigen::Matrix4d d;
+    for (int q = 0; q < 4; ++q) {
+      const double h = q < 3 ? 1e-6 : 1e-6 / 0.28;
+      Eigen::Vector4d side[2];
+      for (int k = 0; k < 2; ++k) {
+        RimPose t = s;
+        const double step = k == 0 ? h : -h;
+        if (q < 3)
+          (rates ? t.v_W : t.p_W)[q] += step;
+        else
+          (rates ? t.omega_radps : t.phi_rad) += step;
+        const BeamResult& r = tyre.evaluate(t, ground, dt);
+        side[k] << r.F_W, r.M_W.dot(t.R_WC.col(1));
+      }
+      d.col(q) = (side[0] - side[1]) / (2 * h);
+    }
+    return d;
   };
-  Eigen::Matrix4d fd;
-  for (int q = 0; q < 4; ++q) {
-    const double h = q < 3 ? 1e-6 : 1e-6 / 0.28;
-    fd.col(q) = (Q(q, h) - Q(q, -h)) / (2 * h);
-  }
-  auto Qv = [&](int q, double h) {
-    RimPose t = s;
-    if (q < 3)
-      t.v_W[q] += h;
-    else
-      t.omega_radps += h;
-    const BeamResult& r = tyre.evaluate(t, ground, dt);
-    Eigen::Vector4d out;
-    out << r.F_W, r.M_W.dot(t.R_WC.col(1));
-    return out;
-  };
-  Eigen::Matrix4d fdv;
-  for (int q = 0; q < 4; ++q) {
-    const double h = q < 3 ? 1e-6 : 1e-6 / 0.28;
-    fdv.col(q) = (Qv(q, h) - Qv(q, -h)) / (2 * h);
-  }
+  const Eigen::Matrix4d fd = central(false), fdv = central(true);
   // The hub's height and spin (the soil pull's free coordinates) and their rates, to 5 %
   // of each column's largest entry: a Newton iteration contracts by about that error times
   // the stiffness terms' share of the Newmark matrix.
