@@ -66,17 +66,14 @@ void BeamTyre::find_candidates(const RimPose& pose, const contact::Ground& groun
     if (angle_in(std::numbers::pi, pa, pb)) xlo = -r;
     if (angle_in(0.5 * std::numbers::pi, pa, pb)) zlo = -r;
     if (angle_in(1.5 * std::numbers::pi, pa, pb)) zhi = r;
+    // World box of that wheel-frame box: centre +- the half extents along |x_C|, |y_C|,
+    // |z_C| (the pad below covers the rounding against its eight corners).
+    const Eigen::Vector3d centre = pose.p_W + (0.5 * (xlo + xhi)) * x_C + (0.5 * (zlo + zhi)) * z_C;
+    const Eigen::Vector3d half = (0.5 * (xhi - xlo)) * x_C.cwiseAbs() + half_b * y_C.cwiseAbs() +
+                                 (0.5 * (zhi - zlo)) * z_C.cwiseAbs();
     contact::Aabb box;
-    box.lo_W = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
-    box.hi_W = -box.lo_W;
-    for (int cx = 0; cx < 2; ++cx)
-      for (int cy = 0; cy < 2; ++cy)
-        for (int cz = 0; cz < 2; ++cz) {
-          const Eigen::Vector3d q = pose.p_W + (cx ? xhi : xlo) * x_C +
-                                    (cy ? half_b : -half_b) * y_C + (cz ? zhi : zlo) * z_C;
-          box.lo_W = box.lo_W.cwiseMin(q);
-          box.hi_W = box.hi_W.cwiseMax(q);
-        }
+    box.lo_W = centre - half;
+    box.hi_W = centre + half;
     const double pad = 1e-9 * (1.0 + r);
     box.lo_W.array() -= pad;
     box.hi_W.array() += pad;
