@@ -82,6 +82,9 @@ class SoilContact final : public NodeReaction {
   ElementState state(int e, double u_m) const;
   double e_rz(int e) const { return erz_[static_cast<std::size_t>(e)]; }
   double damping_Pa_s_per_m() const { return grid_.params().damping_Pa_s_per_m; }
+  // Viscous pressure of candidate e in this evaluation (Pa): R max(0, -v_z), v_z the
+  // sinking speed of its rim-fixed point; 0 while that point rises.
+  double viscous_pressure_Pa(int e) const { return pd_[static_cast<std::size_t>(e)]; }
   double tip_height_m(int e, double u_m) const {
     const auto k = static_cast<std::size_t>(e);
     return oz_[k] + (r_ref_ + u_m) * erz_[k];
@@ -130,6 +133,14 @@ class SoilContact final : public NodeReaction {
     double target_m, s_m, p_Pa;
   };
   std::vector<Update> updates_;  // commit scratch
+  // A loaded column's updates merged (commit scratch over the updates' bounding box).
+  struct ColumnUpdate {
+    double target_sum_m = 0.0, s_max_m = 0.0, p_max_Pa = 0.0;
+    int count = 0;
+  };
+  std::vector<ColumnUpdate> merged_;
+  // Applies one column's merged update to the grid.
+  void apply_update(long ix, long iy, const ColumnUpdate& c);
 };
 
 }  // namespace bt::beamtire

@@ -29,9 +29,10 @@
 #include <Eigen/Core>
 #include <cstdint>
 
+#include "beamtire/beam_params.h"
+
 namespace bt::beamtire {
 
-enum class TangentialDir : int { theta = 0, z = 1 };
 enum class TangentialMode : std::uint8_t { force = 0, displacement = 1 };
 
 // Read-only description of one contact element for the law.
@@ -59,6 +60,11 @@ struct ContactElement {
   // q = (x, y, z, phi), from the soil Jacobian's contact-set solve (set before the law's
   // add_jacobian; zero otherwise).
   Eigen::Vector4d dN_dq = Eigen::Vector4d::Zero();
+  // ... and du_r/dq of its radial displacement (so of its lever r_ref + u_r and its
+  // contact point hub + z_j e_z + (r_ref + u_r) e_r); zero otherwise.
+  Eigen::Vector4d du_r_dq = Eigen::Vector4d::Zero();
+  // ... and dN/d(v_z, omega) of its normal force (the soil's viscous pressure).
+  Eigen::Vector2d dN_dv = Eigen::Vector2d::Zero();
   bool on_soil() const { return shear_limit_N >= 0.0; }
 };
 
@@ -76,14 +82,14 @@ class TangentialSolve {
   virtual double r_ref_m() const = 0;
   // Tangential displacement of any element at the last commit (0 if never in contact
   // or never solved), e.g. to continue a stick displacement.
-  virtual double committed_u(TangentialDir d, int element) const = 0;
+  virtual double committed_u(Dir d, int element) const = 0;
   // Solves the net in one direction for the current contact set (see the file comment).
   // Arrays have count() entries; force_out / disp_out may be null.
-  virtual void solve(TangentialDir d, const TangentialMode* mode, const double* value,
-                     double* force_out, double* disp_out) = 0;
+  virtual void solve(Dir d, const TangentialMode* mode, const double* value, double* force_out,
+                     double* disp_out) = 0;
   // Results of the last solve() in direction d for contact element k (0 if none yet).
-  virtual double force_N(TangentialDir d, int k) const = 0;
-  virtual double u_m(TangentialDir d, int k) const = 0;
+  virtual double force_N(Dir d, int k) const = 0;
+  virtual double u_m(Dir d, int k) const = 0;
 };
 
 class TangentialLaw {
