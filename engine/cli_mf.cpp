@@ -10,7 +10,6 @@
 #include <functional>
 #include <iostream>
 #include <memory>
-#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -18,8 +17,8 @@
 
 #include "engine/cli_commands.h"
 #include "magicformula/mf_model.h"
+#include "magicformula/mf_property_file.h"
 #include "magicformula/mf_tir_reader.h"
-#include "magicformula/tire_file.h"
 
 namespace bt::engine {
 namespace {
@@ -32,37 +31,13 @@ constexpr const char* kOutputColumns =
     "Fx_N,Fy_N,Mx_Nm,My_Nm,Mz_Nm,Re_m,rho_m,Rl_m,a_m,b_m,t_m,Mzr_Nm,mux,muy,Kxk_N,"
     "Kya_Nprad,Cx_Npm,Cy_Npm,Cz_Npm,sigmax_m,sigmay_m,omega_radps_used";
 
-// A property file as loaded: TeimOrbit .tir, or the thesis's .tire (its extras kept).
-struct PropertyFile {
-  mf::MfParams params;
-  std::optional<mf::TireFile> thesis;  // set for .tire files
-  std::string format_name() const {
-    return thesis ? "thesis .tire (Pacejka 2006, MF 6.1 equations)"
-                  : mf::version_name(params.version);
-  }
-};
-
-PropertyFile load_property_file(const std::string& path) {
-  PropertyFile f;
-  if (mf::is_thesis_tire_path(path)) {
-    f.thesis = mf::load_tire_file(path);
-    f.params = f.thesis->params;
-  } else {
-    f.params = mf::load_tir(path);
-  }
-  return f;
-}
-
 // Steady-state evaluation of one point. For a .tire file M_y is the 2006 rolling
 // resistance (A.5.63), which MF 6.1 has no form for, exactly as the MF tyre on the rig
-// (engine/tyre_mf.cpp) computes it, so mf-eval and the rig agree on the same file.
-mf::MfOutput evaluate_point(const mf::MfModel& model, const PropertyFile& f, const mf::MfInput& in,
-                            const mf::MfOptions& opt) {
+// (magicformula/mf_tyre.cpp) computes it, so mf-eval and the rig agree on the same file.
+mf::MfOutput evaluate_point(const mf::MfModel& model, const mf::MfPropertyFile& f,
+                            const mf::MfInput& in, const mf::MfOptions& opt) {
   mf::MfOutput r = model.evaluate(in, opt);
-  if (f.thesis) {
-    r.My_Nm =
-        mf::thesis_rolling_resistance_Nm(*f.thesis, in.Fz_N, r.Fx_N, r.Re_m * r.omega_used_radps);
-  }
+  r.My_Nm = f.rolling_resistance_Nm(in.Fz_N, r.Fx_N, r.Re_m * r.omega_used_radps, r.My_Nm);
   return r;
 }
 
@@ -295,7 +270,7 @@ void check_finite(const mf::MfOutput& r, const std::string& where) {
 }
 
 int run_eval(const MfCommonArgs& a, const std::string& input) {
-  const PropertyFile file = load_property_file(a.tir);
+  const mf::MfPropertyFile file = mf::load_property_file(a.tir);
   const mf::MfModel model(file.params);
   const mf::MfOptions opt = options_of(a);
   const Grid g = read_grid(input);
@@ -328,7 +303,7 @@ struct CurveArgs {
 // the mf-eval columns and then tyre (file name without folder) and sweep.
 std::size_t append_curves(const std::string& path, const MfCommonArgs& a, const CurveArgs& c,
                           std::string& out) {
-  const PropertyFile file = load_property_file(path);
+  const mf::MfPropertyFile file = mf::load_property_file(path);
   const mf::MfModel model(file.params);
   const mf::MfParams& p = model.params();
   const mf::MfOptions opt = options_of(a);

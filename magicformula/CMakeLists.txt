@@ -1,12 +1,21 @@
-# magicformula/: .tir reader, steady-state MF, transient contact point.
+# magicformula/: property-file readers, steady-state MF (stages over one state struct,
+# one point or blocks of points), transient contact point, the MF tyre on a rig.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SLEEF REQUIRED IMPORTED_TARGET sleef)  # vector elementary functions
 add_library(bt_magicformula STATIC
   mf_params.cpp
   mf_tir_reader.cpp
+  pacejka2006_file.cpp
+  mf_property_file.cpp
   mf_model.cpp
+  mf_stages_slip.cpp
+  mf_stages_moments.cpp
+  mf_vertical.cpp
   transient.cpp
-  tire_file.cpp
+  mf_tyre.cpp
 )
-target_link_libraries(bt_magicformula PUBLIC bt_options Eigen3::Eigen bt_integrators)
+target_link_libraries(bt_magicformula PUBLIC bt_options Eigen3::Eigen bt_integrators bt_contact
+                      PRIVATE PkgConfig::SLEEF)
 # The evaluation never reads errno: let the compiler inline sqrt and friends.
 target_compile_options(bt_magicformula PRIVATE -fno-math-errno)
 # `beamtire mf-fit`: the coefficient fit (Ceres) and the .tir writer.

@@ -18,6 +18,8 @@
 // docs/magic-formula.md.
 #pragma once
 
+#include <cstddef>
+
 #include "magicformula/mf_params.h"
 
 namespace bt::mf {
@@ -43,7 +45,7 @@ struct MfOptions {
   enum class Mount { kAsFile, kLeft, kRight } mount = Mount::kAsFile;
 };
 
-// Everything the batch evaluator reports for one point (MFeval-style outputs).
+// Everything an evaluation reports for one point (MFeval-style outputs).
 struct MfOutput {
   double Fx_N = 0.0;              // (N) longitudinal force, combined slip
   double Fy_N = 0.0;              // (N) lateral force, combined slip
@@ -116,6 +118,13 @@ class MfModel {
   // patch (rho_m, Rl_m, Cz_Npm, a_m, b_m left 0): what a rig needs each step, where the
   // vertical force comes from vertical_force(). All other outputs are identical.
   MfOutput evaluate_forces(const MfInput& in, const MfOptions& opt = {}) const;
+  // Full evaluations of n points (what mf-eval, mf-curves and slip sweeps need): the
+  // same stages over blocks of points with vector elementary functions (SLEEF, 1 ULP),
+  // so each output agrees with evaluate() to rounding (docs/magic-formula.md gives the
+  // measured agreement), not bit for bit. A point's result does not depend on where in
+  // the batch it stands.
+  void evaluate_batch(const MfInput* in, std::size_t n, MfOutput* out,
+                      const MfOptions& opt = {}) const;
 
   // Pure-slip forces (combined-slip weights G = 1), same conventions as evaluate().
   double pure_fx_N(const MfInput& in, const MfOptions& opt = {}) const;
@@ -128,14 +137,22 @@ class MfModel {
 
   // Free-rolling radius at spin rate omega (centrifugal growth, Q_V1).
   double free_radius_m(double omega_radps) const;
-  // Effective rolling radius Re = Vx / omega at free rolling for load Fz.
+  // Effective rolling radius Re = Vx / omega at free rolling for load Fz: the law the
+  // evaluation uses, with its clamps (load to [0, FZMAX], pressure to [PRESMIN,
+  // PRESMAX]), so above FZMAX it stays at its value at FZMAX.
   double effective_rolling_radius_m(double Fz_N, double omega_radps, double p_Pa = 0.0) const;
+  // MF 6.2 extra deflection of a cambered tyre at loaded radius Rl.
+  double camber_deflection_m(double Rl, double Romega, double gamma, double rho_fr) const;
+
+  // Constants derived from the file when it leaves them 0: Q_FZ1 (from Cz0) and the
+  // MF 5.2 contact-length coefficients Q_A1, Q_A2.
+  double q_fz1() const { return qfz1_; }
+  double q_a1() const { return qa1_; }
+  double q_a2() const { return qa2_; }
 
  private:
   template <bool kGeometry>
   MfOutput evaluate_impl(const MfInput& in, const MfOptions& opt, MfDetail* detail) const;
-  // MF 6.2 extra deflection of a cambered tyre at loaded radius Rl.
-  double camber_deflection_m(double Rl, double Romega, double gamma, double rho_fr) const;
 
   MfParams p_;
   double qfz1_ = 0.0;             // derived Q_FZ1 (from Cz0 when the file leaves it 0)

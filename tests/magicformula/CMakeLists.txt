@@ -1,7 +1,8 @@
 # Steady-state Magic Formula and .tir reader (mf_*), transient model and thesis .tire
-# file (transient_*, tire_file_*).
+# file (transient_*, pacejka2006_file_*).
 bt_add_test(mf_test
   SOURCES mf_tir_reader_test.cpp mf_model_test.cpp mf_reference_test.cpp mf_use_mode_test.cpp
+          mf_batch_test.cpp
   LIBS bt_magicformula)
 # mf-fit at library level: Ceres fit of generated data, .tir writer round trip.
 bt_add_test(mf_fit_test
@@ -9,7 +10,7 @@ bt_add_test(mf_fit_test
   LIBS bt_mf_fit)
 # Transient single contact point model and the thesis .tire reader (library level).
 bt_add_test(mf_transient_test
-  SOURCES transient_model_test.cpp tire_file_test.cpp
+  SOURCES transient_model_test.cpp pacejka2006_file_test.cpp
   LIBS bt_magicformula)
 # The MF tyre on the rig (engine adapter engine/tyre_mf.h).
 bt_add_test(mf_rig_test

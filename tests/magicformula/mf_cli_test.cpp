@@ -16,7 +16,7 @@
 
 #include "magicformula/mf_model.h"
 #include "magicformula/mf_tir_reader.h"
-#include "magicformula/tire_file.h"
+#include "magicformula/pacejka2006_file.h"
 
 #include "tests/test_support.h"
 
@@ -160,7 +160,7 @@ TEST_F(MfCli, EvaluatesTheThesisTireFile) {
   ASSERT_EQ(r.status, 0) << r.err;
   const auto rows = read_csv(out);
   ASSERT_EQ(rows.size(), 29u);
-  const MfModel m(load_tire_file(tire).params);
+  const MfModel m(load_pacejka2006_file(tire).params);
   int drive_rows = 0, brake_rows = 0, slip_angle_rows = 0, rolling_rows = 0;
   for (std::size_t i = 1; i < rows.size(); ++i) {
     ASSERT_EQ(rows[i].size(), 30u);

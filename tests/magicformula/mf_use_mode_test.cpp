@@ -9,7 +9,7 @@
 
 #include "magicformula/mf_model.h"
 #include "magicformula/mf_tir_reader.h"
-#include "magicformula/tire_file.h"
+#include "magicformula/pacejka2006_file.h"
 
 namespace bt::mf {
 namespace {
@@ -220,7 +220,7 @@ TEST(MfZeroSlipSideForce, IsThePlySteerConicityOffset) {
   const char* src = std::getenv("BT_SOURCE_DIR");
   const std::string path =
       std::string(src ? src : BT_SOURCE_DIR) + "/examples/thesis_205_60R15.tire";
-  MfParams p = load_tire_file(path).params;
+  MfParams p = load_pacejka2006_file(path).params;
   EXPECT_EQ(p.LHY, 0.0);
   EXPECT_EQ(p.LVY, 0.0);
   p.LHY = p.LVY = 1.0;
@@ -238,7 +238,7 @@ TEST(MfZeroSlipSideForce, IsThePlySteerConicityOffset) {
   none.PHY1 = none.PHY2 = none.PVY1 = none.PVY2 = 0.0;
   EXPECT_NEAR(MfModel(none).evaluate(in).Fy_N, 0.0, 1e-9);
   // The example's file under drive: only SVyk.
-  const MfParams ex = load_tire_file(path).params;
+  const MfParams ex = load_pacejka2006_file(path).params;
   in.kappa = 0.007;
   MfDetail dk;
   const MfOutput ok = MfModel(ex).evaluate(in, {}, &dk);

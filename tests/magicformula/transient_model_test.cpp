@@ -11,7 +11,7 @@
 #include <string>
 
 #include "magicformula/mf_model.h"
-#include "magicformula/tire_file.h"
+#include "magicformula/pacejka2006_file.h"
 
 namespace bt::mf {
 namespace {
@@ -74,7 +74,8 @@ TEST(TransientModel, SteadyStateForcesEqualTheSteadyStateFormula) {
   // Thesis file: relax at constant combined slip and camber with the file's relaxation
   // lengths, feed kappa', alpha', gamma' into the MF: the same forces and moments as the
   // steady-state slips give.
-  const TireFile f = load_tire_file(std::string(BT_SOURCE_DIR) + "/examples/thesis_205_60R15.tire");
+  const Pacejka2006File f =
+      load_pacejka2006_file(std::string(BT_SOURCE_DIR) + "/examples/thesis_205_60R15.tire");
   const MfModel m(f.params);
   MfInput in;
   in.Fz_N = 3500.0;

@@ -16,7 +16,7 @@
 #include "engine/simulation.h"
 #include "engine/tyre_mf.h"
 #include "magicformula/mf_model.h"
-#include "magicformula/tire_file.h"
+#include "magicformula/pacejka2006_file.h"
 
 namespace bt::engine {
 namespace {
@@ -71,7 +71,7 @@ TEST(MfTyreOnRig, FreeRollingGivesRollingResistanceOnly) {
   Simulation sim(doc);
   run_to_end(sim);
   const TyreOutput& o = sim.tyre_output();
-  const mf::TireFile f = mf::load_tire_file(tire_path());
+  const mf::Pacejka2006File f = mf::load_pacejka2006_file(tire_path());
   const mf::MfModel model(f.params);
   EXPECT_NEAR(o.F_H.z(), 4000.0, 1.0);
   // Torque balance of the free wheel: F_x r_l = M_y.
@@ -109,7 +109,7 @@ TEST(MfTyreOnRig, SideForceBuildsOverRelaxationLength) {
           tyre_section(),
       "yawed.toml");
   Simulation sim(doc);
-  const mf::TireFile f = mf::load_tire_file(tire_path());
+  const mf::Pacejka2006File f = mf::load_pacejka2006_file(tire_path());
   const mf::MfModel model(f.params);
   mf::MfInput in;
   in.Fz_N = 4000.0;
@@ -169,7 +169,7 @@ TEST(MfTyreOnRig, CamberThrustMatchesSteadyState) {
   Simulation sim(doc);
   run_to_end(sim);
   const TyreOutput& o = sim.tyre_output();
-  const mf::TireFile f = mf::load_tire_file(tire_path());
+  const mf::Pacejka2006File f = mf::load_pacejka2006_file(tire_path());
   const mf::MfModel model(f.params);
   const double g = 3.0 * M_PI / 180.0;
   mf::MfInput in;
@@ -184,7 +184,7 @@ TEST(MfTyreOnRig, CamberThrustMatchesSteadyState) {
   EXPECT_NEAR(o.F_H.z(), 4000.0, 1.0);
   // F_z = C_z rho with rho from A.5.61 at the loaded radius along the wheel plane.
   const double cz = 15.0 * 4000.0 / 0.313;
-  EXPECT_NEAR(mf::thesis_deflection_m(f, o.loaded_radius_m, g) * cz, o.F_H.z(), 1e-6 * 4000.0);
+  EXPECT_NEAR(mf::pacejka2006_deflection_m(f, o.loaded_radius_m, g) * cz, o.F_H.z(), 1e-6 * 4000.0);
 }
 
 TEST(MfTyreOnRig, StartUpFromStandstillStaysFinite) {
@@ -205,7 +205,7 @@ TEST(MfTyreOnRig, StartUpFromStandstillStaysFinite) {
   }
   // Traction pushed the wheel forward, and the hub ends close to Omega Re (small slip).
   EXPECT_GT(fx_max, 0.0);
-  const mf::MfModel model(mf::load_tire_file(tire_path()).params);
+  const mf::MfModel model(mf::load_pacejka2006_file(tire_path()).params);
   const double re = model.effective_rolling_radius_m(sim.tyre_output().F_H.z(), 10.0);
   EXPECT_NEAR(sim.rim().v_W.x(), 10.0 * re, 0.01);
   // The traction the wheel needed is bounded by friction (mu_x ~ 1.2).
@@ -236,7 +236,7 @@ TEST(MfTyreOnRig, UseModeDynamicsDigitChoosesTransient) {
             "\n[ground]\ntype = \"plane\"\n",
         "use_mode.toml");
     Simulation sim(doc);
-    return dynamic_cast<const MfTyre&>(sim.tyre()).settings();
+    return dynamic_cast<const MfTyreModel&>(sim.tyre()).settings();
   };
   EXPECT_FALSE(settings_of("MagicFormula61_Parameters.tir", "").transient);
   EXPECT_TRUE(settings_of("MagicFormula52_Parameters.tir", "").transient);

@@ -1,4 +1,4 @@
-#include "magicformula/tire_file.h"
+#include "magicformula/pacejka2006_file.h"
 
 #include <algorithm>
 #include <cctype>
@@ -82,12 +82,12 @@ bool parse_double(const std::string& s, double& v) {
 
 }  // namespace
 
-bool is_thesis_tire_path(const std::string& path) {
+bool has_pacejka2006_extension(const std::string& path) {
   if (path.size() < 5) return false;
   return upper(path.substr(path.size() - 5)) == ".TIRE";
 }
 
-TireFile parse_tire_text(const std::string& text, const std::string& file_name) {
+Pacejka2006File parse_pacejka2006_text(const std::string& text, const std::string& file_name) {
   std::map<std::string, Entry> entries;
   double pressure_Pa = 0.0;
   std::istringstream in(text);
@@ -149,7 +149,7 @@ TireFile parse_tire_text(const std::string& text, const std::string& file_name) 
     return e.value;
   };
 
-  TireFile f;
+  Pacejka2006File f;
   MfParams& p = f.params;
   p.version = MfVersion::kMf61;
   p.fittyp = 0;
@@ -210,22 +210,24 @@ TireFile parse_tire_text(const std::string& text, const std::string& file_name) 
   return f;
 }
 
-TireFile load_tire_file(const std::string& path) {
+Pacejka2006File load_pacejka2006_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw TirError(path + ":0: cannot open the file");
   std::ostringstream ss;
   ss << in.rdbuf();
-  return parse_tire_text(ss.str(), path);
+  return parse_pacejka2006_text(ss.str(), path);
 }
 
-double thesis_deflection_m(const TireFile& f, double loaded_radius_m, double gamma_rad) {
+double pacejka2006_deflection_m(const Pacejka2006File& f, double loaded_radius_m,
+                                double gamma_rad) {
   const double c = std::cos(gamma_rad);
   const double rho =
       (f.params.UNLOADED_RADIUS - loaded_radius_m) * c + f.contour_radius_m * (1.0 - c);
   return std::max(rho, 0.0);
 }
 
-double thesis_rolling_resistance_Nm(const TireFile& f, double Fz_N, double Fx_N, double Vr_mps) {
+double pacejka2006_rolling_resistance_Nm(const Pacejka2006File& f, double Fz_N, double Fx_N,
+                                         double Vr_mps) {
   const MfParams& p = f.params;
   const double fz0 = p.nominal_load_N();
   const double m = Fz_N * p.UNLOADED_RADIUS *

@@ -2,7 +2,7 @@
 // thesis's appendix A.2; malformed files fail with file:line:key messages; the mapped
 // parameters reproduce the 2006 relations they stand for (linear vertical spring
 // F_z = p_z1 F_z0/R_0 rho, R_e at the nominal load, rolling resistance A.5.63).
-#include "magicformula/tire_file.h"
+#include "magicformula/pacejka2006_file.h"
 
 #include <gtest/gtest.h>
 
@@ -20,10 +20,10 @@ std::string thesis_path() {
   return std::string(BT_SOURCE_DIR) + "/examples/thesis_205_60R15.tire";
 }
 
-// Expects parse_tire_text to throw with a message containing `needle`.
+// Expects parse_pacejka2006_text to throw with a message containing `needle`.
 void expect_error(const std::string& text, const std::string& needle) {
   try {
-    parse_tire_text(text, "bad.tire");
+    parse_pacejka2006_text(text, "bad.tire");
     ADD_FAILURE() << "no error for:\n" << text;
   } catch (const TirError& e) {
     EXPECT_NE(std::string(e.what()).find(needle), std::string::npos)
@@ -36,8 +36,8 @@ const char* kMinimal =
     "p_Cx1 = 1.6\np_Dx1 = 1.1\np_Kx1 = 20\np_Cy1 = 1.3\np_Dy1 = -1\np_Ky1 = -15\n"
     "q_Bz1 = 9\nq_Cz1 = 1.2\nq_Dz1 = 0.1\n";
 
-TEST(TireFile, ThesisFileLoadsWithAppendixValues) {
-  const TireFile f = load_tire_file(thesis_path());
+TEST(Pacejka2006File, ThesisFileLoadsWithAppendixValues) {
+  const Pacejka2006File f = load_pacejka2006_file(thesis_path());
   const MfParams& p = f.params;
   EXPECT_EQ(p.version, MfVersion::kMf61);
   EXPECT_DOUBLE_EQ(p.UNLOADED_RADIUS, 0.313);
@@ -72,11 +72,11 @@ TEST(TireFile, ThesisFileLoadsWithAppendixValues) {
   EXPECT_DOUBLE_EQ(p.VERTICAL_STIFFNESS, 15.0 * 4000.0 / 0.313);
   EXPECT_DOUBLE_EQ(f.inflation_pressure_Pa, 2.2e5);
   EXPECT_DOUBLE_EQ(p.INFLPRES, p.NOMPRES);
-  EXPECT_TRUE(is_thesis_tire_path(thesis_path()));
-  EXPECT_FALSE(is_thesis_tire_path("a.tir"));
+  EXPECT_TRUE(has_pacejka2006_extension(thesis_path()));
+  EXPECT_FALSE(has_pacejka2006_extension("a.tir"));
 }
 
-TEST(TireFile, MalformedFilesNameFileLineAndKey) {
+TEST(Pacejka2006File, MalformedFilesNameFileLineAndKey) {
   expect_error(std::string(kMinimal) + "p_Kxx1 = 3\n", "bad.tire:17: p_Kxx1: unknown parameter");
   expect_error(std::string(kMinimal) + "p_Ex1 = 0.3.4\n", "bad.tire:17: p_Ex1: expected a number");
   expect_error(std::string(kMinimal) + "p_Ex1 = nan\n", "bad.tire:17: p_Ex1");
@@ -92,29 +92,29 @@ TEST(TireFile, MalformedFilesNameFileLineAndKey) {
   std::string bad_c = kMinimal;
   bad_c.replace(bad_c.find("C_Fx = 4e5"), 10, "C_Fx = -4e5");
   expect_error(bad_c, "bad.tire:5: C_Fx: must be > 0");
-  EXPECT_THROW(load_tire_file("/nonexistent/x.tire"), TirError);
+  EXPECT_THROW(load_pacejka2006_file("/nonexistent/x.tire"), TirError);
   // Comments, blank lines and a trailing ';' are fine.
-  EXPECT_NO_THROW(
-      parse_tire_text(std::string("% header\n\n") + kMinimal + "p_Ex1 = 0.3; % c\n", "ok.tire"));
+  EXPECT_NO_THROW(parse_pacejka2006_text(
+      std::string("% header\n\n") + kMinimal + "p_Ex1 = 0.3; % c\n", "ok.tire"));
 }
 
-TEST(TireFile, DerivedRelationsOfThe2006Form) {
-  const TireFile f = load_tire_file(thesis_path());
+TEST(Pacejka2006File, DerivedRelationsOfThe2006Form) {
+  const Pacejka2006File f = load_pacejka2006_file(thesis_path());
   // A.5.61: rho = (R0 - rl) cos(gamma) + Rc (1 - cos(gamma)); zero when not touching.
-  EXPECT_DOUBLE_EQ(thesis_deflection_m(f, 0.293, 0.0), 0.313 - 0.293);
+  EXPECT_DOUBLE_EQ(pacejka2006_deflection_m(f, 0.293, 0.0), 0.313 - 0.293);
   const double g = 0.1;
-  EXPECT_NEAR(thesis_deflection_m(f, 0.293, g), 0.02 * std::cos(g) + 0.15 * (1 - std::cos(g)),
+  EXPECT_NEAR(pacejka2006_deflection_m(f, 0.293, g), 0.02 * std::cos(g) + 0.15 * (1 - std::cos(g)),
               1e-15);
-  EXPECT_EQ(thesis_deflection_m(f, 0.4, 0.0), 0.0);
+  EXPECT_EQ(pacejka2006_deflection_m(f, 0.4, 0.0), 0.0);
   // A.5.63 at V_r = V_0: My = -Fz R0 q_sy1 pi/4, opposing forward rolling; odd in V_r.
-  const double my = thesis_rolling_resistance_Nm(f, 4000.0, 0.0, 16.67);
+  const double my = pacejka2006_rolling_resistance_Nm(f, 4000.0, 0.0, 16.67);
   EXPECT_NEAR(my, -4000.0 * 0.313 * 0.01 * std::numbers::pi / 4.0, 1e-12);
-  EXPECT_NEAR(thesis_rolling_resistance_Nm(f, 4000.0, 0.0, -16.67), -my, 1e-12);
-  EXPECT_EQ(thesis_rolling_resistance_Nm(f, 4000.0, 0.0, 0.0), 0.0);
+  EXPECT_NEAR(pacejka2006_rolling_resistance_Nm(f, 4000.0, 0.0, -16.67), -my, 1e-12);
+  EXPECT_EQ(pacejka2006_rolling_resistance_Nm(f, 4000.0, 0.0, 0.0), 0.0);
 }
 
-TEST(TireFile, SteadyStateModelSeesTheMappedParameters) {
-  const TireFile f = load_tire_file(thesis_path());
+TEST(Pacejka2006File, SteadyStateModelSeesTheMappedParameters) {
+  const Pacejka2006File f = load_pacejka2006_file(thesis_path());
   const MfModel m(f.params);
   // Linear vertical spring: Fz = p_z1 F_z0 / R_0 rho.
   MfVerticalInput vin;
