@@ -2,6 +2,7 @@
 // evaluator (the job MF users run most) and as force-slip plot data.
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -31,14 +32,20 @@ constexpr const char* kOutputColumns =
     "Fx_N,Fy_N,Mx_Nm,My_Nm,Mz_Nm,Re_m,rho_m,Rl_m,a_m,b_m,t_m,Mzr_Nm,mux,muy,Kxk_N,"
     "Kya_Nprad,Cx_Npm,Cy_Npm,Cz_Npm,sigmax_m,sigmay_m,omega_radps_used";
 
-// Steady-state evaluation of one point. For a .tire file M_y is the 2006 rolling
-// resistance (A.5.63), which MF 6.1 has no form for, exactly as the MF tyre on the rig
-// (magicformula/mf_tyre.cpp) computes it, so mf-eval and the rig agree on the same file.
-mf::MfOutput evaluate_point(const mf::MfModel& model, const mf::MfPropertyFile& f,
-                            const mf::MfInput& in, const mf::MfOptions& opt) {
-  mf::MfOutput r = model.evaluate(in, opt);
-  r.My_Nm = f.rolling_resistance_Nm(in.Fz_N, r.Fx_N, r.Re_m * r.omega_used_radps, r.My_Nm);
-  return r;
+// Steady-state evaluation of many points through the batch path. For a .tire file
+// M_y is the 2006 rolling resistance (A.5.63), which MF 6.1 has no form for, exactly as
+// the MF tyre on the rig (magicformula/mf_tyre.cpp) computes it, so mf-eval and the rig
+// agree on the same file.
+std::vector<mf::MfOutput> evaluate_points(const mf::MfModel& model, const mf::MfPropertyFile& f,
+                                          const std::vector<mf::MfInput>& in,
+                                          const mf::MfOptions& opt) {
+  std::vector<mf::MfOutput> out(in.size());
+  model.evaluate_batch(in.data(), in.size(), out.data(), opt);
+  for (std::size_t i = 0; i < in.size(); ++i) {
+    mf::MfOutput& r = out[i];
+    r.My_Nm = f.rolling_resistance_Nm(in[i].Fz_N, r.Fx_N, r.Re_m * r.omega_used_radps, r.My_Nm);
+  }
+  return out;
 }
 
 struct MfCommonArgs {
@@ -276,12 +283,13 @@ int run_eval(const MfCommonArgs& a, const std::string& input) {
   const Grid g = read_grid(input);
   std::string out = header_line();
   const std::size_t n = g.rows.size() / kNumInputs;
+  std::vector<mf::MfInput> points(n);
+  for (std::size_t i = 0; i < n; ++i) points[i] = input_of(&g.rows[i * kNumInputs]);
+  const std::vector<mf::MfOutput> results = evaluate_points(model, file, points, opt);
   out.reserve(out.size() + n * 400);
   for (std::size_t i = 0; i < n; ++i) {
-    const double* v = &g.rows[i * kNumInputs];
-    const mf::MfOutput r = evaluate_point(model, file, input_of(v), opt);
-    check_finite(r, input + ": data row " + std::to_string(i + 1));
-    append_row(out, v, r);
+    check_finite(results[i], input + ": data row " + std::to_string(i + 1));
+    append_row(out, &g.rows[i * kNumInputs], results[i]);
   }
   write_atomically(a.output, out);
   std::cerr << "mf-eval: " << n << " points, " << file.format_name() << " (" << a.tir << ") -> "
@@ -344,13 +352,22 @@ std::size_t append_curves(const std::string& path, const MfCommonArgs& a, const 
       if (!(hi > lo)) throw std::runtime_error("mf-curves: --to must be greater than --from");
       for (double fz : loads) {
         ++curves;
+        std::vector<double> rows(static_cast<std::size_t>(c.n) * kNumInputs);
+        std::vector<mf::MfInput> points(static_cast<std::size_t>(c.n));
         for (int i = 0; i < c.n; ++i) {
-          const double x = lo + (hi - lo) * i / (c.n - 1);
-          double v[kNumInputs] = {fz, c.kappa, c.alpha, c.gamma, c.phit, vx, pr, 0.0};
-          v[which] = x;
-          const mf::MfOutput r = evaluate_point(model, file, input_of(v), opt);
-          check_finite(r, "mf-curves: " + tyre + ": Fz " + fmt(fz) + ", " + sweep + " " + fmt(x));
-          append_row(out, v, r);
+          double* v = &rows[static_cast<std::size_t>(i) * kNumInputs];
+          const double init[kNumInputs] = {fz, c.kappa, c.alpha, c.gamma, c.phit, vx, pr, 0.0};
+          std::copy(init, init + kNumInputs, v);
+          v[which] = lo + (hi - lo) * i / (c.n - 1);
+          points[static_cast<std::size_t>(i)] = input_of(v);
+        }
+        const std::vector<mf::MfOutput> results = evaluate_points(model, file, points, opt);
+        for (int i = 0; i < c.n; ++i) {
+          const double* v = &rows[static_cast<std::size_t>(i) * kNumInputs];
+          check_finite(
+              results[static_cast<std::size_t>(i)],
+              "mf-curves: " + tyre + ": Fz " + fmt(fz) + ", " + sweep + " " + fmt(v[which]));
+          append_row(out, v, results[static_cast<std::size_t>(i)]);
           out.back() = ',';
           out += tyre + "," + sweep + "\n";
         }

@@ -11,11 +11,15 @@ add_library(bt_magicformula STATIC
   mf_stages_slip.cpp
   mf_stages_moments.cpp
   mf_vertical.cpp
+  mf_lane_math.cpp
+  mf_lane_math_avx2.cpp
   transient.cpp
   mf_tyre.cpp
 )
 target_link_libraries(bt_magicformula PUBLIC bt_options Eigen3::Eigen bt_integrators bt_contact
                       PRIVATE PkgConfig::SLEEF)
+# The AVX2 elementary functions, called only where the CPU has AVX2 and FMA.
+set_source_files_properties(mf_lane_math_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
 # The evaluation never reads errno: let the compiler inline sqrt and friends.
 target_compile_options(bt_magicformula PRIVATE -fno-math-errno)
 # `beamtire mf-fit`: the coefficient fit (Ceres) and the .tir writer.

@@ -36,7 +36,7 @@ EvalConfig make_config(const MfParams& p, const MfOptions& opt) {
 
 // Low-speed model and [*_RANGE] clamps of one point.
 template <int W>
-static void limit_point(const MfParams& p, EvalState<W>& s, int i) {
+static void limit_point(const MfParams& p, EvalState<W>& s, int i, double tan_alpha) {
   const double vxlow = p.VXLOW;
   const double Vx = s.Vx[i];
   if (std::abs(Vx) < vxlow) {
@@ -48,7 +48,7 @@ static void limit_point(const MfParams& p, EvalState<W>& s, int i) {
     s.smooth[i] = 0.5 * (1.0 - std::cos(kPi * r));
   }
   // Side slip fades when the whole contact speed is below VXLOW.
-  const double vsum = std::abs(Vx) + std::abs(std::tan(s.alpha[i]) * Vx);
+  const double vsum = std::abs(Vx) + std::abs(tan_alpha * Vx);
   if (vsum < vxlow) s.alpha[i] *= vsum / vxlow;
   s.alpha[i] = std::clamp(s.alpha[i], p.ALPMIN, p.ALPMAX);
   s.gamma[i] = std::clamp(s.gamma[i], p.CAMMIN, p.CAMMAX);
@@ -72,6 +72,9 @@ static void limit_point(const MfParams& p, EvalState<W>& s, int i) {
 template <int W>
 void inputs_and_limits(const MfParams& p, const EvalConfig& c, const MfInput* in, EvalState<W>& s) {
   const double ms = c.ms;
+  double raw_alpha[W], raw_tan[W];
+  for (int i = 0; i < W; ++i) raw_alpha[i] = ms * in[i].alpha_rad;
+  if (c.limits) lanes::tan<W>(raw_alpha, raw_tan);
   for (int i = 0; i < W; ++i) {
     const MfInput& x = in[i];
     s.Fz_in[i] = std::max(x.Fz_N, 0.0);
@@ -85,7 +88,7 @@ void inputs_and_limits(const MfParams& p, const EvalConfig& c, const MfInput* in
     s.press[i] = x.p_Pa > 0.0 ? x.p_Pa : p.INFLPRES;
     s.Fz[i] = s.Fz_mz[i] = s.Fz_mx[i] = s.Fz_my[i] = s.Fz_in[i];
     s.smooth[i] = 1.0;
-    if (c.limits) limit_point(p, s, i);
+    if (c.limits) limit_point(p, s, i, raw_tan[i]);
     // The turn-slip input is per unit forward distance (-psi_dot/Vx); the equations
     // take it per unit contact speed, -psi_dot/Vc = phit cos(alpha).
     if (s.phit[i] != 0.0) s.phit[i] *= std::cos(s.alpha[i]);

@@ -483,3 +483,34 @@ TEST(MfGeometry, RollingRadiusAndOmegaEstimate) {
 
 }  // namespace
 }  // namespace bt::mf
+
+namespace bt::mf {
+namespace {
+
+// One rolling-radius law: the public effective_rolling_radius_m is the evaluation's
+// R_e (given spin) at every load, and above FZMAX it stays at its FZMAX value (the
+// evaluation clamps the load there) instead of falling without bound.
+TEST(MfRollingRadius, PublicLawIsTheEvaluationsAndStaysPositiveAboveFzmax) {
+  for (const std::string& f : all_files()) {
+    const MfModel m(load_tir(f));
+    const MfParams& p = m.params();
+    const double omega = 50.0;
+    for (double fz : {0.0, 0.5 * p.FNOMIN, p.FNOMIN, 2.0 * p.FNOMIN, 50.0 * p.FNOMIN}) {
+      MfInput in = point(fz, 0.0, 0.0);
+      in.omega_radps = omega;
+      EXPECT_DOUBLE_EQ(m.effective_rolling_radius_m(fz, omega), m.evaluate(in).Re_m) << f << fz;
+    }
+    if (std::isfinite(p.FZMAX)) {
+      const double at_max = m.effective_rolling_radius_m(p.FZMAX, omega);
+      EXPECT_EQ(m.effective_rolling_radius_m(100.0 * p.FZMAX, omega), at_max) << f;
+      EXPECT_GT(m.effective_rolling_radius_m(100.0 * p.FZMAX, omega), 0.0) << f;
+      // Below FZMAX the radius still falls with load (the law is not clamped there).
+      EXPECT_LT(m.effective_rolling_radius_m(0.9 * p.FZMAX, omega),
+                m.effective_rolling_radius_m(0.5 * p.FZMAX, omega))
+          << f;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace bt::mf
