@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "engine/cli_commands.h"
+#include "magicformula/mf_diagnose.h"
 #include "magicformula/mf_model.h"
 #include "magicformula/mf_property_file.h"
 #include "magicformula/mf_tir_reader.h"
@@ -55,6 +56,7 @@ struct MfCommonArgs {
   bool turn_slip = false;
   bool no_limits = false;
   bool book_slip = false;
+  bool strict = false;
   std::string side = "file";
 };
 
@@ -87,6 +89,9 @@ void add_common(CLI::App* cmd, MfCommonArgs& a, bool several = false) {
   cmd->add_flag("--no-limits", a.no_limits,
                 "Do not clamp inputs to the file's [*_RANGE] limits, no E <= 1, no "
                 "low-speed model");
+  cmd->add_flag("--strict", a.strict,
+                "Refuse a .tir file that leaves out force or moment coefficients its FITTYP "
+                "needs (exit 2); without it they are listed on stderr and defaulted");
   cmd->add_flag("--book-slip", a.book_slip,
                 "Use alpha* = tan(alpha), gamma* = sin(gamma) (Pacejka 2012) instead of the "
                 "angles (TNO)");
@@ -269,15 +274,31 @@ mf::MfInput input_of(const double* v) {
   return in;
 }
 
-void check_finite(const mf::MfOutput& r, const std::string& where) {
+// A non-finite result stops the command; the message names the row (where) and, from
+// the stage values of the evaluation, the quantity and the inputs or coefficients that
+// made it non-finite.
+void check_finite(const mf::MfOutput& r, const std::string& where, const mf::MfModel& model,
+                  const mf::MfInput& in, const mf::MfOptions& opt) {
+  const char* names[] = {"Fx_N", "Fy_N", "Mx_Nm", "My_Nm", "Mz_Nm", "Re_m", "rho_m", "Rl_m"};
   const double vals[] = {r.Fx_N, r.Fy_N, r.Mx_Nm, r.My_Nm, r.Mz_Nm, r.Re_m, r.rho_m, r.Rl_m};
-  for (double v : vals) {
-    if (!std::isfinite(v)) throw std::runtime_error(where + ": non-finite result");
+  for (int k = 0; k < 8; ++k) {
+    if (std::isfinite(vals[k])) continue;
+    throw std::runtime_error(where + ": non-finite result (" + names[k] + " = " + fmt(vals[k]) +
+                             "): " + mf::explain_non_finite(model, in, opt));
   }
 }
 
+// Loads a property file and lists on stderr, once, the coefficients it leaves at their
+// defaults (refused instead with --strict).
+mf::MfPropertyFile load_reported(const std::string& path, bool strict) {
+  mf::MfPropertyFile f = mf::load_property_file(path, strict);
+  const std::string report = mf::defaulted_coefficients_report(f.params);
+  if (!report.empty()) std::cerr << "beamtire: warning: " << report << "\n";
+  return f;
+}
+
 int run_eval(const MfCommonArgs& a, const std::string& input) {
-  const mf::MfPropertyFile file = mf::load_property_file(a.tir);
+  const mf::MfPropertyFile file = load_reported(a.tir, a.strict);
   const mf::MfModel model(file.params);
   const mf::MfOptions opt = options_of(a);
   const Grid g = read_grid(input);
@@ -288,7 +309,7 @@ int run_eval(const MfCommonArgs& a, const std::string& input) {
   const std::vector<mf::MfOutput> results = evaluate_points(model, file, points, opt);
   out.reserve(out.size() + n * 400);
   for (std::size_t i = 0; i < n; ++i) {
-    check_finite(results[i], input + ": data row " + std::to_string(i + 1));
+    check_finite(results[i], input + ": data row " + std::to_string(i + 1), model, points[i], opt);
     append_row(out, &g.rows[i * kNumInputs], results[i]);
   }
   write_atomically(a.output, out);
@@ -311,7 +332,7 @@ struct CurveArgs {
 // the mf-eval columns and then tyre (file name without folder) and sweep.
 std::size_t append_curves(const std::string& path, const MfCommonArgs& a, const CurveArgs& c,
                           std::string& out) {
-  const mf::MfPropertyFile file = mf::load_property_file(path);
+  const mf::MfPropertyFile file = load_reported(path, a.strict);
   const mf::MfModel model(file.params);
   const mf::MfParams& p = model.params();
   const mf::MfOptions opt = options_of(a);
@@ -366,7 +387,8 @@ std::size_t append_curves(const std::string& path, const MfCommonArgs& a, const 
           const double* v = &rows[static_cast<std::size_t>(i) * kNumInputs];
           check_finite(
               results[static_cast<std::size_t>(i)],
-              "mf-curves: " + tyre + ": Fz " + fmt(fz) + ", " + sweep + " " + fmt(v[which]));
+              "mf-curves: " + tyre + ": Fz " + fmt(fz) + ", " + sweep + " " + fmt(v[which]), model,
+              points[static_cast<std::size_t>(i)], opt);
           append_row(out, v, results[static_cast<std::size_t>(i)]);
           out.back() = ',';
           out += tyre + "," + sweep + "\n";

@@ -112,6 +112,11 @@ toml::table run_json(const RunRecord& r) {
     const Simulation& s = *r.sim;
     t.insert("steps_planned", s.total_steps());
     t.insert("tyre", s.tyre().name());
+    if (const auto defaulted = s.tyre().defaulted_coefficients(); !defaulted.empty()) {
+      toml::array a;
+      for (const std::string& d : defaulted) a.push_back(d);
+      t.insert("tyre_defaulted_coefficients", std::move(a));
+    }
     t.insert("ground", s.ground().describe());
     t.insert("initial_height_m", s.initial_height_m());
     const StageTimes st = s.times();

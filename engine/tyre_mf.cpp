@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <iostream>
+#include <mutex>
+#include <set>
 #include <stdexcept>
 #include <utility>
 
@@ -20,6 +23,17 @@ mf::MfWheelPose pose_of(const RimState& rim) {
   p.omega_radps = rim.omega_radps;
   p.yaw_rad = rim.yaw_rad;
   return p;
+}
+
+// The coefficients a file leaves at their defaults go to stderr once per file and
+// process (a sweep or slip sweep builds the tyre many times), and into run.json.
+void report_defaulted_once(const mf::MfParams& p) {
+  const std::string report = mf::defaulted_coefficients_report(p);
+  if (report.empty()) return;
+  static std::mutex mutex;
+  static std::set<std::string> reported;
+  const std::lock_guard<std::mutex> lock(mutex);
+  if (reported.insert(p.source_file).second) std::cerr << "beamtire: warning: " << report << "\n";
 }
 
 mf::MfStep step_of(const StepContext& ctx) {
@@ -47,12 +61,15 @@ std::unique_ptr<TyreModel> make_mf_tyre(SectionReader& tyre, const TyreBuildCont
             : mount == "right" ? mf::MfOptions::Mount::kRight
                                : mf::MfOptions::Mount::kAsFile;
 
+  // strict_tir: refuse a .tir that leaves out coefficients its FITTYP needs.
+  const bool strict = tyre.boolean("strict_tir", false);
   mf::MfPropertyFile loaded;
   try {
-    loaded = mf::load_property_file(property_file);
+    loaded = mf::load_property_file(property_file, strict);
   } catch (const std::exception& e) {
     tyre.fail("property_file", e.what());
   }
+  report_defaulted_once(loaded.params);
   mf::MfParams& params = loaded.params;
 
   // Relaxation: the scenario's `transient` when given, else the dynamics digit of the
@@ -122,6 +139,13 @@ void MfTyreModel::evaluate(const RimState& rim, const contact::Ground& ground,
   out.loaded_radius_m = r.loaded_radius_m;
   out.in_contact = r.in_contact;
   if (jac != nullptr) *jac = TyreJacobian{};  // valid = false: finite differences
+}
+
+std::vector<std::string> MfTyreModel::defaulted_coefficients() const {
+  const mf::MfParams& p = tyre_.file().params;
+  std::vector<std::string> v = p.defaulted_required;
+  v.insert(v.end(), p.defaulted_other.begin(), p.defaulted_other.end());
+  return v;
 }
 
 void MfTyreModel::commit(const RimState& rim, const contact::Ground& ground,

@@ -8,6 +8,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "engine/scenario_reader.h"
 #include "engine/tyre_factory.h"
@@ -30,6 +31,7 @@ class MfTyreModel final : public TyreModel {
   void evaluate(const RimState& rim, const contact::Ground& ground, const StepContext& ctx,
                 TyreOutput& out, TyreJacobian* jac) override;
   void commit(const RimState& rim, const contact::Ground& ground, const StepContext& ctx) override;
+  std::vector<std::string> defaulted_coefficients() const override;
 
   const mf::MfTyre& tyre() const { return tyre_; }
   const mf::MfModel& model() const { return tyre_.model(); }

@@ -124,6 +124,10 @@ class TyreModel {
   // Wall time per internal stage of the model (name, seconds), summed over every
   // evaluation since construction; empty for models without stages.
   virtual std::vector<std::pair<std::string, double>> stage_seconds() const { return {}; }
+
+  // Coefficients of the model's property file left at their defaults ("[SECTION] KEY =
+  // value", for run.json); empty for models without a property file.
+  virtual std::vector<std::string> defaulted_coefficients() const { return {}; }
 };
 
 }  // namespace bt::engine

@@ -2,6 +2,8 @@
 // default (the initializer in mf_params.h) and its physical dimension for [UNITS].
 #include "magicformula/mf_params.h"
 
+#include <initializer_list>
+
 namespace bt::mf {
 
 const std::vector<MfFieldInfo>& MfParams::fields() {
@@ -305,6 +307,82 @@ double* MfParams::find(std::string_view name) {
     if (name == f.name) return &(this->*(f.field));
   }
   return nullptr;
+}
+
+namespace {
+
+bool one_of(std::string_view name, std::initializer_list<std::string_view> names) {
+  for (std::string_view n : names) {
+    if (name == n) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+MfCoefficientUse coefficient_use(const MfFieldInfo& f, MfVersion v) {
+  const std::string_view sec = f.section, key = f.name;
+  const bool v52 = v == MfVersion::kMf52;
+  // Terms of one family only: the 5.2 relaxation lengths and camber shift, and the 6.x
+  // pressure, camber-stiffness and extra moment terms.
+  const bool only52 = one_of(key, {"PHY3", "PTX1", "PTX2", "PTX3", "PTY1", "PTY2", "LGAX", "LGAY",
+                                   "LGAZ", "Q_A1", "Q_A2"});
+  const bool only6 = one_of(
+      key, {"PEY5",  "PKY4",  "PKY5",  "PKY6",  "PKY7",  "PPMX1", "PPX1", "PPX2",  "PPX3",  "PPX4",
+            "PPY1",  "PPY2",  "PPY3",  "PPY4",  "PPY5",  "PPZ1",  "PPZ2", "QDZ10", "QDZ11", "QSX10",
+            "QSX11", "QSX12", "QSX13", "QSX14", "QSX4",  "QSX5",  "QSX6", "QSX7",  "QSX8",  "QSX9",
+            "QSY5",  "QSY6",  "QSY7",  "QSY8",  "RBX3",  "RBY4",  "PFZ1", "PCFX1", "PCFX2", "PCFX3",
+            "PCFY1", "PCFY2", "PCFY3", "Q_RA1", "Q_RA2", "Q_RB1", "Q_RB2"});
+  const bool only62 =
+      one_of(key, {"Q_FCY2", "Q_CAM1", "Q_CAM2", "Q_CAM3", "Q_FYS1", "Q_FYS2", "Q_FYS3"});
+  if ((v52 && (only6 || only62)) || (!v52 && only52) || (v == MfVersion::kMf61 && only62)) {
+    return MfCoefficientUse::unused;
+  }
+  if (one_of(sec, {"LONGITUDINAL_COEFFICIENTS", "LATERAL_COEFFICIENTS", "ALIGNING_COEFFICIENTS",
+                   "OVERTURNING_COEFFICIENTS", "ROLLING_COEFFICIENTS"})) {
+    // QTZ1, MBELT: gyroscopic moment of MF-Swift, not part of a steady-state evaluation;
+    // QBZ6: the book's (4.E40) gamma^2 term of Bt, which the TNO form (A58) has not.
+    return one_of(key, {"QTZ1", "MBELT", "QBZ6"}) ? MfCoefficientUse::unused
+                                                  : MfCoefficientUse::required;
+  }
+  if (one_of(sec, {"SCALING_COEFFICIENTS", "TURNSLIP_COEFFICIENTS"})) {
+    return one_of(key, {"LGYR", "LCZ"}) ? MfCoefficientUse::unused : MfCoefficientUse::other;
+  }
+  if (one_of(key, {"BREFF",
+                   "DREFF",
+                   "FREFF",
+                   "Q_RE0",
+                   "Q_V1",
+                   "Q_V2",
+                   "Q_FZ1",
+                   "Q_FZ2",
+                   "Q_FCX",
+                   "Q_FCY",
+                   "PFZ1",
+                   "Q_FCY2",
+                   "Q_CAM1",
+                   "Q_CAM2",
+                   "Q_CAM3",
+                   "Q_FYS1",
+                   "Q_FYS2",
+                   "Q_FYS3",
+                   "LONGITUDINAL_STIFFNESS",
+                   "LATERAL_STIFFNESS",
+                   "PCFX1",
+                   "PCFX2",
+                   "PCFX3",
+                   "PCFY1",
+                   "PCFY2",
+                   "PCFY3",
+                   "Q_RA1",
+                   "Q_RA2",
+                   "Q_RB1",
+                   "Q_RB2",
+                   "Q_A1",
+                   "Q_A2"})) {
+    return MfCoefficientUse::other;
+  }
+  return MfCoefficientUse::unused;
 }
 
 const char* version_name(MfVersion v) {

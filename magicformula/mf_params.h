@@ -216,6 +216,15 @@ struct MfParams {
   double PECP1 = 0.5, PECP2 = 0, QDTP1 = 10, QCRP1 = 0.2, QCRP2 = 0.1, QBRP1 = 0.1;
   double QDRP1 = 1, QDRP2 = 0;
 
+  // Coefficients the .tir file did not give although the file's version evaluates
+  // them, as "[SECTION] KEY = default" (filled by params_from_tir, in field order).
+  // defaulted_required: the force and moment coefficients of the version's equations
+  // (a file missing one is refused in strict mode); defaulted_other: the vertical,
+  // structural, contact-patch, scaling and turn-slip coefficients, whose defaults are
+  // the neutral MF-Tyre values.
+  std::vector<std::string> defaulted_required;
+  std::vector<std::string> defaulted_other;
+
   // Every numeric coefficient above, with its section, default and dimension.
   static const std::vector<MfFieldInfo>& fields();
   // Lookup by TNO name (nullptr when unknown), e.g. p.find("PKY1").
@@ -226,6 +235,10 @@ struct MfParams {
   double nominal_load_N() const { return FNOMIN * LFZO; }  // Fz0' = LFZO * FNOMIN
   bool has_pressure_model() const { return version != MfVersion::kMf52; }
 };
+
+// How a version's equations use a coefficient (see MfParams::defaulted_required).
+enum class MfCoefficientUse { required, other, unused };
+MfCoefficientUse coefficient_use(const MfFieldInfo& f, MfVersion v);
 
 // Human-readable version label ("MF 5.2 / PAC2002", "MF 6.1", "MF 6.2").
 const char* version_name(MfVersion v);

@@ -28,6 +28,13 @@ struct MfPropertyFile {
 };
 
 // Loads and checks a .tir or .tire file; throws TirError ("file:line: key: what").
-MfPropertyFile load_property_file(const std::string& path);
+// strict: also refuse a .tir file that leaves out force or moment coefficients its
+// FITTYP evaluates (MfParams::defaulted_required), naming the file and the keys.
+MfPropertyFile load_property_file(const std::string& path, bool strict = false);
+
+// One line listing the coefficients the file left at their defaults ("" when none):
+// "FILE: N coefficient(s) its MF 6.1 equations use are not in the file, defaults
+// used: [LONGITUDINAL_COEFFICIENTS] PCX1 = 0, ...; and the neutral defaults of: ...".
+std::string defaulted_coefficients_report(const MfParams& p);
 
 }  // namespace bt::mf

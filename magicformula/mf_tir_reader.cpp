@@ -1,6 +1,8 @@
 // TeimOrbit (.tir) parsing and interpretation into MfParams.
 #include "magicformula/mf_tir_reader.h"
 
+#include <cstdio>
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -475,7 +477,16 @@ MfParams params_from_tir(const TirDocument& doc) {
   for (const auto& f : MfParams::fields()) {
     std::string in;
     const TirValue* v = lookup(doc, f.section, f.name, &in);
-    if (!v) continue;
+    if (!v) {
+      const MfCoefficientUse use = coefficient_use(f, p.version);
+      if (use != MfCoefficientUse::unused) {
+        char value[32];
+        std::snprintf(value, sizeof value, "%g", f.default_value);
+        (use == MfCoefficientUse::required ? p.defaulted_required : p.defaulted_other)
+            .push_back(std::string("[") + f.section + "] " + f.name + " = " + value);
+      }
+      continue;
+    }
     p.*(f.field) = number_of(doc, in, f.name, *v) * dimension_factor(u, f.dimension);
   }
   // PAC2002 names for the pressures.

@@ -263,3 +263,89 @@ TEST_F(MfCli, CurvesCompareSeveralTyresAndPressures) {
 
 }  // namespace
 }  // namespace bt::mf
+
+namespace bt::mf {
+namespace {
+
+// The MF 6.1 example file without PCX1 and PDX1 (the longitudinal shape and peak).
+std::string tir_without_pcx1_pdx1(const fs::path& dir) {
+  std::ifstream in(src_dir() + "/examples/tir/MagicFormula61_Parameters.tir");
+  std::ostringstream out;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("PCX1 ", 0) == 0 || line.rfind("PDX1 ", 0) == 0) continue;
+    out << line << "\n";
+  }
+  const fs::path p = dir / "no_pcx1_pdx1.tir";
+  std::ofstream(p) << out.str();
+  return p.string();
+}
+
+TEST_F(MfCli, DefaultedCoefficientsAreListedAndRefusedWhenStrict) {
+  const std::string grid = src_dir() + "/examples/mf_grid.csv";
+  const fs::path out = dir_ / "out.csv";
+  // The complete example file: no force or moment coefficient defaulted.
+  CliResult r = run("mf-eval " + tir_ + " -i " + grid + " -o " + out.string() + " --strict");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.err.find("force/moment coefficient"), std::string::npos) << r.err;
+  fs::remove(out);
+  const std::string tir = tir_without_pcx1_pdx1(dir_);
+  // Listed on stderr (once), evaluated with the defaults.
+  r = run("mf-eval " + tir + " -i " + grid + " -o " + out.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find(tir + ": 2 force/moment coefficient(s) of its FITTYP 61 (MF 6.1) "
+                             "equations are not in the file, defaults used: "
+                             "[LONGITUDINAL_COEFFICIENTS] PCX1 = 0, [LONGITUDINAL_COEFFICIENTS] "
+                             "PDX1 = 0"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(r.err.find("PCX1"), r.err.rfind("PCX1")) << "listed more than once: " << r.err;
+  EXPECT_TRUE(fs::exists(out));
+  fs::remove(out);
+  // Strict: refused with the file and the keys, exit 2, no output.
+  r = run("mf-eval " + tir + " -i " + grid + " -o " + out.string() + " --strict");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find(tir + ": strict: 2 coefficient(s) that FITTYP 61 (MF 6.1) needs are "
+                             "missing: [LONGITUDINAL_COEFFICIENTS] PCX1 = 0, "
+                             "[LONGITUDINAL_COEFFICIENTS] PDX1 = 0"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST_F(MfCli, NonFiniteResultNamesTheRowAndTheCoefficientOrInput) {
+  const fs::path grid = dir_ / "grid.csv";
+  const fs::path out = dir_ / "out.csv";
+  std::ofstream(grid) << "Fz_N,kappa,alpha_rad,gamma_rad,phit_1pm,Vx_mps,p_Pa,omega_radps\n"
+                      << "4000,0.05,0.02,0,0,16,0,0\n"
+                      << "4000,0.05,0.02,0,0,16,0,1e200\n";
+  // A spin rate far beyond anything physical: the free radius overflows.
+  CliResult r = run("mf-eval " + tir_ + " -i " + grid.string() + " -o " + out.string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("grid.csv: data row 2: non-finite result"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("stage 'spin and rolling radius'"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("input omega_radps = 1e+200 (finite at 0)"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+  // A coefficient that overflows the rolling resistance moment.
+  std::ifstream in(tir_);
+  std::ostringstream text;
+  std::string line;
+  while (std::getline(in, line)) {
+    text << (line.rfind("QSY1 ", 0) == 0 ? std::string("QSY1 = 1e308") : line) << "\n";
+  }
+  const fs::path tir = dir_ / "huge_qsy1.tir";
+  std::ofstream(tir) << text.str();
+  r = run("mf-eval " + tir.string() + " -i " + grid.string() + " -o " + out.string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("grid.csv: data row 1: non-finite result (My_Nm = -inf)"), std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("stage 'overturning and rolling moments' gave My = -inf"), std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("[ROLLING_COEFFICIENTS] QSY1 = 1e+308 (finite at its default 0)"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+}  // namespace
+}  // namespace bt::mf

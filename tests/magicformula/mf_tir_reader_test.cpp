@@ -7,8 +7,13 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <numbers>
+#include <sstream>
 #include <string>
+#include <vector>
+
+#include "magicformula/mf_model.h"
 
 namespace bt::mf {
 namespace {
@@ -180,6 +185,43 @@ TEST(TirReader, MalformedFilesNameFileLineAndKey) {
   } catch (const TirError& e) {
     EXPECT_EQ(std::string(e.what()), "/nonexistent/x.tir: cannot open tyre property file");
   }
+}
+
+}  // namespace
+}  // namespace bt::mf
+
+namespace bt::mf {
+namespace {
+
+// Which absent coefficients are listed: the reference files of each version give every
+// force and moment coefficient their equations use; a file without PCX1/PDX1 lists
+// exactly those; a PAC2002 file missing nine lists those nine.
+TEST(MfTirDefaults, ListsTheForceAndMomentCoefficientsAFileLeavesOut) {
+  const std::string dir = std::string(BT_SOURCE_DIR) + "/examples/tir/";
+  for (const char* f : {"MagicFormula61_Parameters.tir", "MagicFormula62_Parameters.tir",
+                        "MagicFormula52_Parameters.tir", "chrono_HMMWV_Pac02Tire.tir"}) {
+    EXPECT_TRUE(load_tir(dir + f).defaulted_required.empty()) << f;
+  }
+  const MfParams trunk = load_tir(dir + "chrono_335_65R22_5_G275MSA_60psi.tir");
+  EXPECT_EQ(trunk.defaulted_required.size(), 9u);
+  std::ifstream in(dir + "MagicFormula61_Parameters.tir");
+  std::ostringstream text;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("PCX1 ", 0) != 0 && line.rfind("PDX1 ", 0) != 0) text << line << "\n";
+  }
+  const MfParams p = params_from_tir(parse_tir_text(text.str(), "cut.tir"));
+  EXPECT_EQ(p.defaulted_required,
+            (std::vector<std::string>{"[LONGITUDINAL_COEFFICIENTS] PCX1 = 0",
+                                      "[LONGITUDINAL_COEFFICIENTS] PDX1 = 0"}));
+  // What those defaults do: F_x at nominal load collapses (why strict mode exists).
+  MfInput nominal;
+  nominal.Fz_N = p.FNOMIN;
+  nominal.kappa = 0.1;
+  nominal.Vx_mps = 16.7;
+  const double full =
+      MfModel(load_tir(dir + "MagicFormula61_Parameters.tir")).evaluate(nominal).Fx_N;
+  EXPECT_LT(std::abs(MfModel(p).evaluate(nominal).Fx_N), 0.1 * std::abs(full));
 }
 
 }  // namespace

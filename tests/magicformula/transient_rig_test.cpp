@@ -262,5 +262,43 @@ TEST(MfTyreOnRig, UseModeDynamicsDigitChoosesTransient) {
   }
 }
 
+// [tyre] strict_tir: a .tir file without PCX1 and PDX1 is refused under property_file
+// with the keys named; without it the tyre runs and reports them for run.json.
+TEST(MfTyreOnRig, StrictTirRefusesAFileMissingCoefficients) {
+  std::ifstream in(std::string(BT_SOURCE_DIR) + "/examples/tir/MagicFormula61_Parameters.tir");
+  std::ostringstream text;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("PCX1 ", 0) != 0 && line.rfind("PDX1 ", 0) != 0) text << line << "\n";
+  }
+  const std::string tmp = ::testing::TempDir() + "/no_pcx1.tir";
+  std::ofstream(tmp) << text.str();
+  auto doc_with = [&](const std::string& extra) {
+    return ScenarioDocument::from_string(
+        "[scenario]\nkind = \"drop\"\nduration_s = 0.01\n[tyre]\nmodel = \"magic_formula\"\n"
+        "property_file = \"" +
+            tmp + "\"\n" + extra + "\n[ground]\ntype = \"plane\"\n",
+        "strict.toml");
+  };
+  {
+    ScenarioDocument doc = doc_with("");
+    Simulation sim(doc);
+    const std::vector<std::string> d = sim.tyre().defaulted_coefficients();
+    ASSERT_GE(d.size(), 2u);
+    EXPECT_EQ(d[0], "[LONGITUDINAL_COEFFICIENTS] PCX1 = 0");
+    EXPECT_EQ(d[1], "[LONGITUDINAL_COEFFICIENTS] PDX1 = 0");
+  }
+  try {
+    ScenarioDocument doc = doc_with("strict_tir = true");
+    Simulation sim(doc);
+    ADD_FAILURE() << "no error";
+  } catch (const ScenarioError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("property_file"), std::string::npos) << m;
+    EXPECT_NE(m.find("no_pcx1.tir: strict: 2 coefficient(s)"), std::string::npos) << m;
+    EXPECT_NE(m.find("PCX1 = 0, [LONGITUDINAL_COEFFICIENTS] PDX1 = 0"), std::string::npos) << m;
+  }
+}
+
 }  // namespace
 }  // namespace bt::engine
