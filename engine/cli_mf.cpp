@@ -18,6 +18,7 @@
 
 #include "engine/cli_commands.h"
 #include "magicformula/mf_diagnose.h"
+#include "magicformula/mf_input_grid.h"
 #include "magicformula/mf_model.h"
 #include "magicformula/mf_property_file.h"
 #include "magicformula/mf_tir_reader.h"
@@ -25,10 +26,7 @@
 namespace bt::engine {
 namespace {
 
-// Input columns, in the order of the established MF evaluators.
-constexpr const char* kInputColumns[] = {"Fz_N",     "kappa",  "alpha_rad", "gamma_rad",
-                                         "phit_1pm", "Vx_mps", "p_Pa",      "omega_radps"};
-constexpr int kNumInputs = 8;
+constexpr int kNumInputs = mf::kMfGridColumns;
 constexpr const char* kOutputColumns =
     "Fx_N,Fy_N,Mx_Nm,My_Nm,Mz_Nm,Re_m,rho_m,Rl_m,a_m,b_m,t_m,Mzr_Nm,mux,muy,Kxk_N,"
     "Kya_Nprad,Cx_Npm,Cy_Npm,Cz_Npm,sigmax_m,sigmay_m,omega_radps_used";
@@ -65,8 +63,8 @@ mf::MfOptions options_of(const MfCommonArgs& a) {
   o.turn_slip = a.turn_slip;
   o.limits = !a.no_limits;
   o.book_slip = a.book_slip;
-  if (a.side == "left") o.mount = mf::MfOptions::Mount::kLeft;
-  if (a.side == "right") o.mount = mf::MfOptions::Mount::kRight;
+  if (a.side == "left") o.mount = mf::MfOptions::Mount::left;
+  if (a.side == "right") o.mount = mf::MfOptions::Mount::right;
   return o;
 }
 
@@ -133,7 +131,7 @@ void append_row(std::string& out, const double* inputs, const mf::MfOutput& r) {
 
 std::string header_line() {
   std::string h;
-  for (const char* c : kInputColumns) {
+  for (const char* c : mf::kMfGridColumnNames) {
     h += c;
     h += ',';
   }
@@ -169,111 +167,6 @@ void write_atomically(const std::string& path, const std::string& text) {
   }
 }
 
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r");
-  if (b == std::string::npos) return {};
-  const auto e = s.find_last_not_of(" \t\r");
-  return s.substr(b, e - b + 1);
-}
-
-std::vector<std::string> split_csv(const std::string& line) {
-  std::vector<std::string> cells;
-  std::string cell;
-  std::istringstream is(line);
-  while (std::getline(is, cell, ',')) cells.push_back(trim(cell));
-  if (!line.empty() && line.back() == ',') cells.push_back("");
-  return cells;
-}
-
-struct Grid {
-  std::vector<double> rows;  // kNumInputs values per row, in kInputColumns order
-};
-
-// Reads the grid; the header names the columns (any order, all eight required).
-Grid read_grid(const std::string& path) {
-  std::ifstream f(path);
-  if (!f) throw std::runtime_error(path + ": cannot open input grid");
-  std::string line;
-  int line_no = 0;
-  int col_of[kNumInputs];
-  bool have_header = false;
-  std::size_t ncols = 0;
-  Grid g;
-  while (std::getline(f, line)) {
-    ++line_no;
-    const std::string t = trim(line);
-    if (t.empty() || t.front() == '#') continue;
-    const auto cells = split_csv(t);
-    if (!have_header) {
-      ncols = cells.size();
-      for (int k = 0; k < kNumInputs; ++k) col_of[k] = -1;
-      for (std::size_t c = 0; c < cells.size(); ++c) {
-        int k = 0;
-        while (k < kNumInputs && cells[c] != kInputColumns[k]) ++k;
-        if (k == kNumInputs) {
-          throw std::runtime_error(path + ":" + std::to_string(line_no) + ":" +
-                                   std::to_string(c + 1) + ": unknown column '" + cells[c] +
-                                   "' (expected " + header_line().substr(0, 63) + ")");
-        }
-        if (col_of[k] >= 0) {
-          throw std::runtime_error(path + ":" + std::to_string(line_no) + ":" +
-                                   std::to_string(c + 1) + ": duplicate column '" + cells[c] + "'");
-        }
-        col_of[k] = static_cast<int>(c);
-      }
-      for (int k = 0; k < kNumInputs; ++k) {
-        if (col_of[k] < 0) {
-          throw std::runtime_error(path + ":" + std::to_string(line_no) + ": missing column '" +
-                                   kInputColumns[k] + "'");
-        }
-      }
-      have_header = true;
-      continue;
-    }
-    if (cells.size() != ncols) {
-      throw std::runtime_error(path + ":" + std::to_string(line_no) + ": expected " +
-                               std::to_string(ncols) + " columns, found " +
-                               std::to_string(cells.size()));
-    }
-    for (int k = 0; k < kNumInputs; ++k) {
-      const std::string& cell = cells[static_cast<std::size_t>(col_of[k])];
-      char* end = nullptr;
-      const double v = std::strtod(cell.c_str(), &end);
-      if (cell.empty() || end != cell.c_str() + cell.size() || !std::isfinite(v)) {
-        throw std::runtime_error(path + ":" + std::to_string(line_no) + ":" +
-                                 std::to_string(col_of[k] + 1) + ": column '" + kInputColumns[k] +
-                                 "': expected a finite number, got '" + cell + "'");
-      }
-      if (k == 0 && v < 0.0) {
-        throw std::runtime_error(path + ":" + std::to_string(line_no) + ":" +
-                                 std::to_string(col_of[k] + 1) +
-                                 ": column 'Fz_N': must be >= 0, got '" + cell + "'");
-      }
-      if (k == 6 && v < 0.0) {
-        throw std::runtime_error(
-            path + ":" + std::to_string(line_no) + ":" + std::to_string(col_of[k] + 1) +
-            ": column 'p_Pa': must be >= 0 (0 = file's INFLPRES), got '" + cell + "'");
-      }
-      g.rows.push_back(v);
-    }
-  }
-  if (!have_header) throw std::runtime_error(path + ": empty input grid (no header line)");
-  return g;
-}
-
-mf::MfInput input_of(const double* v) {
-  mf::MfInput in;
-  in.Fz_N = v[0];
-  in.kappa = v[1];
-  in.alpha_rad = v[2];
-  in.gamma_rad = v[3];
-  in.phit_1pm = v[4];
-  in.Vx_mps = v[5];
-  in.p_Pa = v[6];
-  in.omega_radps = v[7];
-  return in;
-}
-
 // A non-finite result stops the command; the message names the row (where) and, from
 // the stage values of the evaluation, the quantity and the inputs or coefficients that
 // made it non-finite.
@@ -301,11 +194,11 @@ int run_eval(const MfCommonArgs& a, const std::string& input) {
   const mf::MfPropertyFile file = load_reported(a.tir, a.strict);
   const mf::MfModel model(file.params);
   const mf::MfOptions opt = options_of(a);
-  const Grid g = read_grid(input);
+  const mf::MfInputGrid g = mf::read_input_grid(input);
   std::string out = header_line();
   const std::size_t n = g.rows.size() / kNumInputs;
   std::vector<mf::MfInput> points(n);
-  for (std::size_t i = 0; i < n; ++i) points[i] = input_of(&g.rows[i * kNumInputs]);
+  for (std::size_t i = 0; i < n; ++i) points[i] = g.input(i);
   const std::vector<mf::MfOutput> results = evaluate_points(model, file, points, opt);
   out.reserve(out.size() + n * 400);
   for (std::size_t i = 0; i < n; ++i) {
@@ -380,7 +273,7 @@ std::size_t append_curves(const std::string& path, const MfCommonArgs& a, const 
           const double init[kNumInputs] = {fz, c.kappa, c.alpha, c.gamma, c.phit, vx, pr, 0.0};
           std::copy(init, init + kNumInputs, v);
           v[which] = lo + (hi - lo) * i / (c.n - 1);
-          points[static_cast<std::size_t>(i)] = input_of(v);
+          points[static_cast<std::size_t>(i)] = mf::input_of_row(v);
         }
         const std::vector<mf::MfOutput> results = evaluate_points(model, file, points, opt);
         for (int i = 0; i < c.n; ++i) {

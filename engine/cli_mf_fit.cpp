@@ -283,9 +283,9 @@ struct FitArgs {
 };
 
 int run_fit(const FitArgs& a) {
-  const mf::MfVersion version = a.version == "52"   ? mf::MfVersion::kMf52
-                                : a.version == "61" ? mf::MfVersion::kMf61
-                                                    : mf::MfVersion::kMf62;
+  const mf::MfVersion version = a.version == "52"   ? mf::MfVersion::mf52
+                                : a.version == "61" ? mf::MfVersion::mf61
+                                                    : mf::MfVersion::mf62;
   const auto spec = read_column_map(a.columns);
   Data d = read_data(a.data, spec, a.columns);
   mf::MfParams start;
@@ -294,7 +294,7 @@ int run_fit(const FitArgs& a) {
     if (start.version != version) {
       std::cerr << "mf-fit: note: " << a.start << " is " << mf::version_name(start.version)
                 << "; fitting it as " << mf::version_name(version) << "\n";
-      if (version == mf::MfVersion::kMf52 || start.version == mf::MfVersion::kMf52) {
+      if (version == mf::MfVersion::mf52 || start.version == mf::MfVersion::mf52) {
         throw std::runtime_error(a.start +
                                  ": --start must be the same family as --version (5.2 "
                                  "vs 6.x coefficients differ in meaning)");
@@ -304,7 +304,7 @@ int run_fit(const FitArgs& a) {
   } else {
     start = mf::default_start(version, d.rows);
   }
-  start.fittyp = version == mf::MfVersion::kMf52 ? 6 : (version == mf::MfVersion::kMf61 ? 61 : 62);
+  start.fittyp = version == mf::MfVersion::mf52 ? 6 : (version == mf::MfVersion::mf61 ? 61 : 62);
   // Rows without pressure or speed: the start's nominal values.
   for (auto& m : d.rows) {
     if (m.in.p_Pa <= 0.0) m.in.p_Pa = start.NOMPRES > 0.0 ? start.NOMPRES : start.INFLPRES;
@@ -324,7 +324,7 @@ int run_fit(const FitArgs& a) {
     comments.push_back(
         gr.name + ": " + std::to_string(gr.points) + " points, RMS " + g(gr.initial_rms, 4) +
         " -> " + g(gr.final_rms, 4) + " " +
-        (gr.channel == mf::MfChannel::kMz || gr.channel == mf::MfChannel::kMx ? "Nm" : "N"));
+        (gr.channel == mf::MfChannel::mz || gr.channel == mf::MfChannel::mx ? "Nm" : "N"));
   }
   mf::write_tir(a.out, r.params, comments);
   mf::load_tir(a.out);  // what we write must read back

@@ -57,9 +57,9 @@ std::unique_ptr<TyreModel> make_mf_tyre(SectionReader& tyre, const TyreBuildCont
   s.turn_slip = tyre.boolean("turn_slip", s.turn_slip);
   s.limits = tyre.boolean("limits", s.limits);
   const std::string mount = tyre.string("mount", "as_file", {"as_file", "left", "right"});
-  s.mount = mount == "left"    ? mf::MfOptions::Mount::kLeft
-            : mount == "right" ? mf::MfOptions::Mount::kRight
-                               : mf::MfOptions::Mount::kAsFile;
+  s.mount = mount == "left"    ? mf::MfOptions::Mount::left
+            : mount == "right" ? mf::MfOptions::Mount::right
+                               : mf::MfOptions::Mount::as_file;
 
   // strict_tir: refuse a .tir that leaves out coefficients its FITTYP needs.
   const bool strict = tyre.boolean("strict_tir", false);

@@ -12,6 +12,7 @@ add_library(bt_magicformula STATIC
   mf_stages_moments.cpp
   mf_vertical.cpp
   mf_diagnose.cpp
+  mf_input_grid.cpp
   mf_lane_math.cpp
   mf_lane_math_avx2.cpp
   transient.cpp

@@ -36,7 +36,7 @@ struct GroupDef {
 const std::vector<GroupDef>& group_defs() {
   static const std::vector<GroupDef> g = {
       {"Fx0",
-       MfChannel::kFx,
+       MfChannel::fx,
        false,
        {{{"PCX1", kAlways}, kAll},
         {{"PDX1", kAlways}, kAll},
@@ -58,7 +58,7 @@ const std::vector<GroupDef>& group_defs() {
         {{"PPX3", kPressure}, k6x},
         {{"PPX4", kPressure}, k6x}}},
       {"Fy0",
-       MfChannel::kFy,
+       MfChannel::fy,
        false,
        {{{"PCY1", kAlways}, kAll},
         {{"PDY1", kAlways}, kAll},
@@ -89,7 +89,7 @@ const std::vector<GroupDef>& group_defs() {
         {{"PPY4", kPressure}, k6x},
         {{"PPY5", kPressure | kCamber}, k6x}}},
       {"Mz0",
-       MfChannel::kMz,
+       MfChannel::mz,
        false,
        {{{"QBZ1", kAlways}, kAll},
         {{"QBZ2", kLoad}, kAll},
@@ -121,7 +121,7 @@ const std::vector<GroupDef>& group_defs() {
         {{"PPZ1", kPressure}, k6x},
         {{"PPZ2", kPressure | kCamber}, k6x}}},
       {"Mx",
-       MfChannel::kMx,
+       MfChannel::mx,
        false,
        {{{"QSX1", kAlways}, kAll},
         {{"QSX2", kCamber}, kAll},
@@ -139,7 +139,7 @@ const std::vector<GroupDef>& group_defs() {
         {{"QSX14", kCamber}, k6x},
         {{"PPMX1", kCamber | kPressure}, k6x}}},
       {"Fx combined",
-       MfChannel::kFx,
+       MfChannel::fx,
        true,
        {{{"RBX1", kAlways}, kAll},
         {{"RBX2", kAlways}, kAll},
@@ -149,7 +149,7 @@ const std::vector<GroupDef>& group_defs() {
         {{"REX2", kLoad}, kAll},
         {{"RHX1", kAlways}, kAll}}},
       {"Fy combined",
-       MfChannel::kFy,
+       MfChannel::fy,
        true,
        {{{"RBY1", kAlways}, kAll},
         {{"RBY2", kAlways}, kAll},
@@ -167,7 +167,7 @@ const std::vector<GroupDef>& group_defs() {
         {{"RVY5", kAlways}, kAll},
         {{"RVY6", kAlways}, kAll}}},
       {"Mz combined",
-       MfChannel::kMz,
+       MfChannel::mz,
        true,
        {{{"SSZ1", kAlways}, kAll},
         {{"SSZ2", kAlways}, kAll},
@@ -364,12 +364,12 @@ void data_start(MfParams& p, MfChannel c, const std::vector<const MfMeasurement*
   const double Fz0 = p.FNOMIN * p.LFZO;
   std::vector<std::pair<double, double>> pts;
   for (const auto* m : rows) {
-    pts.emplace_back(c == MfChannel::kFx ? m->in.kappa : m->in.alpha_rad, measured(*m, c));
+    pts.emplace_back(c == MfChannel::fx ? m->in.kappa : m->in.alpha_rad, measured(*m, c));
   }
-  if (c == MfChannel::kFx || c == MfChannel::kFy) {
+  if (c == MfChannel::fx || c == MfChannel::fy) {
     const Shape sh = shape_from_curve(pts);
     if (!sh.ok) return;
-    if (c == MfChannel::kFx) {
+    if (c == MfChannel::fx) {
       p.PCX1 = sh.C;
       p.PDX1 = sh.D / Fz;
       p.PEX1 = sh.E;
@@ -383,7 +383,7 @@ void data_start(MfParams& p, MfChannel c, const std::vector<const MfMeasurement*
     }
     return;
   }
-  if (c != MfChannel::kMz) return;
+  if (c != MfChannel::mz) return;
   // Mz: a grid over the trail shape (QBZ1, QCZ1, QEZ1) with the peak trail from the
   // slopes at zero slip, t0 = -dMz/dFy; keep the best.
   double smz = 0.0, sfy = 0.0;
@@ -420,13 +420,13 @@ void data_start(MfParams& p, MfChannel c, const std::vector<const MfMeasurement*
 
 const char* channel_name(MfChannel c) {
   switch (c) {
-    case MfChannel::kFx:
+    case MfChannel::fx:
       return "Fx_N";
-    case MfChannel::kFy:
+    case MfChannel::fy:
       return "Fy_N";
-    case MfChannel::kMz:
+    case MfChannel::mz:
       return "Mz_Nm";
-    case MfChannel::kMx:
+    case MfChannel::mx:
       return "Mx_Nm";
   }
   return "";
@@ -434,13 +434,13 @@ const char* channel_name(MfChannel c) {
 
 double measured(const MfMeasurement& m, MfChannel c) {
   switch (c) {
-    case MfChannel::kFx:
+    case MfChannel::fx:
       return m.Fx_N;
-    case MfChannel::kFy:
+    case MfChannel::fy:
       return m.Fy_N;
-    case MfChannel::kMz:
+    case MfChannel::mz:
       return m.Mz_Nm;
-    case MfChannel::kMx:
+    case MfChannel::mx:
       return m.Mx_Nm;
   }
   return kMfNoData;
@@ -448,13 +448,13 @@ double measured(const MfMeasurement& m, MfChannel c) {
 
 double modelled(const MfOutput& o, MfChannel c) {
   switch (c) {
-    case MfChannel::kFx:
+    case MfChannel::fx:
       return o.Fx_N;
-    case MfChannel::kFy:
+    case MfChannel::fy:
       return o.Fy_N;
-    case MfChannel::kMz:
+    case MfChannel::mz:
       return o.Mz_Nm;
-    case MfChannel::kMx:
+    case MfChannel::mx:
       return o.Mx_Nm;
   }
   return kMfNoData;
@@ -469,7 +469,7 @@ MfParams without_ranges(MfParams p) {
 MfParams default_start(MfVersion version, const std::vector<MfMeasurement>& data) {
   MfParams p;
   p.version = version;
-  p.fittyp = version == MfVersion::kMf52 ? 6 : (version == MfVersion::kMf61 ? 61 : 62);
+  p.fittyp = version == MfVersion::mf52 ? 6 : (version == MfVersion::mf61 ? 61 : 62);
   std::vector<double> fz, pr, vx;
   double sxy = 0.0;  // sign of the cornering stiffness: sum of alpha * Fy at small alpha
   for (const auto& m : data) {
@@ -500,7 +500,7 @@ MfParams default_start(MfVersion version, const std::vector<MfMeasurement>& data
       {"RBX1", 10.0}, {"RBX2", 8.0},  {"RCX1", 1.0},  {"RBY1", 8.0},  {"RBY2", 5.0},
       {"RCY1", 1.0},  {"RVY5", 1.9},  {"RVY6", 10.0}, {"QSY1", 0.01}, {"QBZ9", 10.0}};
   for (const auto& [k, v] : kStart) *p.find(k) = v;
-  if (version != MfVersion::kMf52) p.QBZ9 = 0.0;
+  if (version != MfVersion::mf52) p.QBZ9 = 0.0;
   if (sxy > 0.0) p.PKY1 = -p.PKY1;
   return p;
 }
@@ -509,10 +509,10 @@ MfFitResult fit_mf(const std::vector<MfMeasurement>& data, const MfParams& start
                    const MfFitOptions& opt) {
   MfFitResult res;
   MfParams p = without_ranges(start);
-  const unsigned vbit = start.version == MfVersion::kMf52 ? k52 : k6x;
+  const unsigned vbit = start.version == MfVersion::mf52 ? k52 : k6x;
   // A start with FE_METHOD = 'YES' keeps its friction ellipse: combined slip then follows
   // from the pure-slip curves and there are no weighting functions to fit.
-  p.use_mode.slip = MfSlipForces::kCombined;
+  p.use_mode.slip = MfSlipForces::combined;
   p.use_mode.mirrored = false;
 
   for (const GroupDef& g : group_defs()) {
@@ -528,17 +528,17 @@ MfFitResult fit_mf(const std::vector<MfMeasurement>& data, const MfParams& start
       // Pure slip: the rows without the other slip. Combined slip: the rows with the
       // other slip (for Fx the alpha sweeps too, where Fx is Gxa Fx0 at kappa = 0; for Fy
       // and Mz the kappa sweeps, where kappa alone gives side force and moment).
-      const bool other = g.channel == MfChannel::kFx ? has_a : has_k;
+      const bool other = g.channel == MfChannel::fx ? has_a : has_k;
       const bool ok = g.combined == other;
       if (ok) rows.push_back(&m);
     }
     rep.points = rows.size();
-    if (p.friction_ellipse && (g.channel == MfChannel::kFx || g.channel == MfChannel::kFy) &&
+    if (p.friction_ellipse && (g.channel == MfChannel::fx || g.channel == MfChannel::fy) &&
         g.combined) {
       // FE_METHOD = 'YES' (kept from the start): no weighting functions; combined slip
       // follows from the pure-slip curves, so the pure-slip coefficients of this channel
       // are refined on every row of the channel (pure and combined).
-      const std::string pure = g.channel == MfChannel::kFx ? "Fx0" : "Fy0";
+      const std::string pure = g.channel == MfChannel::fx ? "Fx0" : "Fy0";
       std::vector<std::string> names;
       for (const auto& gr : res.groups)
         if (gr.name == pure) names = gr.coefficients;
@@ -633,11 +633,11 @@ MfFitResult fit_mf(const std::vector<MfMeasurement>& data, const MfParams& start
       int use = st;
       while (use < 2 && stage_rows[use].size() < 2 * names.size() + 2) ++use;
       StageResult sr = solve_stage(p, names, stage_rows[use], g.channel, scale, opt);
-      if (st == 0 && opt.data_start && !g.combined && g.channel != MfChannel::kMx) {
+      if (st == 0 && opt.data_start && !g.combined && g.channel != MfChannel::mx) {
         // One curve's shape plane has local minima (for forces: E against its limit 1
         // with C at its bound; for Mz: the residual-moment slope against the trail's
         // curvature): restart from a few pairs and keep the best.
-        const bool fx = g.channel == MfChannel::kFx, fy = g.channel == MfChannel::kFy;
+        const bool fx = g.channel == MfChannel::fx, fy = g.channel == MfChannel::fy;
         const char* cn = fx ? "PCX1" : fy ? "PCY1" : "QBZ10";
         const char* en = fx ? "PEX1" : fy ? "PEY1" : "QEZ1";
         const std::vector<double> c_values =
@@ -690,7 +690,7 @@ MfFitResult fit_mf(const std::vector<MfMeasurement>& data, const MfParams& start
   // USE_MODE of the fitted file: the start's dynamics and contact digits, but combined
   // slip without turn slip and not mirrored, as the coefficients were fitted.
   out.use_mode = start.use_mode;
-  out.use_mode.slip = MfSlipForces::kCombined;
+  out.use_mode.slip = MfSlipForces::combined;
   out.use_mode.mirrored = false;
   if (start.use_mode.given) {
     const MfUseMode& u = start.use_mode;
@@ -731,7 +731,7 @@ std::vector<MfFitError> fit_errors(const std::vector<MfMeasurement>& data, const
     return l;
   };
   std::vector<MfFitError> out;
-  for (MfChannel c : {MfChannel::kFx, MfChannel::kFy, MfChannel::kMz, MfChannel::kMx}) {
+  for (MfChannel c : {MfChannel::fx, MfChannel::fy, MfChannel::mz, MfChannel::mx}) {
     std::vector<MfFitError> lv(level_lo.size());
     std::vector<double> fzsum(level_lo.size(), 0.0);
     for (const auto& m : data) {

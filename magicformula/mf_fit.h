@@ -36,7 +36,7 @@ struct MfMeasurement {
   double Fx_N = kMfNoData, Fy_N = kMfNoData, Mz_Nm = kMfNoData, Mx_Nm = kMfNoData;
 };
 
-enum class MfChannel { kFx, kFy, kMz, kMx };
+enum class MfChannel { fx, fy, mz, mx };
 const char* channel_name(MfChannel c);  // "Fx_N", "Fy_N", "Mz_Nm", "Mx_Nm"
 double measured(const MfMeasurement& m, MfChannel c);
 double modelled(const MfOutput& o, MfChannel c);
@@ -55,7 +55,7 @@ struct MfFitOptions {
 // How one group went.
 struct MfFitGroup {
   std::string name;                           // "Fx0", "Fy0", "Mz0", "Fx combined", "Fy combined"
-  MfChannel channel = MfChannel::kFx;         // the channel its residuals are built from
+  MfChannel channel = MfChannel::fx;          // the channel its residuals are built from
   std::vector<std::string> coefficients;      // fitted
   std::vector<std::string> held;              // in the group, held (no variation in the data)
   std::size_t points = 0;                     // rows used
@@ -84,7 +84,7 @@ MfFitResult fit_mf(const std::vector<MfMeasurement>& data, const MfParams& start
 // Errors of a parameter set against the data, per channel and per load level (loads
 // within 5 % of each other are one level).
 struct MfFitError {
-  MfChannel channel = MfChannel::kFx;
+  MfChannel channel = MfChannel::fx;
   double load_N = 0.0;  // mean load of the level
   std::size_t points = 0;
   double rms = 0.0, max_abs = 0.0;  // (channel unit)

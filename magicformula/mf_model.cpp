@@ -86,8 +86,8 @@ template <int W>
 void write_output(const MfParams& p, const stages::EvalConfig& c, const stages::EvalState<W>& s,
                   int i, MfOutput& o) {
   const MfSlipForces use = p.use_mode.slip;
-  const bool lon = use != MfSlipForces::kNone && use != MfSlipForces::kLateral;
-  const bool lat = use != MfSlipForces::kNone && use != MfSlipForces::kLongitudinal;
+  const bool lon = use != MfSlipForces::none && use != MfSlipForces::lateral;
+  const bool lat = use != MfSlipForces::none && use != MfSlipForces::longitudinal;
   const double ms = c.ms;
   o.Fx_N = lon ? s.Fx[i] : 0.0;
   o.Fy_N = lat ? ms * s.Fy[i] : 0.0;

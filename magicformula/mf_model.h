@@ -40,9 +40,9 @@ struct MfOptions {
   bool turn_slip = false;  // evaluate the zeta factors from phi_t (else all zeta = 1)
   bool limits = true;      // clamp inputs to the [*_RANGE] limits, E <= 1, low-speed model
   bool book_slip = false;  // alpha* = tan(alpha), gamma* = sin(gamma) (Pacejka 2012 book)
-  // Side the tyre is mounted on. kAsFile: as fitted (no mirroring). The other side:
+  // Side the tyre is mounted on. as_file: as fitted (no mirroring). The other side:
   // evaluated mirrored (alpha, gamma, phi_t and Fy, Mx, Mz change sign).
-  enum class Mount { kAsFile, kLeft, kRight } mount = Mount::kAsFile;
+  enum class Mount { as_file, left, right } mount = Mount::as_file;
 };
 
 // Everything an evaluation reports for one point (MFeval-style outputs).

@@ -322,7 +322,7 @@ bool one_of(std::string_view name, std::initializer_list<std::string_view> names
 
 MfCoefficientUse coefficient_use(const MfFieldInfo& f, MfVersion v) {
   const std::string_view sec = f.section, key = f.name;
-  const bool v52 = v == MfVersion::kMf52;
+  const bool v52 = v == MfVersion::mf52;
   // Terms of one family only: the 5.2 relaxation lengths and camber shift, and the 6.x
   // pressure, camber-stiffness and extra moment terms.
   const bool only52 = one_of(key, {"PHY3", "PTX1", "PTX2", "PTX3", "PTY1", "PTY2", "LGAX", "LGAY",
@@ -335,7 +335,7 @@ MfCoefficientUse coefficient_use(const MfFieldInfo& f, MfVersion v) {
             "PCFY1", "PCFY2", "PCFY3", "Q_RA1", "Q_RA2", "Q_RB1", "Q_RB2"});
   const bool only62 =
       one_of(key, {"Q_FCY2", "Q_CAM1", "Q_CAM2", "Q_CAM3", "Q_FYS1", "Q_FYS2", "Q_FYS3"});
-  if ((v52 && (only6 || only62)) || (!v52 && only52) || (v == MfVersion::kMf61 && only62)) {
+  if ((v52 && (only6 || only62)) || (!v52 && only52) || (v == MfVersion::mf61 && only62)) {
     return MfCoefficientUse::unused;
   }
   if (one_of(sec, {"LONGITUDINAL_COEFFICIENTS", "LATERAL_COEFFICIENTS", "ALIGNING_COEFFICIENTS",
@@ -387,11 +387,11 @@ MfCoefficientUse coefficient_use(const MfFieldInfo& f, MfVersion v) {
 
 const char* version_name(MfVersion v) {
   switch (v) {
-    case MfVersion::kMf52:
+    case MfVersion::mf52:
       return "MF 5.2 / PAC2002";
-    case MfVersion::kMf61:
+    case MfVersion::mf61:
       return "MF 6.1";
-    case MfVersion::kMf62:
+    case MfVersion::mf62:
       return "MF 6.2";
   }
   return "?";

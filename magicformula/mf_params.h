@@ -18,33 +18,26 @@
 namespace bt::mf {
 
 // Which set of equations a file is evaluated with.
-//  kMf52: MF 5.2 family: FITTYP 5 or 6 or 21, PROPERTY_FILE_FORMAT 'PAC2002' or 'MF_05'
+//  mf52: MF 5.2 family: FITTYP 5 or 6 or 21, PROPERTY_FILE_FORMAT 'PAC2002' or 'MF_05'
 //         (Pacejka 2006, 2nd ed.; the thesis's appendix A.1 form). No pressure terms.
-//  kMf61: FITTYP 61 (Besselink, Schmeitz & Pacejka 2010; Pacejka 2012, 3rd ed.).
-//  kMf62: FITTYP 62: 6.1 plus the 6.2 vertical model (camber/lateral effects on Fz,
+//  mf61: FITTYP 61 (Besselink, Schmeitz & Pacejka 2010; Pacejka 2012, 3rd ed.).
+//  mf62: FITTYP 62: 6.1 plus the 6.2 vertical model (camber/lateral effects on Fz,
 //         loaded radius from an implicit Fz(Rl)).
-enum class MfVersion { kMf52, kMf61, kMf62 };
+enum class MfVersion { mf52, mf61, mf62 };
 
 // Side the tyre was measured/fitted on (TYRESIDE). A tyre mounted on the other side is
 // evaluated mirrored (alpha, gamma, phi_t, Fy, Mx, Mz change sign), see MfOptions.
-enum class TyreSide { kLeft, kRight };
+enum class TyreSide { left, right };
 
 // Which slip forces the file's USE_MODE asks for (MF-Tyre/Adams numbering: the units
 // digit of USE_MODE). Steady state:
-//  kNone: 0, Fz only (no Magic Formula forces or moments)
-//  kLongitudinal: 1, Fx and My only (pure slip)
-//  kLateral: 2, Fy, Mx, Mz only (pure slip)
-//  kUncombined: 3, all channels, pure-slip forces (no combined-slip weighting)
-//  kCombined: 4, all channels, combined slip
-//  kCombinedTurnSlip: 5 (MF 6.x numbering only), combined slip with turn slip
-enum class MfSlipForces {
-  kNone,
-  kLongitudinal,
-  kLateral,
-  kUncombined,
-  kCombined,
-  kCombinedTurnSlip
-};
+//  none: 0, Fz only (no Magic Formula forces or moments)
+//  longitudinal: 1, Fx and My only (pure slip)
+//  lateral: 2, Fy, Mx, Mz only (pure slip)
+//  uncombined: 3, all channels, pure-slip forces (no combined-slip weighting)
+//  combined: 4, all channels, combined slip
+//  combined_turn_slip: 5 (MF 6.x numbering only), combined slip with turn slip
+enum class MfSlipForces { none, longitudinal, lateral, uncombined, combined, combined_turn_slip };
 
 // USE_MODE as read. Two numberings exist: MF 5.x/PAC2002 files give [-]1x (tens digit
 // 1 = relaxation, sign - = mirrored characteristics); MF 6.x files give three digits
@@ -52,7 +45,7 @@ enum class MfSlipForces {
 struct MfUseMode {
   int value = 4;       // USE_MODE as given (4 when absent)
   bool given = false;  // the file had USE_MODE
-  MfSlipForces slip = MfSlipForces::kCombined;
+  MfSlipForces slip = MfSlipForces::combined;
   bool mirrored = false;  // 5.x negative USE_MODE: characteristics mirrored
   int dynamics = 1;       // 1 steady state, 2 relaxation (5.x +10, 6.x 2/3), 4-5 rigid ring
   int contact = 1;        // 6.x contact method (all reduce to flat-road point contact here)
@@ -72,11 +65,11 @@ struct MfFieldInfo {
 
 struct MfParams {
   // --- identification ------------------------------------------------------------
-  MfVersion version = MfVersion::kMf61;
+  MfVersion version = MfVersion::mf61;
   int fittyp = 61;                   // FITTYP as given (0 if absent)
   std::string property_file_format;  // PROPERTY_FILE_FORMAT as given ('' if absent)
   std::string source_file;           // path the parameters were read from
-  TyreSide side = TyreSide::kLeft;   // TYRESIDE ('LEFT', or 'UNKNOWN'/absent → LEFT)
+  TyreSide side = TyreSide::left;    // TYRESIDE ('LEFT', or 'UNKNOWN'/absent → LEFT)
   MfUseMode use_mode;                // USE_MODE: which slip forces are evaluated
   // FE_METHOD = 'YES' (PAC2002 files): combined slip by the friction-ellipse method
   // from the pure-slip forces instead of the weighting functions G (mf_model.cpp).
@@ -233,7 +226,7 @@ struct MfParams {
 
   // Derived nominal values.
   double nominal_load_N() const { return FNOMIN * LFZO; }  // Fz0' = LFZO * FNOMIN
-  bool has_pressure_model() const { return version != MfVersion::kMf52; }
+  bool has_pressure_model() const { return version != MfVersion::mf52; }
 };
 
 // How a version's equations use a coefficient (see MfParams::defaulted_required).

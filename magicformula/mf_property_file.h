@@ -2,9 +2,10 @@
 //   .tir   TeimOrbit (MF-Tyre, Adams/Tire, Chrono, MFeval): mf_tir_reader.h
 //   .tire  MATLAB-style file with the coefficient names of Pacejka 2006 (the format
 //          of the thesis's tyre property file): pacejka2006_file.h
-// Entry points of every parser the program uses (also for the fuzz targets):
-//   load_property_file (this file), parse_tir_text / params_from_tir (.tir),
-//   parse_pacejka2006_text (.tire).
+// Entry points of every parser the MF commands use (also for the fuzz targets):
+//   load_property_file (this file), parse_tir_text / params_from_tir (mf_tir_reader.h,
+//   .tir), parse_pacejka2006_text (pacejka2006_file.h, .tire), parse_input_grid_text
+//   (mf_input_grid.h, the mf-eval input CSV).
 #pragma once
 
 #include <optional>

@@ -16,18 +16,18 @@ constexpr double kPi = std::numbers::pi;
 
 EvalConfig make_config(const MfParams& p, const MfOptions& opt) {
   EvalConfig c;
-  c.v52 = p.version == MfVersion::kMf52;
+  c.v52 = p.version == MfVersion::mf52;
   c.limits = opt.limits;
   // USE_MODE (mf_params.h): which slip forces; 5 turns the turn-slip factors on.
   const MfSlipForces use = p.use_mode.slip;
-  c.combined = use == MfSlipForces::kCombined || use == MfSlipForces::kCombinedTurnSlip;
-  c.turn_slip = opt.turn_slip || use == MfSlipForces::kCombinedTurnSlip;
+  c.combined = use == MfSlipForces::combined || use == MfSlipForces::combined_turn_slip;
+  c.turn_slip = opt.turn_slip || use == MfSlipForces::combined_turn_slip;
   c.book_slip = opt.book_slip;
   // Mirroring: a tyre mounted on the other side than it was fitted on sees alpha,
   // gamma and turn slip reversed, and returns Fy, Mx, Mz reversed.
   bool mirror = false;
-  if (opt.mount == MfOptions::Mount::kLeft) mirror = p.side == TyreSide::kRight;
-  if (opt.mount == MfOptions::Mount::kRight) mirror = p.side == TyreSide::kLeft;
+  if (opt.mount == MfOptions::Mount::left) mirror = p.side == TyreSide::right;
+  if (opt.mount == MfOptions::Mount::right) mirror = p.side == TyreSide::left;
   if (p.use_mode.mirrored) mirror = !mirror;  // negative 5.x USE_MODE
   c.ms = mirror ? -1.0 : 1.0;
   c.Fz0p = p.LFZO * p.FNOMIN;  // (4.E1)

@@ -412,15 +412,9 @@ void read_use_mode(const TirDocument& doc, MfParams& p) {
   }
 }
 
-}  // namespace
-
-MfParams params_from_tir(const TirDocument& doc) {
-  MfParams p;
-  p.source_file = doc.file;
-  const UnitFactors u = read_units(doc);
+// Version: FITTYP first, PROPERTY_FILE_FORMAT when FITTYP is absent.
+void read_version(const TirDocument& doc, MfParams& p) {
   const std::string& file = doc.file;
-
-  // Version: FITTYP first, PROPERTY_FILE_FORMAT when FITTYP is absent.
   const TirValue* fittyp = doc.value("MODEL", "FITTYP");
   const TirValue* pff = doc.value("MODEL", "PROPERTY_FILE_FORMAT");
   if (pff) p.property_file_format = pff->text;
@@ -428,11 +422,11 @@ MfParams params_from_tir(const TirDocument& doc) {
     const double f = number_of(doc, "MODEL", "FITTYP", *fittyp);
     p.fittyp = static_cast<int>(f);
     if (p.fittyp == 5 || p.fittyp == 6 || p.fittyp == 21) {
-      p.version = MfVersion::kMf52;
+      p.version = MfVersion::mf52;
     } else if (p.fittyp == 61) {
-      p.version = MfVersion::kMf61;
+      p.version = MfVersion::mf61;
     } else if (p.fittyp == 62) {
-      p.version = MfVersion::kMf62;
+      p.version = MfVersion::mf62;
     } else {
       fail_at(file, fittyp->line,
               "[MODEL] FITTYP: unsupported Magic Formula version " + fittyp->text +
@@ -442,11 +436,11 @@ MfParams params_from_tir(const TirDocument& doc) {
     const std::string f = upper(trim(pff->text));
     p.fittyp = 0;
     if (f == "PAC2002" || f == "MF_05" || f == "MF_52" || f == "PAC_2002") {
-      p.version = MfVersion::kMf52;
+      p.version = MfVersion::mf52;
     } else if (f == "MF_61") {
-      p.version = MfVersion::kMf61;
+      p.version = MfVersion::mf61;
     } else if (f == "MF_62") {
-      p.version = MfVersion::kMf62;
+      p.version = MfVersion::mf62;
     } else {
       fail_at(file, pff->line,
               "[MODEL] PROPERTY_FILE_FORMAT: '" + pff->text +
@@ -458,13 +452,78 @@ MfParams params_from_tir(const TirDocument& doc) {
             "[MODEL] FITTYP: missing (and no PROPERTY_FILE_FORMAT): cannot tell the Magic "
             "Formula version");
   }
+}
+
+// Checks of what the model divides by or needs, and the pressure defaults.
+void check_params(const TirDocument& doc, MfParams& p) {
+  const std::string& file = doc.file;
+  auto where = [&](const char* section, const char* key) {
+    const TirValue* v = doc.value(section, key);
+    if (v) return v->line;
+    const TirSection* s = doc.find(section);
+    return s ? s->line : 1;
+  };
+  auto require_positive = [&](const char* section, const char* key, double value) {
+    if (!(value > 0.0)) {
+      fail_at(file, where(section, key),
+              std::string("[") + section + "] " + key +
+                  (doc.value(section, key) ? ": must be > 0" : ": missing (required, > 0)"));
+    }
+  };
+  require_positive("DIMENSION", "UNLOADED_RADIUS", p.UNLOADED_RADIUS);
+  require_positive("VERTICAL", "FNOMIN", p.FNOMIN);
+  require_positive("VERTICAL", "VERTICAL_STIFFNESS", p.VERTICAL_STIFFNESS);
+  require_positive("MODEL", "LONGVL", p.LONGVL);
+  require_positive("MODEL", "VXLOW", p.VXLOW);
+  require_positive("SCALING_COEFFICIENTS", "LFZO", p.LFZO);
+  if (p.version != MfVersion::mf52) {
+    if (p.NOMPRES <= 0.0) require_positive("OPERATING_CONDITIONS", "NOMPRES", p.NOMPRES);
+    if (p.INFLPRES <= 0.0) p.INFLPRES = p.NOMPRES;
+  } else {
+    // 5.2 has no pressure model: dpi is 0 whatever the pressure.
+    if (p.NOMPRES <= 0.0) p.NOMPRES = p.INFLPRES > 0.0 ? p.INFLPRES : 1.0;
+    if (p.INFLPRES <= 0.0) p.INFLPRES = p.NOMPRES;
+  }
+  auto check_range = [&](const char* section, const char* lo_key, double lo, const char* hi_key,
+                         double hi) {
+    if (lo > hi) {
+      fail_at(file, where(section, hi_key),
+              std::string("[") + section + "] " + hi_key + ": must be >= " + lo_key);
+    }
+  };
+  check_range("INFLATION_PRESSURE_RANGE", "PRESMIN", p.PRESMIN, "PRESMAX", p.PRESMAX);
+  check_range("VERTICAL_FORCE_RANGE", "FZMIN", p.FZMIN, "FZMAX", p.FZMAX);
+  check_range("LONG_SLIP_RANGE", "KPUMIN", p.KPUMIN, "KPUMAX", p.KPUMAX);
+  check_range("SLIP_ANGLE_RANGE", "ALPMIN", p.ALPMIN, "ALPMAX", p.ALPMAX);
+  check_range("INCLINATION_ANGLE_RANGE", "CAMMIN", p.CAMMIN, "CAMMAX", p.CAMMAX);
+  // The motorcycle contour moves the contact point of a cambered tyre across the
+  // tread; this engine evaluates the flat-tread single-point contact only.
+  for (const char* key : {"MC_CONTOUR_A", "MC_CONTOUR_B"}) {
+    if (*p.find(key) != 0.0) {
+      fail_at(file, where("VERTICAL", key),
+              std::string("[VERTICAL] ") + key +
+                  ": motorcycle contour (round cross-section contact) is not implemented; "
+                  "only MC_CONTOUR_A = MC_CONTOUR_B = 0 is supported");
+    }
+  }
+}
+
+}  // namespace
+
+MfParams params_from_tir(const TirDocument& doc) {
+  MfParams p;
+  p.source_file = doc.file;
+  const UnitFactors u = read_units(doc);
+  const std::string& file = doc.file;
+
+  read_version(doc, p);
 
   if (const TirValue* side = doc.value("MODEL", "TYRESIDE")) {
     const std::string s = upper(trim(side->text));
     if (s == "RIGHT") {
-      p.side = TyreSide::kRight;
+      p.side = TyreSide::right;
     } else if (s == "LEFT" || s == "UNKNOWN" || s == "SYMMETRIC" || s.empty()) {
-      p.side = TyreSide::kLeft;
+      p.side = TyreSide::left;
     } else {
       fail_at(file, side->line,
               "[MODEL] TYRESIDE: expected 'LEFT' or 'RIGHT', got '" + side->text + "'");
@@ -504,56 +563,7 @@ MfParams params_from_tir(const TirDocument& doc) {
   read_table(doc, "DEFLECTION_LOAD_CURVE", u.L, u.F, p.deflection_table_m, p.deflection_load_N);
   read_table(doc, "BOTTOMING_CURVE", u.L, u.F, p.bottoming_table_m, p.bottoming_load_N);
 
-  // Checks of what the model divides by or needs.
-  auto where = [&](const char* section, const char* key) {
-    const TirValue* v = doc.value(section, key);
-    if (v) return v->line;
-    const TirSection* s = doc.find(section);
-    return s ? s->line : 1;
-  };
-  auto require_positive = [&](const char* section, const char* key, double value) {
-    if (!(value > 0.0)) {
-      fail_at(file, where(section, key),
-              std::string("[") + section + "] " + key +
-                  (doc.value(section, key) ? ": must be > 0" : ": missing (required, > 0)"));
-    }
-  };
-  require_positive("DIMENSION", "UNLOADED_RADIUS", p.UNLOADED_RADIUS);
-  require_positive("VERTICAL", "FNOMIN", p.FNOMIN);
-  require_positive("VERTICAL", "VERTICAL_STIFFNESS", p.VERTICAL_STIFFNESS);
-  require_positive("MODEL", "LONGVL", p.LONGVL);
-  require_positive("MODEL", "VXLOW", p.VXLOW);
-  require_positive("SCALING_COEFFICIENTS", "LFZO", p.LFZO);
-  if (p.version != MfVersion::kMf52) {
-    if (p.NOMPRES <= 0.0) require_positive("OPERATING_CONDITIONS", "NOMPRES", p.NOMPRES);
-    if (p.INFLPRES <= 0.0) p.INFLPRES = p.NOMPRES;
-  } else {
-    // 5.2 has no pressure model: dpi is 0 whatever the pressure.
-    if (p.NOMPRES <= 0.0) p.NOMPRES = p.INFLPRES > 0.0 ? p.INFLPRES : 1.0;
-    if (p.INFLPRES <= 0.0) p.INFLPRES = p.NOMPRES;
-  }
-  auto check_range = [&](const char* section, const char* lo_key, double lo, const char* hi_key,
-                         double hi) {
-    if (lo > hi) {
-      fail_at(file, where(section, hi_key),
-              std::string("[") + section + "] " + hi_key + ": must be >= " + lo_key);
-    }
-  };
-  check_range("INFLATION_PRESSURE_RANGE", "PRESMIN", p.PRESMIN, "PRESMAX", p.PRESMAX);
-  check_range("VERTICAL_FORCE_RANGE", "FZMIN", p.FZMIN, "FZMAX", p.FZMAX);
-  check_range("LONG_SLIP_RANGE", "KPUMIN", p.KPUMIN, "KPUMAX", p.KPUMAX);
-  check_range("SLIP_ANGLE_RANGE", "ALPMIN", p.ALPMIN, "ALPMAX", p.ALPMAX);
-  check_range("INCLINATION_ANGLE_RANGE", "CAMMIN", p.CAMMIN, "CAMMAX", p.CAMMAX);
-  // The motorcycle contour moves the contact point of a cambered tyre across the
-  // tread; this engine evaluates the flat-tread single-point contact only.
-  for (const char* key : {"MC_CONTOUR_A", "MC_CONTOUR_B"}) {
-    if (*p.find(key) != 0.0) {
-      fail_at(file, where("VERTICAL", key),
-              std::string("[VERTICAL] ") + key +
-                  ": motorcycle contour (round cross-section contact) is not implemented; "
-                  "only MC_CONTOUR_A = MC_CONTOUR_B = 0 is supported");
-    }
-  }
+  check_params(doc, p);
   return p;
 }
 

@@ -31,7 +31,7 @@ std::string line(const std::string& key, const std::string& value, const std::st
 // (the 6.x sections only when every value in them is the default, so nothing a
 // vendor's 5.2 file carried there is lost).
 bool section_in_version(const MfParams& p, const std::string& s) {
-  if (p.version != MfVersion::kMf52) return true;
+  if (p.version != MfVersion::mf52) return true;
   if (s == "OPERATING_CONDITIONS" || s == "INFLATION_PRESSURE_RANGE") return false;
   if (s != "TURNSLIP_COEFFICIENTS" && s != "STRUCTURAL" && s != "CONTACT_PATCH" && s != "INERTIA")
     return true;
@@ -59,14 +59,14 @@ std::string tir_text(const MfParams& p, const std::vector<std::string>& comments
   t += line("TIME", "'second'");
   t += "$---------------------------------------------------------------------model\n";
   t += "[MODEL]\n";
-  const bool v52 = p.version == MfVersion::kMf52;
-  const int fittyp = v52 ? 6 : (p.version == MfVersion::kMf61 ? 61 : 62);
+  const bool v52 = p.version == MfVersion::mf52;
+  const int fittyp = v52 ? 6 : (p.version == MfVersion::mf61 ? 61 : 62);
   t += line("FITTYP", std::to_string(fittyp), "Magic Formula version");
   if (v52) t += line("PROPERTY_FILE_FORMAT", "'PAC2002'");
   t += line("USE_MODE", std::to_string(p.use_mode.given ? p.use_mode.value : 4),
             "Tyre use mode switch");
   if (p.friction_ellipse) t += line("FE_METHOD", "'YES'", "Friction-ellipse combined slip");
-  t += line("TYRESIDE", p.side == TyreSide::kRight ? "'RIGHT'" : "'LEFT'");
+  t += line("TYRESIDE", p.side == TyreSide::right ? "'RIGHT'" : "'LEFT'");
   std::string section = "MODEL";
   for (const auto& f : MfParams::fields()) {
     const double v = p.*(f.field);

@@ -35,7 +35,7 @@ struct MfTyreSettings {
   bool transient = true;   // single contact point model; false: steady state
   bool turn_slip = false;  // evaluate the turn-slip zeta factors
   bool limits = true;      // the file's [*_RANGE] limits and E <= 1
-  MfOptions::Mount mount = MfOptions::Mount::kAsFile;
+  MfOptions::Mount mount = MfOptions::Mount::as_file;
   TransientParams transient_params;  // low-speed damping and deflection limits
 };
 

@@ -144,7 +144,7 @@ MfVerticalOutput MfModel::vertical_force(const MfVerticalInput& in) const {
     const double fx_term = p.Q_FCX * in.Fx_N / Fz0;
     const double base =
         1.0 + p.Q_V2 * (R0 / p.LONGVL) * std::abs(in.omega_radps) - fx_term * fx_term;
-    if (p.version == MfVersion::kMf62) {
+    if (p.version == MfVersion::mf62) {
       stages::Mf62Lanes<1> c;
       c.Romega[0] = free_radius_m(in.omega_radps);
       c.g[0] = in.gamma_rad;
@@ -259,7 +259,7 @@ static void deflection_point(const MfModel& m, EvalState<W>& s, int i) {
                          : c / qfz1;
     rho = std::max(x * R0, 0.0);
   }
-  if (p.version != MfVersion::kMf62) Rl = Romega - rho;
+  if (p.version != MfVersion::mf62) Rl = Romega - rho;
   s.rho[i] = rho;
   s.Rl[i] = Rl;
 }
@@ -269,7 +269,7 @@ void vertical_geometry(const MfModel& m, const EvalConfig& c, EvalState<W>& s) {
   const MfParams& p = m.params();
   const double R0 = p.UNLOADED_RADIUS;
   double n[W], cb[W];
-  const bool mf62 = p.deflection_table_m.empty() && p.version == MfVersion::kMf62;
+  const bool mf62 = p.deflection_table_m.empty() && p.version == MfVersion::mf62;
   for (int i = 0; i < W; ++i) {
     s.rho[i] = 0.0;
     s.Rl[i] = s.Romega[i];

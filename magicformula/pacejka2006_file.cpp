@@ -151,7 +151,7 @@ Pacejka2006File parse_pacejka2006_text(const std::string& text, const std::strin
 
   Pacejka2006File f;
   MfParams& p = f.params;
-  p.version = MfVersion::kMf61;
+  p.version = MfVersion::mf61;
   p.fittyp = 0;
   p.property_file_format = "thesis .tire (Pacejka 2006)";
   p.source_file = file_name;

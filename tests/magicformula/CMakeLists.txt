@@ -2,7 +2,7 @@
 # file (transient_*, pacejka2006_file_*).
 bt_add_test(mf_test
   SOURCES mf_tir_reader_test.cpp mf_model_test.cpp mf_reference_test.cpp mf_use_mode_test.cpp
-          mf_batch_test.cpp
+          mf_batch_test.cpp mf_input_grid_test.cpp
   LIBS bt_magicformula)
 # mf-fit at library level: Ceres fit of generated data, .tir writer round trip.
 bt_add_test(mf_fit_test

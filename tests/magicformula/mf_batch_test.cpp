@@ -97,10 +97,10 @@ std::vector<MfOptions> option_sets() {
   v[1].turn_slip = true;
   v[2].limits = false;
   v[3].book_slip = true;
-  v[4].mount = MfOptions::Mount::kRight;
+  v[4].mount = MfOptions::Mount::right;
   v[5].turn_slip = true;
   v[5].limits = false;
-  v[5].mount = MfOptions::Mount::kLeft;
+  v[5].mount = MfOptions::Mount::left;
   return v;
 }
 

@@ -99,7 +99,7 @@ TEST_F(MfFitCli, MappedColumnsBadRowsAndReport) {
   EXPECT_FALSE(fs::exists(dir / "fit.tir.partial"));
   // The fitted file loads and gives the generating side force (units converted right).
   const MfParams fit = load_tir((dir / "fit.tir").string());
-  EXPECT_EQ(fit.version, MfVersion::kMf61);
+  EXPECT_EQ(fit.version, MfVersion::mf61);
   const MfModel a(gen), b(fit);
   for (double deg : {-10.0, -3.0, 1.0, 6.0, 11.0}) {
     MfInput in;

@@ -39,7 +39,7 @@ Generated generate(const MfParams& p) {
   std::normal_distribution<double> unit(0.0, 1.0);
   const double Fz0 = p.FNOMIN;
   std::vector<double> pressures = {p.NOMPRES};
-  if (p.version != MfVersion::kMf52) pressures.push_back(0.85 * p.NOMPRES);
+  if (p.version != MfVersion::mf52) pressures.push_back(0.85 * p.NOMPRES);
   Generated g;
   auto add = [&](double fz, double k, double a, double gam, double pr) {
     MfMeasurement t;
@@ -89,7 +89,7 @@ struct Errors {
 Errors errors(const MfParams& fitted, const Generated& g) {
   const MfModel m(without_ranges(fitted));
   Errors e;
-  const MfChannel ch[4] = {MfChannel::kFx, MfChannel::kFy, MfChannel::kMz, MfChannel::kMx};
+  const MfChannel ch[4] = {MfChannel::fx, MfChannel::fy, MfChannel::mz, MfChannel::mx};
   for (int c = 0; c < 4; ++c) {
     double s2 = 0, peak = 0, d_fit = 0, d_true = 0;
     for (std::size_t i = 0; i < g.data.size(); ++i) {
@@ -173,7 +173,7 @@ TEST(MfFit, GenericStartConverges) {
   // not required here (its sine term cannot move from a zero start).
   const MfParams p = load_tir(tir("MagicFormula61_Parameters.tir"));
   const Generated g = generate(p);
-  MfParams start = default_start(MfVersion::kMf61, g.data);
+  MfParams start = default_start(MfVersion::mf61, g.data);
   EXPECT_GT(std::abs(start.PKY1 - p.PKY1), 5.0);  // genuinely far from the truth
   expect_recovered(p, start, true, false);
 }
@@ -183,7 +183,7 @@ TEST(MfFit, FittedFileEvaluatesEveryChannelUnmirrored) {
   // the plain combined-slip equations, and the fitted file says so (14: combined, with
   // the start's relaxation digit), so F_x is not zeroed and nothing is mirrored.
   MfParams start = load_tir(tir("MagicFormula52_Parameters.tir"));
-  start.use_mode = {-12, true, MfSlipForces::kLateral, true, 2, 1};
+  start.use_mode = {-12, true, MfSlipForces::lateral, true, 2, 1};
   std::vector<MfMeasurement> data;
   const MfModel m(load_tir(tir("MagicFormula52_Parameters.tir")));
   for (int i = 0; i < 12; ++i) {
@@ -195,11 +195,11 @@ TEST(MfFit, FittedFileEvaluatesEveryChannelUnmirrored) {
     data.push_back(d);
   }
   const MfFitResult r = fit_mf(data, start);
-  EXPECT_EQ(r.params.use_mode.slip, MfSlipForces::kCombined);
+  EXPECT_EQ(r.params.use_mode.slip, MfSlipForces::combined);
   EXPECT_FALSE(r.params.use_mode.mirrored);
   EXPECT_EQ(r.params.use_mode.value, 14);
   const MfParams back = params_from_tir(parse_tir_text(tir_text(r.params), "fit.tir"));
-  EXPECT_EQ(back.use_mode.slip, MfSlipForces::kCombined);
+  EXPECT_EQ(back.use_mode.slip, MfSlipForces::combined);
   EXPECT_FALSE(back.use_mode.mirrored);
   EXPECT_NEAR(MfModel(back).evaluate_forces(data[2].in).Fy_N, data[2].Fy_N,
               0.01 * std::abs(data[2].Fy_N));
@@ -219,7 +219,7 @@ TEST(MfTirWriter, RoundTripsEveryCoefficient) {
       const double a = p.*(fi.field), b = q.*(fi.field);
       if (std::isinf(a)) {
         EXPECT_EQ(a, b);
-      } else if (p.version == MfVersion::kMf52 &&
+      } else if (p.version == MfVersion::mf52 &&
                  (std::string(fi.name) == "NOMPRES" || std::string(fi.name) == "INFLPRES")) {
         continue;  // 5.2 has no pressure model: not written
       } else {

@@ -195,9 +195,9 @@ TEST(MfSigns, IsoWSignsForEveryFile) {
 TEST(MfOptions, MountingOnTheOtherSideMirrors) {
   const MfModel m(load_tir(tir("MagicFormula62_Parameters.tir")));  // TYRESIDE = RIGHT
   MfOptions left;
-  left.mount = MfOptions::Mount::kLeft;
+  left.mount = MfOptions::Mount::left;
   MfOptions right;
-  right.mount = MfOptions::Mount::kRight;
+  right.mount = MfOptions::Mount::right;
   const MfInput in = point(5000, 0.04, 0.06, 0.02);
   MfInput mir = in;
   mir.alpha_rad = -in.alpha_rad;

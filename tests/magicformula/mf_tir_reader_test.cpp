@@ -63,18 +63,18 @@ TEST(TirReader, EveryShippedFileLoads) {
 
 TEST(TirReader, VersionDetection) {
   const std::string d = data_dir();
-  EXPECT_EQ(load_tir(d + "/MagicFormula52_Parameters.tir").version, MfVersion::kMf52);
-  EXPECT_EQ(load_tir(d + "/MagicFormula61_Parameters.tir").version, MfVersion::kMf61);
-  EXPECT_EQ(load_tir(d + "/MagicFormula62_Parameters.tir").version, MfVersion::kMf62);
+  EXPECT_EQ(load_tir(d + "/MagicFormula52_Parameters.tir").version, MfVersion::mf52);
+  EXPECT_EQ(load_tir(d + "/MagicFormula61_Parameters.tir").version, MfVersion::mf61);
+  EXPECT_EQ(load_tir(d + "/MagicFormula62_Parameters.tir").version, MfVersion::mf62);
   // PAC2002 files without FITTYP: identified by PROPERTY_FILE_FORMAT.
   const MfParams h = load_tir(d + "/chrono_HMMWV_Pac02Tire.tir");
-  EXPECT_EQ(h.version, MfVersion::kMf52);
+  EXPECT_EQ(h.version, MfVersion::mf52);
   EXPECT_EQ(h.fittyp, 0);
   EXPECT_EQ(h.property_file_format, "PAC2002");
   // FITTYP 5 ('MF-TYRE 5.0') with PAC2002: the 5.x family.
-  EXPECT_EQ(load_tir(d + "/chrono_335_65R22_5_G275MSA_60psi.tir").version, MfVersion::kMf52);
-  EXPECT_EQ(load_tir(d + "/MagicFormula62_Parameters.tir").side, TyreSide::kRight);
-  EXPECT_EQ(h.side, TyreSide::kLeft);
+  EXPECT_EQ(load_tir(d + "/chrono_335_65R22_5_G275MSA_60psi.tir").version, MfVersion::mf52);
+  EXPECT_EQ(load_tir(d + "/MagicFormula62_Parameters.tir").side, TyreSide::right);
+  EXPECT_EQ(h.side, TyreSide::left);
 }
 
 TEST(TirReader, KnownValuesOfTheMf62File) {

@@ -60,17 +60,17 @@ TEST(MfUseMode, BothNumberingsAreRead) {
   EXPECT_EQ(p61.use_mode.value, 124);
   EXPECT_EQ(p61.use_mode.dynamics, 1);
   EXPECT_EQ(p61.use_mode.contact, 2);
-  EXPECT_EQ(p61.use_mode.slip, MfSlipForces::kCombined);
+  EXPECT_EQ(p61.use_mode.slip, MfSlipForces::combined);
   const MfParams p52 = load_tir(tir("MagicFormula52_Parameters.tir"));  // 14
-  EXPECT_EQ(p52.use_mode.slip, MfSlipForces::kCombined);
+  EXPECT_EQ(p52.use_mode.slip, MfSlipForces::combined);
   EXPECT_EQ(p52.use_mode.dynamics, 2);
   EXPECT_FALSE(p52.use_mode.mirrored);
   const MfParams m = with_model_line("MagicFormula52_Parameters.tir", "USE_MODE", "USE_MODE = -12");
-  EXPECT_EQ(m.use_mode.slip, MfSlipForces::kLateral);
+  EXPECT_EQ(m.use_mode.slip, MfSlipForces::lateral);
   EXPECT_TRUE(m.use_mode.mirrored);
   EXPECT_EQ(
       with_model_line("MagicFormula61_Parameters.tir", "USE_MODE", "USE_MODE = 115").use_mode.slip,
-      MfSlipForces::kCombinedTurnSlip);
+      MfSlipForces::combined_turn_slip);
   EXPECT_TRUE(load_tir(tir("chrono_335_65R22_5_G275MSA_60psi.tir")).friction_ellipse);
 }
 
@@ -101,7 +101,7 @@ TEST(MfUseMode, SlipForceDigitSelectsTheChannels) {
   MfDetail d;
   MfModel(p).evaluate(in, {}, &d);
 
-  p.use_mode.slip = MfSlipForces::kUncombined;
+  p.use_mode.slip = MfSlipForces::uncombined;
   const MfOutput unc = MfModel(p).evaluate(in);
   EXPECT_DOUBLE_EQ(unc.Fx_N, d.Fx0_N);  // pure-slip forces
   EXPECT_DOUBLE_EQ(unc.Fy_N, d.Fy0_N);
@@ -112,7 +112,7 @@ TEST(MfUseMode, SlipForceDigitSelectsTheChannels) {
   k0.kappa = 0.0;
   EXPECT_NEAR(unc.Mz_Nm, MfModel(p).evaluate(k0).Mz_Nm, 1e-9 * std::abs(unc.Mz_Nm));
 
-  p.use_mode.slip = MfSlipForces::kLongitudinal;
+  p.use_mode.slip = MfSlipForces::longitudinal;
   const MfOutput lon = MfModel(p).evaluate(in);
   EXPECT_DOUBLE_EQ(lon.Fx_N, d.Fx0_N);
   EXPECT_EQ(lon.Fy_N, 0.0);
@@ -120,14 +120,14 @@ TEST(MfUseMode, SlipForceDigitSelectsTheChannels) {
   EXPECT_EQ(lon.Mx_Nm, 0.0);
   EXPECT_NE(lon.My_Nm, 0.0);
 
-  p.use_mode.slip = MfSlipForces::kLateral;
+  p.use_mode.slip = MfSlipForces::lateral;
   const MfOutput lat = MfModel(p).evaluate(in);
   EXPECT_EQ(lat.Fx_N, 0.0);
   EXPECT_EQ(lat.My_Nm, 0.0);
   EXPECT_DOUBLE_EQ(lat.Fy_N, d.Fy0_N);
   EXPECT_DOUBLE_EQ(lat.Mz_Nm, unc.Mz_Nm);
 
-  p.use_mode.slip = MfSlipForces::kNone;
+  p.use_mode.slip = MfSlipForces::none;
   const MfOutput none = MfModel(p).evaluate(in);
   EXPECT_EQ(none.Fx_N, 0.0);
   EXPECT_EQ(none.Fy_N, 0.0);
@@ -135,11 +135,11 @@ TEST(MfUseMode, SlipForceDigitSelectsTheChannels) {
   EXPECT_GT(none.rho_m, 0.0);  // Fz-only mode still gives the vertical deflection
 
   // 5: combined slip with turn slip, the same as asking for turn slip explicitly.
-  p.use_mode.slip = MfSlipForces::kCombinedTurnSlip;
+  p.use_mode.slip = MfSlipForces::combined_turn_slip;
   MfInput ts = in;
   ts.phit_1pm = 0.05;
   MfParams p4 = p;
-  p4.use_mode.slip = MfSlipForces::kCombined;
+  p4.use_mode.slip = MfSlipForces::combined;
   MfOptions o;
   o.turn_slip = true;
   EXPECT_DOUBLE_EQ(MfModel(p).evaluate(ts).Fy_N, MfModel(p4).evaluate(ts, o).Fy_N);

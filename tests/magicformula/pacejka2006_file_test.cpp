@@ -39,7 +39,7 @@ const char* kMinimal =
 TEST(Pacejka2006File, ThesisFileLoadsWithAppendixValues) {
   const Pacejka2006File f = load_pacejka2006_file(thesis_path());
   const MfParams& p = f.params;
-  EXPECT_EQ(p.version, MfVersion::kMf61);
+  EXPECT_EQ(p.version, MfVersion::mf61);
   EXPECT_DOUBLE_EQ(p.UNLOADED_RADIUS, 0.313);
   EXPECT_DOUBLE_EQ(f.effective_rolling_radius_m, 0.305);
   EXPECT_DOUBLE_EQ(f.contour_radius_m, 0.15);
