@@ -6,7 +6,6 @@
 #include <cmath>
 #include <fstream>
 #include <map>
-#include <regex>
 #include <sstream>
 
 #include "magicformula/mf_tir_reader.h"
@@ -63,13 +62,51 @@ const char* const kGeneral[] = {"R_0", "R_e", "R_c", "F_z0", "V_0", "C_Fx", "C_F
 std::string tno_name(const std::string& key) {
   const auto& lm = lambda_names();
   if (auto it = lm.find(key); it != lm.end()) return it->second;
-  static const std::regex turn(R"(^([pq])_([A-Za-z]{2})Phi([0-9])$)");
-  static const std::regex eps(R"(^p_epsGamPhi([0-9])$)");
-  static const std::regex coef(R"(^([pqrs])_([A-Za-z]{2,3})([0-9]{1,2})$)");
-  std::smatch m;
-  if (std::regex_match(key, m, eps)) return "PECP" + m[1].str();
-  if (std::regex_match(key, m, turn)) return upper(m[1].str() + m[2].str()) + "P" + m[3].str();
-  if (std::regex_match(key, m, coef)) return upper(m[1].str() + m[2].str()) + m[3].str();
+  auto alpha = [&](std::size_t from, std::size_t n) {
+    for (std::size_t i = from; i < from + n; ++i) {
+      if (!std::isalpha(static_cast<unsigned char>(key[i]))) return false;
+    }
+    return true;
+  };
+  auto digit = [&](std::size_t i) { return std::isdigit(static_cast<unsigned char>(key[i])) != 0; };
+  // p_epsGamPhiN
+  if (key.size() == 12 && key.compare(0, 11, "p_epsGamPhi") == 0 && digit(11))
+    return "PECP" + key.substr(11);
+  // [pq]_XxPhiN
+  if (key.size() == 8 && (key[0] == 'p' || key[0] == 'q') && key[1] == '_' && alpha(2, 2) &&
+      key.compare(4, 3, "Phi") == 0 && digit(7))
+    return upper(key.substr(0, 1) + key.substr(2, 2)) + "P" + key.substr(7);
+  // [pqrs]_Xx[x]N[N]
+  if (key.size() >= 5 && std::string("pqrs").find(key[0]) != std::string::npos && key[1] == '_') {
+    std::size_t n = 2;
+    while (n < key.size() && std::isalpha(static_cast<unsigned char>(key[n]))) ++n;
+    const std::size_t letters = n - 2, digits = key.size() - n;
+    bool all_digits = digits >= 1 && digits <= 2;
+    for (std::size_t i = n; all_digits && i < key.size(); ++i) all_digits = digit(i);
+    if (letters >= 2 && letters <= 3 && all_digits)
+      return upper(key.substr(0, 1) + key.substr(2, letters)) + key.substr(n);
+  }
+  return "";
+}
+
+// The first "<digits>[.<digits>] bar" (any case, spaces allowed before "bar") in a
+// comment: its number, or "".
+std::string number_before_bar(const std::string& c) {
+  auto is_digit = [&](std::size_t i) {
+    return i < c.size() && std::isdigit(static_cast<unsigned char>(c[i])) != 0;
+  };
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    if (!is_digit(i)) continue;
+    std::size_t j = i;
+    while (is_digit(j)) ++j;
+    if (j < c.size() && c[j] == '.' && is_digit(j + 1)) {
+      ++j;
+      while (is_digit(j)) ++j;
+    }
+    std::size_t k = j;
+    while (k < c.size() && std::isspace(static_cast<unsigned char>(c[k]))) ++k;
+    if (k + 3 <= c.size() && upper(c.substr(k, 3)) == "BAR") return c.substr(i, j - i);
+  }
   return "";
 }
 
@@ -93,7 +130,6 @@ Pacejka2006File parse_pacejka2006_text(const std::string& text, const std::strin
   std::istringstream in(text);
   std::string raw;
   int line_no = 0;
-  static const std::regex bar(R"(([0-9]+(\.[0-9]+)?)\s*bar)", std::regex::icase);
   while (std::getline(in, raw)) {
     ++line_no;
     std::string code = raw, comment;
@@ -102,10 +138,9 @@ Pacejka2006File parse_pacejka2006_text(const std::string& text, const std::strin
       comment = raw.substr(pc + 1);
     }
     // The header names the inflation pressure ("Tire: 205/60R15 91V, 2.2bar").
-    std::smatch pm;
-    if (pressure_Pa == 0.0 && comment.find("ire") != std::string::npos &&
-        std::regex_search(comment, pm, bar)) {
-      pressure_Pa = std::stod(pm[1].str()) * 1e5;
+    if (pressure_Pa == 0.0 && comment.find("ire") != std::string::npos) {
+      if (const std::string bar = number_before_bar(comment); !bar.empty())
+        pressure_Pa = std::stod(bar) * 1e5;
     }
     code = trim(code);
     if (code.empty()) continue;

@@ -6,6 +6,9 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <sstream>
+
 #include <cmath>
 #include <numbers>
 #include <string>
@@ -133,6 +136,23 @@ TEST(Pacejka2006File, SteadyStateModelSeesTheMappedParameters) {
   EXPECT_NEAR(o.sigmay_m, std::abs(o.Kya_Nprad) / 166500.0, 1e-9);
   // Peak longitudinal friction mu_x = p_Dx1 at the nominal load.
   EXPECT_NEAR(o.mux, 1.210, 1e-9);
+}
+
+// The header pressure in another spelling ("1.8 BAR"), and names that look like
+// coefficients but are not: a group without index, an unknown prefix, four letters,
+// three digits, a turn-slip name without index.
+TEST(Pacejka2006File, ReadsThePressureAndRefusesNearMissNames) {
+  std::ifstream in(thesis_path());
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string text = ss.str();
+  const std::size_t at = text.find("2.2bar");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, 6, "1.8 BAR");
+  EXPECT_DOUBLE_EQ(parse_pacejka2006_text(text, "p.tire").inflation_pressure_Pa, 1.8e5);
+  for (const char* bad : {"p_Kx = 1", "x_Kx1 = 1", "p_Kxyz1 = 1", "p_Kx123 = 1", "p_KxPhi = 1"}) {
+    EXPECT_THROW(parse_pacejka2006_text(text + bad + "\n", "bad.tire"), TirError) << bad;
+  }
 }
 
 }  // namespace
