@@ -2,6 +2,7 @@
 // evaluator (the job MF users run most) and as force-slip plot data.
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -10,60 +11,40 @@
 #include <functional>
 #include <iostream>
 #include <memory>
-#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "engine/cli_commands.h"
+#include "magicformula/mf_diagnose.h"
+#include "magicformula/mf_input_grid.h"
 #include "magicformula/mf_model.h"
+#include "magicformula/mf_property_file.h"
 #include "magicformula/mf_tir_reader.h"
-#include "magicformula/tire_file.h"
 
 namespace bt::engine {
 namespace {
 
-// Input columns, in the order of the established MF evaluators.
-constexpr const char* kInputColumns[] = {"Fz_N",     "kappa",  "alpha_rad", "gamma_rad",
-                                         "phit_1pm", "Vx_mps", "p_Pa",      "omega_radps"};
-constexpr int kNumInputs = 8;
+constexpr int kNumInputs = mf::kMfGridColumns;
 constexpr const char* kOutputColumns =
     "Fx_N,Fy_N,Mx_Nm,My_Nm,Mz_Nm,Re_m,rho_m,Rl_m,a_m,b_m,t_m,Mzr_Nm,mux,muy,Kxk_N,"
     "Kya_Nprad,Cx_Npm,Cy_Npm,Cz_Npm,sigmax_m,sigmay_m,omega_radps_used";
 
-// A property file as loaded: TeimOrbit .tir, or the thesis's .tire (its extras kept).
-struct PropertyFile {
-  mf::MfParams params;
-  std::optional<mf::TireFile> thesis;  // set for .tire files
-  std::string format_name() const {
-    return thesis ? "thesis .tire (Pacejka 2006, MF 6.1 equations)"
-                  : mf::version_name(params.version);
+// Steady-state evaluation of many points through the batch path. For a .tire file
+// M_y is the 2006 rolling resistance (A.5.63), which MF 6.1 has no form for, exactly as
+// the MF tyre on the rig (magicformula/mf_tyre.cpp) computes it, so mf-eval and the rig
+// agree on the same file.
+std::vector<mf::MfOutput> evaluate_points(const mf::MfModel& model, const mf::MfPropertyFile& f,
+                                          const std::vector<mf::MfInput>& in,
+                                          const mf::MfOptions& opt) {
+  std::vector<mf::MfOutput> out(in.size());
+  model.evaluate_batch(in.data(), in.size(), out.data(), opt);
+  for (std::size_t i = 0; i < in.size(); ++i) {
+    mf::MfOutput& r = out[i];
+    r.My_Nm = f.rolling_resistance_Nm(in[i].Fz_N, r.Fx_N, r.Re_m * r.omega_used_radps, r.My_Nm);
   }
-};
-
-PropertyFile load_property_file(const std::string& path) {
-  PropertyFile f;
-  if (mf::is_thesis_tire_path(path)) {
-    f.thesis = mf::load_tire_file(path);
-    f.params = f.thesis->params;
-  } else {
-    f.params = mf::load_tir(path);
-  }
-  return f;
-}
-
-// Steady-state evaluation of one point. For a .tire file M_y is the 2006 rolling
-// resistance (A.5.63), which MF 6.1 has no form for, exactly as the MF tyre on the rig
-// (engine/tyre_mf.cpp) computes it, so mf-eval and the rig agree on the same file.
-mf::MfOutput evaluate_point(const mf::MfModel& model, const PropertyFile& f, const mf::MfInput& in,
-                            const mf::MfOptions& opt) {
-  mf::MfOutput r = model.evaluate(in, opt);
-  if (f.thesis) {
-    r.My_Nm =
-        mf::thesis_rolling_resistance_Nm(*f.thesis, in.Fz_N, r.Fx_N, r.Re_m * r.omega_used_radps);
-  }
-  return r;
+  return out;
 }
 
 struct MfCommonArgs {
@@ -73,6 +54,7 @@ struct MfCommonArgs {
   bool turn_slip = false;
   bool no_limits = false;
   bool book_slip = false;
+  bool strict = false;
   std::string side = "file";
 };
 
@@ -81,8 +63,8 @@ mf::MfOptions options_of(const MfCommonArgs& a) {
   o.turn_slip = a.turn_slip;
   o.limits = !a.no_limits;
   o.book_slip = a.book_slip;
-  if (a.side == "left") o.mount = mf::MfOptions::Mount::kLeft;
-  if (a.side == "right") o.mount = mf::MfOptions::Mount::kRight;
+  if (a.side == "left") o.mount = mf::MfOptions::Mount::left;
+  if (a.side == "right") o.mount = mf::MfOptions::Mount::right;
   return o;
 }
 
@@ -105,6 +87,9 @@ void add_common(CLI::App* cmd, MfCommonArgs& a, bool several = false) {
   cmd->add_flag("--no-limits", a.no_limits,
                 "Do not clamp inputs to the file's [*_RANGE] limits, no E <= 1, no "
                 "low-speed model");
+  cmd->add_flag("--strict", a.strict,
+                "Refuse a .tir file that leaves out force or moment coefficients its FITTYP "
+                "needs (exit 2); without it they are listed on stderr and defaulted");
   cmd->add_flag("--book-slip", a.book_slip,
                 "Use alpha* = tan(alpha), gamma* = sin(gamma) (Pacejka 2012) instead of the "
                 "angles (TNO)");
@@ -146,7 +131,7 @@ void append_row(std::string& out, const double* inputs, const mf::MfOutput& r) {
 
 std::string header_line() {
   std::string h;
-  for (const char* c : kInputColumns) {
+  for (const char* c : mf::kMfGridColumnNames) {
     h += c;
     h += ',';
   }
@@ -182,131 +167,43 @@ void write_atomically(const std::string& path, const std::string& text) {
   }
 }
 
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r");
-  if (b == std::string::npos) return {};
-  const auto e = s.find_last_not_of(" \t\r");
-  return s.substr(b, e - b + 1);
-}
-
-std::vector<std::string> split_csv(const std::string& line) {
-  std::vector<std::string> cells;
-  std::string cell;
-  std::istringstream is(line);
-  while (std::getline(is, cell, ',')) cells.push_back(trim(cell));
-  if (!line.empty() && line.back() == ',') cells.push_back("");
-  return cells;
-}
-
-struct Grid {
-  std::vector<double> rows;  // kNumInputs values per row, in kInputColumns order
-};
-
-// Reads the grid; the header names the columns (any order, all eight required).
-Grid read_grid(const std::string& path) {
-  std::ifstream f(path);
-  if (!f) throw std::runtime_error(path + ": cannot open input grid");
-  std::string line;
-  int line_no = 0;
-  int col_of[kNumInputs];
-  bool have_header = false;
-  std::size_t ncols = 0;
-  Grid g;
-  while (std::getline(f, line)) {
-    ++line_no;
-    const std::string t = trim(line);
-    if (t.empty() || t.front() == '#') continue;
-    const auto cells = split_csv(t);
-    if (!have_header) {
-      ncols = cells.size();
-      for (int k = 0; k < kNumInputs; ++k) col_of[k] = -1;
-      for (std::size_t c = 0; c < cells.size(); ++c) {
-        int k = 0;
-        while (k < kNumInputs && cells[c] != kInputColumns[k]) ++k;
-        if (k == kNumInputs) {
-          throw std::runtime_error(path + ":" + std::to_string(line_no) + ":" +
-                                   std::to_string(c + 1) + ": unknown column '" + cells[c] +
-                                   "' (expected " + header_line().substr(0, 63) + ")");
-        }
-        if (col_of[k] >= 0) {
-          throw std::runtime_error(path + ":" + std::to_string(line_no) + ":" +
-                                   std::to_string(c + 1) + ": duplicate column '" + cells[c] + "'");
-        }
-        col_of[k] = static_cast<int>(c);
-      }
-      for (int k = 0; k < kNumInputs; ++k) {
-        if (col_of[k] < 0) {
-          throw std::runtime_error(path + ":" + std::to_string(line_no) + ": missing column '" +
-                                   kInputColumns[k] + "'");
-        }
-      }
-      have_header = true;
-      continue;
-    }
-    if (cells.size() != ncols) {
-      throw std::runtime_error(path + ":" + std::to_string(line_no) + ": expected " +
-                               std::to_string(ncols) + " columns, found " +
-                               std::to_string(cells.size()));
-    }
-    for (int k = 0; k < kNumInputs; ++k) {
-      const std::string& cell = cells[static_cast<std::size_t>(col_of[k])];
-      char* end = nullptr;
-      const double v = std::strtod(cell.c_str(), &end);
-      if (cell.empty() || end != cell.c_str() + cell.size() || !std::isfinite(v)) {
-        throw std::runtime_error(path + ":" + std::to_string(line_no) + ":" +
-                                 std::to_string(col_of[k] + 1) + ": column '" + kInputColumns[k] +
-                                 "': expected a finite number, got '" + cell + "'");
-      }
-      if (k == 0 && v < 0.0) {
-        throw std::runtime_error(path + ":" + std::to_string(line_no) + ":" +
-                                 std::to_string(col_of[k] + 1) +
-                                 ": column 'Fz_N': must be >= 0, got '" + cell + "'");
-      }
-      if (k == 6 && v < 0.0) {
-        throw std::runtime_error(
-            path + ":" + std::to_string(line_no) + ":" + std::to_string(col_of[k] + 1) +
-            ": column 'p_Pa': must be >= 0 (0 = file's INFLPRES), got '" + cell + "'");
-      }
-      g.rows.push_back(v);
-    }
-  }
-  if (!have_header) throw std::runtime_error(path + ": empty input grid (no header line)");
-  return g;
-}
-
-mf::MfInput input_of(const double* v) {
-  mf::MfInput in;
-  in.Fz_N = v[0];
-  in.kappa = v[1];
-  in.alpha_rad = v[2];
-  in.gamma_rad = v[3];
-  in.phit_1pm = v[4];
-  in.Vx_mps = v[5];
-  in.p_Pa = v[6];
-  in.omega_radps = v[7];
-  return in;
-}
-
-void check_finite(const mf::MfOutput& r, const std::string& where) {
+// A non-finite result stops the command; the message names the row (where) and, from
+// the stage values of the evaluation, the quantity and the inputs or coefficients that
+// made it non-finite.
+void check_finite(const mf::MfOutput& r, const std::string& where, const mf::MfModel& model,
+                  const mf::MfInput& in, const mf::MfOptions& opt) {
+  const char* names[] = {"Fx_N", "Fy_N", "Mx_Nm", "My_Nm", "Mz_Nm", "Re_m", "rho_m", "Rl_m"};
   const double vals[] = {r.Fx_N, r.Fy_N, r.Mx_Nm, r.My_Nm, r.Mz_Nm, r.Re_m, r.rho_m, r.Rl_m};
-  for (double v : vals) {
-    if (!std::isfinite(v)) throw std::runtime_error(where + ": non-finite result");
+  for (int k = 0; k < 8; ++k) {
+    if (std::isfinite(vals[k])) continue;
+    throw std::runtime_error(where + ": non-finite result (" + names[k] + " = " + fmt(vals[k]) +
+                             "): " + mf::explain_non_finite(model, in, opt));
   }
+}
+
+// Loads a property file and lists on stderr, once, the coefficients it leaves at their
+// defaults (refused instead with --strict).
+mf::MfPropertyFile load_reported(const std::string& path, bool strict) {
+  mf::MfPropertyFile f = mf::load_property_file(path, strict);
+  const std::string report = mf::defaulted_coefficients_report(f.params);
+  if (!report.empty()) std::cerr << "beamtire: warning: " << report << "\n";
+  return f;
 }
 
 int run_eval(const MfCommonArgs& a, const std::string& input) {
-  const PropertyFile file = load_property_file(a.tir);
+  const mf::MfPropertyFile file = load_reported(a.tir, a.strict);
   const mf::MfModel model(file.params);
   const mf::MfOptions opt = options_of(a);
-  const Grid g = read_grid(input);
+  const mf::MfInputGrid g = mf::read_input_grid(input);
   std::string out = header_line();
   const std::size_t n = g.rows.size() / kNumInputs;
+  std::vector<mf::MfInput> points(n);
+  for (std::size_t i = 0; i < n; ++i) points[i] = g.input(i);
+  const std::vector<mf::MfOutput> results = evaluate_points(model, file, points, opt);
   out.reserve(out.size() + n * 400);
   for (std::size_t i = 0; i < n; ++i) {
-    const double* v = &g.rows[i * kNumInputs];
-    const mf::MfOutput r = evaluate_point(model, file, input_of(v), opt);
-    check_finite(r, input + ": data row " + std::to_string(i + 1));
-    append_row(out, v, r);
+    check_finite(results[i], input + ": data row " + std::to_string(i + 1), model, points[i], opt);
+    append_row(out, &g.rows[i * kNumInputs], results[i]);
   }
   write_atomically(a.output, out);
   std::cerr << "mf-eval: " << n << " points, " << file.format_name() << " (" << a.tir << ") -> "
@@ -328,7 +225,7 @@ struct CurveArgs {
 // the mf-eval columns and then tyre (file name without folder) and sweep.
 std::size_t append_curves(const std::string& path, const MfCommonArgs& a, const CurveArgs& c,
                           std::string& out) {
-  const PropertyFile file = load_property_file(path);
+  const mf::MfPropertyFile file = load_reported(path, a.strict);
   const mf::MfModel model(file.params);
   const mf::MfParams& p = model.params();
   const mf::MfOptions opt = options_of(a);
@@ -369,13 +266,23 @@ std::size_t append_curves(const std::string& path, const MfCommonArgs& a, const 
       if (!(hi > lo)) throw std::runtime_error("mf-curves: --to must be greater than --from");
       for (double fz : loads) {
         ++curves;
+        std::vector<double> rows(static_cast<std::size_t>(c.n) * kNumInputs);
+        std::vector<mf::MfInput> points(static_cast<std::size_t>(c.n));
         for (int i = 0; i < c.n; ++i) {
-          const double x = lo + (hi - lo) * i / (c.n - 1);
-          double v[kNumInputs] = {fz, c.kappa, c.alpha, c.gamma, c.phit, vx, pr, 0.0};
-          v[which] = x;
-          const mf::MfOutput r = evaluate_point(model, file, input_of(v), opt);
-          check_finite(r, "mf-curves: " + tyre + ": Fz " + fmt(fz) + ", " + sweep + " " + fmt(x));
-          append_row(out, v, r);
+          double* v = &rows[static_cast<std::size_t>(i) * kNumInputs];
+          const double init[kNumInputs] = {fz, c.kappa, c.alpha, c.gamma, c.phit, vx, pr, 0.0};
+          std::copy(init, init + kNumInputs, v);
+          v[which] = lo + (hi - lo) * i / (c.n - 1);
+          points[static_cast<std::size_t>(i)] = mf::input_of_row(v);
+        }
+        const std::vector<mf::MfOutput> results = evaluate_points(model, file, points, opt);
+        for (int i = 0; i < c.n; ++i) {
+          const double* v = &rows[static_cast<std::size_t>(i) * kNumInputs];
+          check_finite(
+              results[static_cast<std::size_t>(i)],
+              "mf-curves: " + tyre + ": Fz " + fmt(fz) + ", " + sweep + " " + fmt(v[which]), model,
+              points[static_cast<std::size_t>(i)], opt);
+          append_row(out, v, results[static_cast<std::size_t>(i)]);
           out.back() = ',';
           out += tyre + "," + sweep + "\n";
         }

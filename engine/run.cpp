@@ -150,6 +150,11 @@ toml::table final_state_table(const Simulation& s) {
 void insert_simulation_sections(toml::table& t, const Simulation& s, const RunRecord& r) {
   t.insert("steps_planned", s.total_steps());
   t.insert("tyre", s.tyre().name());
+  if (const auto defaulted = s.tyre().defaulted_coefficients(); !defaulted.empty()) {
+    toml::array a;
+    for (const std::string& d : defaulted) a.push_back(d);
+    t.insert("tyre_defaulted_coefficients", std::move(a));
+  }
   t.insert("ground", s.ground().describe());
   t.insert("initial_height_m", s.initial_height_m());
   t.insert("timings_s", timings_table(s, r));

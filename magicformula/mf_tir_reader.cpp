@@ -1,6 +1,8 @@
 // TeimOrbit (.tir) parsing and interpretation into MfParams.
 #include "magicformula/mf_tir_reader.h"
 
+#include <cstdio>
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -410,15 +412,9 @@ void read_use_mode(const TirDocument& doc, MfParams& p) {
   }
 }
 
-}  // namespace
-
-MfParams params_from_tir(const TirDocument& doc) {
-  MfParams p;
-  p.source_file = doc.file;
-  const UnitFactors u = read_units(doc);
+// Version: FITTYP first, PROPERTY_FILE_FORMAT when FITTYP is absent.
+void read_version(const TirDocument& doc, MfParams& p) {
   const std::string& file = doc.file;
-
-  // Version: FITTYP first, PROPERTY_FILE_FORMAT when FITTYP is absent.
   const TirValue* fittyp = doc.value("MODEL", "FITTYP");
   const TirValue* pff = doc.value("MODEL", "PROPERTY_FILE_FORMAT");
   if (pff) p.property_file_format = pff->text;
@@ -426,11 +422,11 @@ MfParams params_from_tir(const TirDocument& doc) {
     const double f = number_of(doc, "MODEL", "FITTYP", *fittyp);
     p.fittyp = static_cast<int>(f);
     if (p.fittyp == 5 || p.fittyp == 6 || p.fittyp == 21) {
-      p.version = MfVersion::kMf52;
+      p.version = MfVersion::mf52;
     } else if (p.fittyp == 61) {
-      p.version = MfVersion::kMf61;
+      p.version = MfVersion::mf61;
     } else if (p.fittyp == 62) {
-      p.version = MfVersion::kMf62;
+      p.version = MfVersion::mf62;
     } else {
       fail_at(file, fittyp->line,
               "[MODEL] FITTYP: unsupported Magic Formula version " + fittyp->text +
@@ -440,11 +436,11 @@ MfParams params_from_tir(const TirDocument& doc) {
     const std::string f = upper(trim(pff->text));
     p.fittyp = 0;
     if (f == "PAC2002" || f == "MF_05" || f == "MF_52" || f == "PAC_2002") {
-      p.version = MfVersion::kMf52;
+      p.version = MfVersion::mf52;
     } else if (f == "MF_61") {
-      p.version = MfVersion::kMf61;
+      p.version = MfVersion::mf61;
     } else if (f == "MF_62") {
-      p.version = MfVersion::kMf62;
+      p.version = MfVersion::mf62;
     } else {
       fail_at(file, pff->line,
               "[MODEL] PROPERTY_FILE_FORMAT: '" + pff->text +
@@ -456,44 +452,11 @@ MfParams params_from_tir(const TirDocument& doc) {
             "[MODEL] FITTYP: missing (and no PROPERTY_FILE_FORMAT): cannot tell the Magic "
             "Formula version");
   }
+}
 
-  if (const TirValue* side = doc.value("MODEL", "TYRESIDE")) {
-    const std::string s = upper(trim(side->text));
-    if (s == "RIGHT") {
-      p.side = TyreSide::kRight;
-    } else if (s == "LEFT" || s == "UNKNOWN" || s == "SYMMETRIC" || s.empty()) {
-      p.side = TyreSide::kLeft;
-    } else {
-      fail_at(file, side->line,
-              "[MODEL] TYRESIDE: expected 'LEFT' or 'RIGHT', got '" + side->text + "'");
-    }
-  }
-
-  read_use_mode(doc, p);
-
-  // Numeric fields.
-  for (const auto& f : MfParams::fields()) {
-    std::string in;
-    const TirValue* v = lookup(doc, f.section, f.name, &in);
-    if (!v) continue;
-    p.*(f.field) = number_of(doc, in, f.name, *v) * dimension_factor(u, f.dimension);
-  }
-  // PAC2002 names for the pressures.
-  if (!doc.value("OPERATING_CONDITIONS", "INFLPRES")) {
-    if (const TirValue* v = doc.value("TIRE_CONDITIONS", "IP")) {
-      p.INFLPRES = number_of(doc, "TIRE_CONDITIONS", "IP", *v) * u.P;
-    }
-  }
-  if (!doc.value("OPERATING_CONDITIONS", "NOMPRES")) {
-    if (const TirValue* v = doc.value("TIRE_CONDITIONS", "IP_NOM")) {
-      p.NOMPRES = number_of(doc, "TIRE_CONDITIONS", "IP_NOM", *v) * u.P;
-    }
-  }
-
-  read_table(doc, "DEFLECTION_LOAD_CURVE", u.L, u.F, p.deflection_table_m, p.deflection_load_N);
-  read_table(doc, "BOTTOMING_CURVE", u.L, u.F, p.bottoming_table_m, p.bottoming_load_N);
-
-  // Checks of what the model divides by or needs.
+// Checks of what the model divides by or needs, and the pressure defaults.
+void check_params(const TirDocument& doc, MfParams& p) {
+  const std::string& file = doc.file;
   auto where = [&](const char* section, const char* key) {
     const TirValue* v = doc.value(section, key);
     if (v) return v->line;
@@ -513,7 +476,7 @@ MfParams params_from_tir(const TirDocument& doc) {
   require_positive("MODEL", "LONGVL", p.LONGVL);
   require_positive("MODEL", "VXLOW", p.VXLOW);
   require_positive("SCALING_COEFFICIENTS", "LFZO", p.LFZO);
-  if (p.version != MfVersion::kMf52) {
+  if (p.version != MfVersion::mf52) {
     if (p.NOMPRES <= 0.0) require_positive("OPERATING_CONDITIONS", "NOMPRES", p.NOMPRES);
     if (p.INFLPRES <= 0.0) p.INFLPRES = p.NOMPRES;
   } else {
@@ -543,6 +506,64 @@ MfParams params_from_tir(const TirDocument& doc) {
                   "only MC_CONTOUR_A = MC_CONTOUR_B = 0 is supported");
     }
   }
+}
+
+}  // namespace
+
+MfParams params_from_tir(const TirDocument& doc) {
+  MfParams p;
+  p.source_file = doc.file;
+  const UnitFactors u = read_units(doc);
+  const std::string& file = doc.file;
+
+  read_version(doc, p);
+
+  if (const TirValue* side = doc.value("MODEL", "TYRESIDE")) {
+    const std::string s = upper(trim(side->text));
+    if (s == "RIGHT") {
+      p.side = TyreSide::right;
+    } else if (s == "LEFT" || s == "UNKNOWN" || s == "SYMMETRIC" || s.empty()) {
+      p.side = TyreSide::left;
+    } else {
+      fail_at(file, side->line,
+              "[MODEL] TYRESIDE: expected 'LEFT' or 'RIGHT', got '" + side->text + "'");
+    }
+  }
+
+  read_use_mode(doc, p);
+
+  // Numeric fields.
+  for (const auto& f : MfParams::fields()) {
+    std::string in;
+    const TirValue* v = lookup(doc, f.section, f.name, &in);
+    if (!v) {
+      const MfCoefficientUse use = coefficient_use(f, p.version);
+      if (use != MfCoefficientUse::unused) {
+        char value[32];
+        std::snprintf(value, sizeof value, "%g", f.default_value);
+        (use == MfCoefficientUse::required ? p.defaulted_required : p.defaulted_other)
+            .push_back(std::string("[") + f.section + "] " + f.name + " = " + value);
+      }
+      continue;
+    }
+    p.*(f.field) = number_of(doc, in, f.name, *v) * dimension_factor(u, f.dimension);
+  }
+  // PAC2002 names for the pressures.
+  if (!doc.value("OPERATING_CONDITIONS", "INFLPRES")) {
+    if (const TirValue* v = doc.value("TIRE_CONDITIONS", "IP")) {
+      p.INFLPRES = number_of(doc, "TIRE_CONDITIONS", "IP", *v) * u.P;
+    }
+  }
+  if (!doc.value("OPERATING_CONDITIONS", "NOMPRES")) {
+    if (const TirValue* v = doc.value("TIRE_CONDITIONS", "IP_NOM")) {
+      p.NOMPRES = number_of(doc, "TIRE_CONDITIONS", "IP_NOM", *v) * u.P;
+    }
+  }
+
+  read_table(doc, "DEFLECTION_LOAD_CURVE", u.L, u.F, p.deflection_table_m, p.deflection_load_N);
+  read_table(doc, "BOTTOMING_CURVE", u.L, u.F, p.bottoming_table_m, p.bottoming_load_N);
+
+  check_params(doc, p);
   return p;
 }
 

@@ -195,9 +195,9 @@ TEST(MfSigns, IsoWSignsForEveryFile) {
 TEST(MfOptions, MountingOnTheOtherSideMirrors) {
   const MfModel m(load_tir(tir("MagicFormula62_Parameters.tir")));  // TYRESIDE = RIGHT
   MfOptions left;
-  left.mount = MfOptions::Mount::kLeft;
+  left.mount = MfOptions::Mount::left;
   MfOptions right;
-  right.mount = MfOptions::Mount::kRight;
+  right.mount = MfOptions::Mount::right;
   const MfInput in = point(5000, 0.04, 0.06, 0.02);
   MfInput mir = in;
   mir.alpha_rad = -in.alpha_rad;
@@ -479,6 +479,37 @@ TEST(MfGeometry, RollingRadiusAndOmegaEstimate) {
   EXPECT_GT(o2.b_m, o.b_m);
   EXPECT_NEAR(o.sigmax_m, o.Kxk_N / o.Cx_Npm, 1e-12);
   EXPECT_NEAR(o.sigmay_m, std::abs(o.Kya_Nprad) / o.Cy_Npm, 1e-12);
+}
+
+}  // namespace
+}  // namespace bt::mf
+
+namespace bt::mf {
+namespace {
+
+// One rolling-radius law: the public effective_rolling_radius_m is the evaluation's
+// R_e (given spin) at every load, and above FZMAX it stays at its FZMAX value (the
+// evaluation clamps the load there) instead of falling without bound.
+TEST(MfRollingRadius, PublicLawIsTheEvaluationsAndStaysPositiveAboveFzmax) {
+  for (const std::string& f : all_files()) {
+    const MfModel m(load_tir(f));
+    const MfParams& p = m.params();
+    const double omega = 50.0;
+    for (double fz : {0.0, 0.5 * p.FNOMIN, p.FNOMIN, 2.0 * p.FNOMIN, 50.0 * p.FNOMIN}) {
+      MfInput in = point(fz, 0.0, 0.0);
+      in.omega_radps = omega;
+      EXPECT_DOUBLE_EQ(m.effective_rolling_radius_m(fz, omega), m.evaluate(in).Re_m) << f << fz;
+    }
+    if (std::isfinite(p.FZMAX)) {
+      const double at_max = m.effective_rolling_radius_m(p.FZMAX, omega);
+      EXPECT_EQ(m.effective_rolling_radius_m(100.0 * p.FZMAX, omega), at_max) << f;
+      EXPECT_GT(m.effective_rolling_radius_m(100.0 * p.FZMAX, omega), 0.0) << f;
+      // Below FZMAX the radius still falls with load (the law is not clamped there).
+      EXPECT_LT(m.effective_rolling_radius_m(0.9 * p.FZMAX, omega),
+                m.effective_rolling_radius_m(0.5 * p.FZMAX, omega))
+          << f;
+    }
+  }
 }
 
 }  // namespace
