@@ -3,6 +3,7 @@
 #include <ceres/ceres.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <memory>
 #include <set>
@@ -505,186 +506,214 @@ MfParams default_start(MfVersion version, const std::vector<MfMeasurement>& data
   return p;
 }
 
-MfFitResult fit_mf(const std::vector<MfMeasurement>& data, const MfParams& start,
-                   const MfFitOptions& opt) {
-  MfFitResult res;
-  MfParams p = without_ranges(start);
-  const unsigned vbit = start.version == MfVersion::mf52 ? k52 : k6x;
-  // A start with FE_METHOD = 'YES' keeps its friction ellipse: combined slip then follows
-  // from the pure-slip curves and there are no weighting functions to fit.
-  p.use_mode.slip = MfSlipForces::combined;
-  p.use_mode.mirrored = false;
+namespace {
 
-  for (const GroupDef& g : group_defs()) {
-    MfFitGroup rep;
-    rep.name = g.name;
-    rep.channel = g.channel;
-    // Rows for the group.
-    std::vector<const MfMeasurement*> rows;
-    for (const auto& m : data) {
-      if (!std::isfinite(measured(m, g.channel))) continue;
-      const bool has_k = std::abs(m.in.kappa) > opt.pure_slip_tol;
-      const bool has_a = std::abs(m.in.alpha_rad) > opt.pure_slip_tol;
-      // Pure slip: the rows without the other slip. Combined slip: the rows with the
-      // other slip (for Fx the alpha sweeps too, where Fx is Gxa Fx0 at kappa = 0; for Fy
-      // and Mz the kappa sweeps, where kappa alone gives side force and moment).
-      const bool other = g.channel == MfChannel::fx ? has_a : has_k;
-      const bool ok = g.combined == other;
-      if (ok) rows.push_back(&m);
-    }
-    rep.points = rows.size();
-    if (p.friction_ellipse && (g.channel == MfChannel::fx || g.channel == MfChannel::fy) &&
-        g.combined) {
-      // FE_METHOD = 'YES' (kept from the start): no weighting functions; combined slip
-      // follows from the pure-slip curves, so the pure-slip coefficients of this channel
-      // are refined on every row of the channel (pure and combined).
-      const std::string pure = g.channel == MfChannel::fx ? "Fx0" : "Fy0";
-      std::vector<std::string> names;
-      for (const auto& gr : res.groups)
-        if (gr.name == pure) names = gr.coefficients;
-      std::vector<const MfMeasurement*> all;
-      for (const auto& m : data)
-        if (std::isfinite(measured(m, g.channel))) all.push_back(&m);
-      rep.coefficients = names;
-      for (const auto& gc : g.coefs)
-        if (gc.versions & vbit) rep.held.push_back(gc.c.name);
-      rep.initial_rms = rms_of(p, rows, g.channel);
-      if (!names.empty() && all.size() >= 2 * names.size() + 2) {
-        double scale = 0.0;
-        for (const auto* m : all) scale = std::max(scale, std::abs(measured(*m, g.channel)));
-        MfParams q = p;
-        const StageResult sr = solve_stage(q, names, all, g.channel, scale > 0 ? scale : 1.0, opt);
-        if (rms_of(q, all, g.channel) < rms_of(p, all, g.channel)) p = q;
-        rep.iterations = sr.iterations;
-        rep.fitted = sr.usable;
-        rep.termination =
-            "FE_METHOD = 'YES': " + pure + " coefficients refined on all rows; " + sr.message;
-      } else {
-        rep.termination = "FE_METHOD = 'YES': no weighting functions to fit";
-      }
-      rep.final_rms = rms_of(p, rows, g.channel);
-      res.groups.push_back(rep);
-      continue;
-    }
-    // Coefficients the data can determine.
-    const bool vz = varies(rows, &MfInput::Fz_N, 0.05 * p.FNOMIN);
-    const bool vg = varies(rows, &MfInput::gamma_rad, 1e-3);
-    const bool vp = varies(rows, &MfInput::p_Pa, 0.02 * p.NOMPRES);
-    for (const auto& gc : g.coefs) {
-      if (!(gc.versions & vbit)) continue;
-      const unsigned n = gc.c.needs;
-      const bool ok = (!(n & kLoad) || vz) && (!(n & kCamber) || vg) && (!(n & kPressure) || vp);
-      (ok ? rep.coefficients : rep.held).push_back(gc.c.name);
-    }
-    if (rows.size() < 2 * rep.coefficients.size() + 2) {
-      rep.termination = rows.empty() ? "no data for this group"
-                                     : "too few points (" + std::to_string(rows.size()) + ")";
-      rep.held.insert(rep.held.end(), rep.coefficients.begin(), rep.coefficients.end());
-      rep.coefficients.clear();
-      rep.initial_rms = rep.final_rms = rms_of(p, rows, g.channel);
-      res.groups.push_back(rep);
-      continue;
-    }
-    double scale = 0.0;
-    for (const auto* m : rows) scale = std::max(scale, std::abs(measured(*m, g.channel)));
-    if (scale <= 0.0) scale = 1.0;
-    rep.initial_rms = rms_of(p, rows, g.channel);
-    // Stages, as fitting is done by hand: the curve at nominal conditions first (the
-    // coefficients without a load, camber or pressure dependency), then with the load
-    // dependencies, then everything. Each stage starts from the previous one, which keeps
-    // a poor start away from the local minima a simultaneous fit of all falls into.
-    const unsigned stage_needs[3] = {kAlways, kLoad, kLoad | kCamber | kPressure};
-    // Rows of each stage: stage 1 the load level nearest FNOMIN at the camber nearest 0
-    // and the pressure nearest NOMPRES; stage 2 every load at that camber and pressure;
-    // stage 3 all rows. A stage with too few rows takes the next larger set.
-    auto nearest = [&](double MfInput::*f, double target) {
-      double best = rows[0]->in.*f;
-      for (const auto* m : rows)
-        if (std::abs(m->in.*f - target) < std::abs(best - target)) best = m->in.*f;
-      return best;
-    };
-    const double fz_ref = nearest(&MfInput::Fz_N, p.FNOMIN);
-    const double g_ref = nearest(&MfInput::gamma_rad, 0.0);
-    const double p_ref = nearest(&MfInput::p_Pa, p.NOMPRES);
-    std::vector<const MfMeasurement*> stage_rows[3];
-    for (const auto* m : rows) {
-      const bool at_g = std::abs(m->in.gamma_rad - g_ref) <= 1e-3;
-      const bool at_p = std::abs(m->in.p_Pa - p_ref) <= 0.02 * p_ref;
-      const bool at_z = std::abs(m->in.Fz_N - fz_ref) <= 0.05 * fz_ref;
-      if (at_g && at_p && at_z) stage_rows[0].push_back(m);
-      if (at_g && at_p) stage_rows[1].push_back(m);
-      stage_rows[2].push_back(m);
-    }
-    const MfParams group_start = p;
-    if (opt.data_start && !g.combined && !stage_rows[0].empty())
-      data_start(p, g.channel, stage_rows[0]);
-    std::size_t done = 0;
-    for (int st = 0; st < 3; ++st) {
-      const unsigned allowed = stage_needs[st];
-      std::vector<std::string> names;
-      for (const auto& gc : g.coefs) {
-        if (!(gc.versions & vbit) || (gc.c.needs & ~allowed) != 0) continue;
-        if (std::find(rep.coefficients.begin(), rep.coefficients.end(), gc.c.name) !=
-            rep.coefficients.end())
-          names.push_back(gc.c.name);
-      }
-      if (names.empty() || (names.size() == done && st < 2)) continue;
-      done = names.size();
-      int use = st;
-      while (use < 2 && stage_rows[use].size() < 2 * names.size() + 2) ++use;
-      StageResult sr = solve_stage(p, names, stage_rows[use], g.channel, scale, opt);
-      if (st == 0 && opt.data_start && !g.combined && g.channel != MfChannel::mx) {
-        // One curve's shape plane has local minima (for forces: E against its limit 1
-        // with C at its bound; for Mz: the residual-moment slope against the trail's
-        // curvature): restart from a few pairs and keep the best.
-        const bool fx = g.channel == MfChannel::fx, fy = g.channel == MfChannel::fy;
-        const char* cn = fx ? "PCX1" : fy ? "PCY1" : "QBZ10";
-        const char* en = fx ? "PEX1" : fy ? "PEY1" : "QEZ1";
-        const std::vector<double> c_values =
-            fx || fy ? std::vector<double>{1.3, 1.6, 1.9} : std::vector<double>{0.0, 8.0, 20.0};
-        const std::vector<double> e_values =
-            fx || fy ? std::vector<double>{-1.0, 0.0, 0.6} : std::vector<double>{-3.0, -1.0, 0.0};
-        double best = rms_of(p, stage_rows[use], g.channel);
-        const MfParams p0 = p;
-        for (double c0 : c_values) {
-          for (double e0 : e_values) {
-            MfParams q = p0;
-            *q.find(cn) = c0;
-            *q.find(en) = e0;
-            const StageResult r = solve_stage(q, names, stage_rows[use], g.channel, scale, opt);
-            const double e = rms_of(q, stage_rows[use], g.channel);
-            sr.iterations += r.iterations;
-            if (e < best) {
-              best = e;
-              p = q;
-              sr.message = r.message;
-              sr.usable = r.usable;
-            }
-          }
-        }
-      }
-      rep.iterations += sr.iterations;
-      rep.termination = sr.message;
-      rep.fitted = sr.usable;
-    }
-    if (!opt.data_start) {
-      // From a start that already fits (a --start file), fitting the nominal curve
-      // first can pull the other loads and cambers away: also solve every coefficient
-      // on every row from the start, and keep the better result.
-      MfParams q = group_start;
-      const StageResult d = solve_stage(q, rep.coefficients, rows, g.channel, scale, opt);
-      rep.iterations += d.iterations;
-      if (rms_of(q, rows, g.channel) < rms_of(p, rows, g.channel)) {
-        p = q;
-        rep.termination = d.message;
-        rep.fitted = d.usable;
-      }
-    }
-    rep.final_rms = rms_of(p, rows, g.channel);
-    res.groups.push_back(rep);
+// The rows a group fits: pure slip the rows without the other slip; combined slip the rows
+// with it (for Fx the alpha sweeps too, where Fx is Gxa Fx0 at kappa = 0; for Fy and Mz
+// the kappa sweeps, where kappa alone gives side force and moment).
+std::vector<const MfMeasurement*> group_rows(const std::vector<MfMeasurement>& data,
+                                             const GroupDef& g, const MfFitOptions& opt) {
+  std::vector<const MfMeasurement*> rows;
+  for (const auto& m : data) {
+    if (!std::isfinite(measured(m, g.channel))) continue;
+    const bool has_k = std::abs(m.in.kappa) > opt.pure_slip_tol;
+    const bool has_a = std::abs(m.in.alpha_rad) > opt.pure_slip_tol;
+    const bool other = g.channel == MfChannel::fx ? has_a : has_k;
+    if (g.combined == other) rows.push_back(&m);
   }
+  return rows;
+}
 
-  // The fitted file: the start's ranges replaced by the data's.
+double largest_measured(const std::vector<const MfMeasurement*>& rows, MfChannel c) {
+  double scale = 0.0;
+  for (const auto* m : rows) scale = std::max(scale, std::abs(measured(*m, c)));
+  return scale;
+}
+
+// FE_METHOD = 'YES' (kept from the start): no weighting functions; combined slip follows
+// from the pure-slip curves, so the pure-slip coefficients of this channel are refined on
+// every row of the channel (pure and combined).
+void fit_friction_ellipse_group(MfParams& p, const GroupDef& g, unsigned vbit,
+                                const std::vector<MfMeasurement>& data,
+                                const std::vector<const MfMeasurement*>& rows,
+                                const std::vector<MfFitGroup>& done, const MfFitOptions& opt,
+                                MfFitGroup& rep) {
+  const std::string pure = g.channel == MfChannel::fx ? "Fx0" : "Fy0";
+  std::vector<std::string> names;
+  for (const auto& gr : done)
+    if (gr.name == pure) names = gr.coefficients;
+  std::vector<const MfMeasurement*> all;
+  for (const auto& m : data)
+    if (std::isfinite(measured(m, g.channel))) all.push_back(&m);
+  rep.coefficients = names;
+  for (const auto& gc : g.coefs)
+    if (gc.versions & vbit) rep.held.push_back(gc.c.name);
+  rep.initial_rms = rms_of(p, rows, g.channel);
+  if (!names.empty() && all.size() >= 2 * names.size() + 2) {
+    const double scale = largest_measured(all, g.channel);
+    MfParams q = p;
+    const StageResult sr = solve_stage(q, names, all, g.channel, scale > 0 ? scale : 1.0, opt);
+    if (rms_of(q, all, g.channel) < rms_of(p, all, g.channel)) p = q;
+    rep.iterations = sr.iterations;
+    rep.fitted = sr.usable;
+    rep.termination =
+        "FE_METHOD = 'YES': " + pure + " coefficients refined on all rows; " + sr.message;
+  } else {
+    rep.termination = "FE_METHOD = 'YES': no weighting functions to fit";
+  }
+  rep.final_rms = rms_of(p, rows, g.channel);
+}
+
+// Rows of each stage: stage 1 the load level nearest FNOMIN at the camber nearest 0 and the
+// pressure nearest NOMPRES; stage 2 every load at that camber and pressure; stage 3 all rows.
+std::array<std::vector<const MfMeasurement*>, 3> stage_row_sets(
+    const MfParams& p, const std::vector<const MfMeasurement*>& rows) {
+  auto nearest = [&](double MfInput::*f, double target) {
+    double best = rows[0]->in.*f;
+    for (const auto* m : rows)
+      if (std::abs(m->in.*f - target) < std::abs(best - target)) best = m->in.*f;
+    return best;
+  };
+  const double fz_ref = nearest(&MfInput::Fz_N, p.FNOMIN);
+  const double g_ref = nearest(&MfInput::gamma_rad, 0.0);
+  const double p_ref = nearest(&MfInput::p_Pa, p.NOMPRES);
+  std::array<std::vector<const MfMeasurement*>, 3> stage_rows;
+  for (const auto* m : rows) {
+    const bool at_g = std::abs(m->in.gamma_rad - g_ref) <= 1e-3;
+    const bool at_p = std::abs(m->in.p_Pa - p_ref) <= 0.02 * p_ref;
+    const bool at_z = std::abs(m->in.Fz_N - fz_ref) <= 0.05 * fz_ref;
+    if (at_g && at_p && at_z) stage_rows[0].push_back(m);
+    if (at_g && at_p) stage_rows[1].push_back(m);
+    stage_rows[2].push_back(m);
+  }
+  return stage_rows;
+}
+
+// One curve's shape plane has local minima (for forces: E against its limit 1 with C at
+// its bound; for Mz: the residual-moment slope against the trail's curvature): restart
+// from a few pairs and keep the best.
+void restart_shape_plane(MfParams& p, MfChannel channel, const std::vector<std::string>& names,
+                         const std::vector<const MfMeasurement*>& rows, double scale,
+                         const MfFitOptions& opt, StageResult& sr) {
+  const bool fx = channel == MfChannel::fx, fy = channel == MfChannel::fy;
+  const char* cn = fx ? "PCX1" : fy ? "PCY1" : "QBZ10";
+  const char* en = fx ? "PEX1" : fy ? "PEY1" : "QEZ1";
+  const std::vector<double> c_values =
+      fx || fy ? std::vector<double>{1.3, 1.6, 1.9} : std::vector<double>{0.0, 8.0, 20.0};
+  const std::vector<double> e_values =
+      fx || fy ? std::vector<double>{-1.0, 0.0, 0.6} : std::vector<double>{-3.0, -1.0, 0.0};
+  double best = rms_of(p, rows, channel);
+  const MfParams p0 = p;
+  for (double c0 : c_values) {
+    for (double e0 : e_values) {
+      MfParams q = p0;
+      *q.find(cn) = c0;
+      *q.find(en) = e0;
+      const StageResult r = solve_stage(q, names, rows, channel, scale, opt);
+      const double e = rms_of(q, rows, channel);
+      sr.iterations += r.iterations;
+      if (e < best) {
+        best = e;
+        p = q;
+        sr.message = r.message;
+        sr.usable = r.usable;
+      }
+    }
+  }
+}
+
+// Stages, as fitting is done by hand: the curve at nominal conditions first (the
+// coefficients without a load, camber or pressure dependency), then with the load
+// dependencies, then everything. Each stage starts from the previous one, which keeps a
+// poor start away from the local minima a simultaneous fit of all falls into.
+void fit_group_in_stages(MfParams& p, const GroupDef& g, unsigned vbit,
+                         const std::vector<const MfMeasurement*>& rows, double scale,
+                         const MfFitOptions& opt, MfFitGroup& rep) {
+  const unsigned stage_needs[3] = {kAlways, kLoad, kLoad | kCamber | kPressure};
+  // A stage with too few rows takes the next larger set.
+  const auto stage_rows = stage_row_sets(p, rows);
+  const MfParams group_start = p;
+  if (opt.data_start && !g.combined && !stage_rows[0].empty())
+    data_start(p, g.channel, stage_rows[0]);
+  std::size_t done = 0;
+  for (std::size_t st = 0; st < 3; ++st) {
+    const unsigned allowed = stage_needs[st];
+    std::vector<std::string> names;
+    for (const auto& gc : g.coefs) {
+      if (!(gc.versions & vbit) || (gc.c.needs & ~allowed) != 0) continue;
+      if (std::find(rep.coefficients.begin(), rep.coefficients.end(), gc.c.name) !=
+          rep.coefficients.end())
+        names.push_back(gc.c.name);
+    }
+    if (names.empty() || (names.size() == done && st < 2)) continue;
+    done = names.size();
+    std::size_t use = st;
+    while (use < 2 && stage_rows[use].size() < 2 * names.size() + 2) ++use;
+    StageResult sr = solve_stage(p, names, stage_rows[use], g.channel, scale, opt);
+    if (st == 0 && opt.data_start && !g.combined && g.channel != MfChannel::mx)
+      restart_shape_plane(p, g.channel, names, stage_rows[use], scale, opt, sr);
+    rep.iterations += sr.iterations;
+    rep.termination = sr.message;
+    rep.fitted = sr.usable;
+  }
+  if (!opt.data_start) {
+    // From a start that already fits (a --start file), fitting the nominal curve first can
+    // pull the other loads and cambers away: also solve every coefficient on every row from
+    // the start, and keep the better result.
+    MfParams q = group_start;
+    const StageResult d = solve_stage(q, rep.coefficients, rows, g.channel, scale, opt);
+    rep.iterations += d.iterations;
+    if (rms_of(q, rows, g.channel) < rms_of(p, rows, g.channel)) {
+      p = q;
+      rep.termination = d.message;
+      rep.fitted = d.usable;
+    }
+  }
+}
+
+// One group (a channel, pure or combined): the coefficients the data can determine are
+// fitted, the others held at the start's values.
+MfFitGroup fit_group(MfParams& p, const GroupDef& g, unsigned vbit,
+                     const std::vector<MfMeasurement>& data, const std::vector<MfFitGroup>& done,
+                     const MfFitOptions& opt) {
+  MfFitGroup rep;
+  rep.name = g.name;
+  rep.channel = g.channel;
+  const std::vector<const MfMeasurement*> rows = group_rows(data, g, opt);
+  rep.points = rows.size();
+  if (p.friction_ellipse && (g.channel == MfChannel::fx || g.channel == MfChannel::fy) &&
+      g.combined) {
+    fit_friction_ellipse_group(p, g, vbit, data, rows, done, opt, rep);
+    return rep;
+  }
+  const bool vz = varies(rows, &MfInput::Fz_N, 0.05 * p.FNOMIN);
+  const bool vg = varies(rows, &MfInput::gamma_rad, 1e-3);
+  const bool vp = varies(rows, &MfInput::p_Pa, 0.02 * p.NOMPRES);
+  for (const auto& gc : g.coefs) {
+    if (!(gc.versions & vbit)) continue;
+    const unsigned n = gc.c.needs;
+    const bool ok = (!(n & kLoad) || vz) && (!(n & kCamber) || vg) && (!(n & kPressure) || vp);
+    (ok ? rep.coefficients : rep.held).push_back(gc.c.name);
+  }
+  if (rows.size() < 2 * rep.coefficients.size() + 2) {
+    rep.termination = rows.empty() ? "no data for this group"
+                                   : "too few points (" + std::to_string(rows.size()) + ")";
+    rep.held.insert(rep.held.end(), rep.coefficients.begin(), rep.coefficients.end());
+    rep.coefficients.clear();
+    rep.initial_rms = rep.final_rms = rms_of(p, rows, g.channel);
+    return rep;
+  }
+  double scale = largest_measured(rows, g.channel);
+  if (scale <= 0.0) scale = 1.0;
+  rep.initial_rms = rms_of(p, rows, g.channel);
+  fit_group_in_stages(p, g, vbit, rows, scale, opt, rep);
+  rep.final_rms = rms_of(p, rows, g.channel);
+  return rep;
+}
+
+// The fitted file: the start's ranges replaced by the data's.
+MfParams fitted_file(const MfParams& p, const MfParams& start,
+                     const std::vector<MfMeasurement>& data) {
   MfParams out = p;
   out.friction_ellipse = start.friction_ellipse;
   // USE_MODE of the fitted file: the start's dynamics and contact digits, but combined
@@ -711,7 +740,23 @@ MfFitResult fit_mf(const std::vector<MfMeasurement>& data, const MfParams& start
     range(&MfInput::gamma_rad, out.CAMMIN, out.CAMMAX);
     range(&MfInput::p_Pa, out.PRESMIN, out.PRESMAX);
   }
-  res.params = out;
+  return out;
+}
+
+}  // namespace
+
+MfFitResult fit_mf(const std::vector<MfMeasurement>& data, const MfParams& start,
+                   const MfFitOptions& opt) {
+  MfFitResult res;
+  MfParams p = without_ranges(start);
+  const unsigned vbit = start.version == MfVersion::mf52 ? k52 : k6x;
+  // A start with FE_METHOD = 'YES' keeps its friction ellipse: combined slip then follows
+  // from the pure-slip curves and there are no weighting functions to fit.
+  p.use_mode.slip = MfSlipForces::combined;
+  p.use_mode.mirrored = false;
+  for (const GroupDef& g : group_defs())
+    res.groups.push_back(fit_group(p, g, vbit, data, res.groups, opt));
+  res.params = fitted_file(p, start, data);
   return res;
 }
 
