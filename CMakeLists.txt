@@ -12,6 +12,11 @@ endif()
 option(BT_WERROR "Treat warnings as errors" ON)
 option(BT_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(BT_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(BT_BUILD_PYTHON "Build the Python module beamtire (pybind11, NumPy)" ON)
+# The Python module is a shared object that links the static libraries: they need PIC.
+if(BT_BUILD_PYTHON)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(fcl 0.7 REQUIRED)           # imported target `fcl` (see docs/contact.md)
@@ -29,14 +34,18 @@ find_package(Ceres REQUIRED)         # Ceres::ceres: least squares for `beamtire
 
 # Common compile options for every target of the project.
 add_library(bt_options INTERFACE)
-target_compile_options(bt_options INTERFACE -Wall -Wextra -Wpedantic -Wshadow
-                       -Wnon-virtual-dtor -Wconversion -Wno-sign-conversion)
+# Warnings and definitions apply to this build only, not to projects using the installed
+# package (engine/package/).
+set(BT_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wconversion
+    -Wno-sign-conversion)
 if(BT_WERROR)
-  target_compile_options(bt_options INTERFACE -Werror)
+  list(APPEND BT_WARNINGS -Werror)
 endif()
-target_include_directories(bt_options INTERFACE ${PROJECT_SOURCE_DIR})
-target_compile_definitions(bt_options INTERFACE BT_VERSION="${PROJECT_VERSION}"
-                           BT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_options(bt_options INTERFACE "$<BUILD_INTERFACE:${BT_WARNINGS}>")
+target_include_directories(bt_options INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                           $<INSTALL_INTERFACE:include>)
+target_compile_definitions(bt_options INTERFACE
+  "$<BUILD_INTERFACE:BT_VERSION=\"${PROJECT_VERSION}\";BT_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\">")
 
 # Dependency direction (arrows point down only):
 #   engine -> beamtire, magicformula -> contact, terrain -> integrators
@@ -46,6 +55,10 @@ add_subdirectory(contact)
 add_subdirectory(beamtire)
 add_subdirectory(magicformula)
 add_subdirectory(engine)
+if(BT_BUILD_PYTHON)
+  add_subdirectory(engine/python)    # the Python module `beamtire`
+endif()
+add_subdirectory(engine/package)     # `cmake --install`: beamtireConfig.cmake, headers, program
 
 if(BT_BUILD_TESTS)
   enable_testing()

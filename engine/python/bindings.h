@@ -1,0 +1,17 @@
+// The pieces of the Python module `beamtire` (module.cpp puts them together). Each
+// binding is thin: it converts arguments, calls the engine's public C++ API and
+// converts results, so the module behaves exactly as the program does.
+#pragma once
+
+#include <pybind11/pybind11.h>
+
+namespace bt::python {
+
+namespace py = pybind11;
+
+void bind_errors(py::module_& m);
+void bind_scenario(py::module_& m);  // Scenario and run()
+void bind_simulation(py::module_& m);
+void bind_magic_formula(py::module_& m);
+
+}  // namespace bt::python

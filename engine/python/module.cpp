@@ -1,0 +1,18 @@
+// The Python module `beamtire`: scenarios, runs, stepping, the Magic Formula.
+// docs/python.md is the user's guide.
+#include "engine/python/bindings.h"
+
+PYBIND11_MODULE(beamtire, m) {
+  m.doc() =
+      "beamtire: beam tyre, Magic Formula and soil on a rig, from Python.\n"
+      "SI units throughout, ISO 8855 / TYDEX W axes; names carry units (Fz_N, t_s).\n"
+      "  Scenario.load(path, set={...})   read and check a scenario (TOML)\n"
+      "  Simulation(scenario, threads=1)  step it: step(), run(until_s=...), t, hub, elements()\n"
+      "  run(path, out=..., set=...)      what `beamtire run` does; returns run.json as a dict\n"
+      "  MagicFormula.load(path)          .tir / .tire; evaluate(...) over NumPy arrays";
+  m.attr("__version__") = BT_VERSION;
+  bt::python::bind_errors(m);
+  bt::python::bind_scenario(m);
+  bt::python::bind_simulation(m);
+  bt::python::bind_magic_formula(m);
+}
