@@ -2,6 +2,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 
 #include <pybind11/stl.h>
@@ -38,8 +39,7 @@ std::string quoted_toml_string(const std::string& s) {
 }
 
 ScenarioHandle load(const fs::path& path, const py::object& overrides) {
-  ScenarioHandle s{engine::ScenarioDocument::from_file(path.string()),
-                   path.parent_path().string(), path.string()};
+  ScenarioHandle s = ScenarioHandle::from_file(path.string());
   if (!overrides.is_none()) s.apply(overrides.cast<py::dict>());
   s.check();
   return s;
@@ -47,15 +47,14 @@ ScenarioHandle load(const fs::path& path, const py::object& overrides) {
 
 ScenarioHandle from_toml(const std::string& text, const py::object& overrides,
                          const std::string& name, const fs::path& scenario_dir) {
-  ScenarioHandle s{engine::ScenarioDocument::from_string(text, name), scenario_dir.string(),
-                   name};
+  ScenarioHandle s{text, name, scenario_dir.string(), name, {}};
   if (!overrides.is_none()) s.apply(overrides.cast<py::dict>());
   s.check();
   return s;
 }
 
 std::string resolved_toml(const ScenarioHandle& s) {
-  engine::ScenarioDocument doc = s.doc;
+  engine::ScenarioDocument doc = s.document();
   engine::SimulationOptions so;
   so.scenario_dir = s.scenario_dir;
   so.check_only = true;
@@ -75,11 +74,12 @@ py::dict run(ScenarioHandle s, const py::object& out, const py::object& override
   opt.scenario_dir = s.scenario_dir;
   opt.threads = threads;
   opt.progress = progress;
+  engine::ScenarioDocument doc = s.document();
   std::ostringstream text, err;
   engine::RunResult res;
   {
     py::gil_scoped_release nogil;
-    res = engine::run_scenario(s.doc, opt, text, err);
+    res = engine::run_scenario(doc, opt, text, err);
   }
   py::print(text.str(), py::arg("end") = "", py::arg("flush") = true);
   if (res.exit_code == 2) raise_scenario_error(res.error);
@@ -121,14 +121,32 @@ std::string toml_value_text(const py::handle& v) {
                        " as a TOML value (use bool, int, float, str or a list of them)");
 }
 
-void ScenarioHandle::apply(const py::dict& overrides) {
-  for (const auto& [k, v] : overrides) {
-    doc.apply_override(py::str(k).cast<std::string>() + "=" + toml_value_text(v));
+ScenarioHandle ScenarioHandle::from_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) engine::ScenarioDocument::from_file(path);  // throws the program's message
+  std::stringstream buf;
+  buf << in.rdbuf();
+  return {buf.str(), path, fs::path(path).parent_path().string(), path, {}};
+}
+
+engine::ScenarioDocument ScenarioHandle::document() const {
+  engine::ScenarioDocument d = engine::ScenarioDocument::from_string(text, name);
+  for (const std::string& o : overrides) d.apply_override(o);
+  return d;
+}
+
+void ScenarioHandle::apply(const py::dict& more) {
+  std::vector<std::string> all = overrides;
+  for (const auto& [k, v] : more) {
+    all.push_back(py::str(k).cast<std::string>() + "=" + toml_value_text(v));
   }
+  engine::ScenarioDocument d = engine::ScenarioDocument::from_string(text, name);
+  for (const std::string& o : all) d.apply_override(o);  // malformed ones throw here
+  overrides = std::move(all);
 }
 
 void ScenarioHandle::check() const {
-  engine::ScenarioDocument copy = doc;  // the check records resolved values
+  engine::ScenarioDocument copy = document();
   engine::SimulationOptions so;
   so.scenario_dir = scenario_dir;
   so.check_only = true;
@@ -176,8 +194,10 @@ void bind_scenario(py::module_& m) {
           [](ScenarioHandle& s, const std::string& key, const py::object& value) {
             py::dict d;
             d[py::str(key)] = value;
-            s.apply(d);
-            s.check();
+            ScenarioHandle next = s;  // unchanged when the new value is rejected
+            next.apply(d);
+            next.check();
+            s = std::move(next);
           },
           py::arg("key"), py::arg("value"),
           "Overrides one key ('section.key' or 'section.sub.key') and re-validates.")
@@ -185,13 +205,13 @@ void bind_scenario(py::module_& m) {
            "The resolved scenario as TOML text: every key with the value a run would use\n"
            "(as `beamtire run --print-scenario`).")
       .def_property_readonly(
-          "file", [](const ScenarioHandle& s) { return s.doc.file(); },
+          "file", [](const ScenarioHandle& s) { return s.name; },
           "The file name (or name given to from_toml) used in messages.")
       .def_property_readonly(
           "scenario_dir", [](const ScenarioHandle& s) { return s.scenario_dir; },
           "Folder relative paths inside the scenario are read from.")
       .def("__repr__", [](const ScenarioHandle& s) {
-        return "<beamtire.Scenario " + s.doc.file() + ">";
+        return "<beamtire.Scenario " + s.name + ">";
       });
 
   m.def(

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include <pybind11/pybind11.h>
 
@@ -12,12 +13,19 @@ namespace bt::python {
 
 namespace py = pybind11;
 
+// The text and the overrides are kept, and every use parses a fresh document: the
+// resolved tree a run records belongs to that run, and a copied toml::table would lose
+// the source lines the error messages name.
 struct ScenarioHandle {
-  engine::ScenarioDocument doc;
-  std::string scenario_dir;  // "" for the working directory
-  std::string label;         // the file name, as `beamtire run` prints it
+  std::string text;                    // the file's text as read at load time
+  std::string name;                    // the file name in messages
+  std::string scenario_dir;            // "" for the working directory
+  std::string label;                   // as `beamtire run` prints it
+  std::vector<std::string> overrides;  // "section.key=value", applied in order
 
-  // Applies `set={"section.key": value, ...}` (Python values as TOML values).
+  static ScenarioHandle from_file(const std::string& path);
+  engine::ScenarioDocument document() const;
+  // Adds `set={"section.key": value, ...}` (Python values as TOML values).
   void apply(const py::dict& overrides);
   // Reads and validates every section as a run would (no settling, no steps): bad
   // input raises ScenarioError here, at load time.

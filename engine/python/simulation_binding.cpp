@@ -34,7 +34,7 @@ std::vector<std::string> hub_columns() {
 
 class SimulationHandle {
  public:
-  SimulationHandle(const ScenarioHandle& s, int threads) : doc_(s.doc) {
+  SimulationHandle(const ScenarioHandle& s, int threads) : doc_(s.document()) {
     engine::SimulationOptions so;
     so.threads = threads;
     so.scenario_dir = s.scenario_dir;
@@ -98,7 +98,7 @@ class SimulationHandle {
                         o.M_H.y(),  o.M_H.z(), o.F_W.x(), o.F_W.y(),   o.F_W.z(),
                         o.M_W.x(),  o.M_W.y(), o.M_W.z(), o.loaded_radius_m};
     constexpr std::size_t kFloats = sizeof v / sizeof v[0];
-    if (cols.size() != kFloats + 5) throw std::logic_error("hub.csv columns changed");
+    if (cols.size() != kFloats + 4) throw std::logic_error("hub.csv columns changed");
     py::dict d;
     d[py::str(cols[0])] = sim_->step_index();
     for (std::size_t k = 0; k < kFloats; ++k) d[py::str(cols[k + 1])] = v[k];
@@ -165,16 +165,17 @@ py::dict SimulationHandle::elements(bool contact_only) const {
   const auto n = static_cast<py::ssize_t>(ids.size());
   py::array_t<std::int32_t> i_col(n), j_col(n);
   py::array_t<bool> contact_col(n);
-  std::vector<py::array_t<double>> f(kValues + 2);
-  for (std::size_t k = 0; k < kValues + (soil ? 2 : 0); ++k) f[k] = py::array_t<double>(n);
+  const std::size_t n_float = kValues + (soil ? 2 : 0);
+  std::vector<py::array_t<double>> f;
+  std::vector<double*> out;
+  for (std::size_t k = 0; k < n_float; ++k) {
+    f.emplace_back(n);
+    out.push_back(f.back().mutable_data());
+  }
   {
     auto ic = i_col.mutable_unchecked<1>();
     auto jc = j_col.mutable_unchecked<1>();
     auto cc = contact_col.mutable_unchecked<1>();
-    std::vector<double*> out(f.size(), nullptr);
-    for (std::size_t k = 0; k < out.size(); ++k) {
-      if (f[k]) out[k] = f[k].mutable_data();
-    }
     const int nl = tyre.n_lat();
     beamtire::BeamTyre::ElementOut o;
     for (py::ssize_t r = 0; r < n; ++r) {
@@ -187,9 +188,7 @@ py::dict SimulationHandle::elements(bool contact_only) const {
                                      o.F[2],      o.F_W.x(),   o.F_W.y(),   o.F_W.z(),
                                      o.p_W.x(),   o.p_W.y(),   o.p_W.z(),   o.pressure_Pa,
                                      o.sinkage_m, o.shear_disp_m};
-      for (std::size_t k = 0; k < out.size(); ++k) {
-        if (out[k] != nullptr) out[k][r] = v[k];
-      }
+      for (std::size_t k = 0; k < n_float; ++k) out[k][r] = v[k];
       cc(r) = o.contact;
     }
   }
