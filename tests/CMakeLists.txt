@@ -10,7 +10,7 @@ function(bt_add_test name)
 endfunction()
 
 # Tests mirror the source folders; each folder's CMakeLists lists its test files.
-foreach(sub integrators engine terrain contact beamtire magicformula scripts)
+foreach(sub integrators engine terrain contact beamtire magicformula scripts python)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
     add_subdirectory(${sub})
   endif()

@@ -29,7 +29,8 @@ endforeach()
 install(EXPORT beamtireTargets NAMESPACE beamtire:: DESTINATION ${BT_CMAKE_INSTALL_DIR})
 configure_package_config_file(beamtireConfig.cmake.in
                               ${CMAKE_CURRENT_BINARY_DIR}/beamtireConfig.cmake
-                              INSTALL_DESTINATION ${BT_CMAKE_INSTALL_DIR})
+                              INSTALL_DESTINATION ${BT_CMAKE_INSTALL_DIR}
+                              PATH_VARS CMAKE_INSTALL_INCLUDEDIR)
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/beamtireConfigVersion.cmake
                                  COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/beamtireConfig.cmake

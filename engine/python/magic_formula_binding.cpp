@@ -23,17 +23,31 @@ namespace {
 constexpr const char* kInputs[] = {"Fz_N",     "kappa",  "alpha_rad", "gamma_rad",
                                    "phit_1pm", "Vx_mps", "p_Pa",      "omega_radps"};
 constexpr std::size_t kNumInputs = 8;
-constexpr const char* kOutputs[] = {
-    "Fx_N",   "Fy_N",  "Mx_Nm", "My_Nm",     "Mz_Nm",  "Re_m",   "rho_m",  "Rl_m",
-    "a_m",    "b_m",   "t_m",   "Mzr_Nm",    "mux",    "muy",    "Kxk_N",  "Kya_Nprad",
-    "Cx_Npm", "Cy_Npm", "Cz_Npm", "sigmax_m", "sigmay_m", "omega_radps_used"};
+constexpr const char* kOutputs[] = {"Fx_N",     "Fy_N",
+                                    "Mx_Nm",    "My_Nm",
+                                    "Mz_Nm",    "Re_m",
+                                    "rho_m",    "Rl_m",
+                                    "a_m",      "b_m",
+                                    "t_m",      "Mzr_Nm",
+                                    "mux",      "muy",
+                                    "Kxk_N",    "Kya_Nprad",
+                                    "Cx_Npm",   "Cy_Npm",
+                                    "Cz_Npm",   "sigmax_m",
+                                    "sigmay_m", "omega_radps_used"};
 constexpr std::size_t kNumOutputs = 22;
 
 void outputs_of(const mf::MfOutput& r, double* v) {
-  const double vals[kNumOutputs] = {
-      r.Fx_N,   r.Fy_N,   r.Mx_Nm,  r.My_Nm,    r.Mz_Nm,    r.Re_m,     r.rho_m,    r.Rl_m,
-      r.a_m,    r.b_m,    r.t_m,    r.Mzr_Nm,   r.mux,      r.muy,      r.Kxk_N,    r.Kya_Nprad,
-      r.Cx_Npm, r.Cy_Npm, r.Cz_Npm, r.sigmax_m, r.sigmay_m, r.omega_used_radps};
+  const double vals[kNumOutputs] = {r.Fx_N,     r.Fy_N,
+                                    r.Mx_Nm,    r.My_Nm,
+                                    r.Mz_Nm,    r.Re_m,
+                                    r.rho_m,    r.Rl_m,
+                                    r.a_m,      r.b_m,
+                                    r.t_m,      r.Mzr_Nm,
+                                    r.mux,      r.muy,
+                                    r.Kxk_N,    r.Kya_Nprad,
+                                    r.Cx_Npm,   r.Cy_Npm,
+                                    r.Cz_Npm,   r.sigmax_m,
+                                    r.sigmay_m, r.omega_used_radps};
   std::copy(vals, vals + kNumOutputs, v);
 }
 
@@ -164,8 +178,8 @@ void bind_magic_formula(py::module_& m) {
           "evaluate",
           [](const MagicFormulaHandle& h, const py::object& Fz, const py::object& kappa,
              const py::object& alpha, const py::object& gamma, const py::object& Vx,
-             const py::object& p, const py::object& phit, const py::object& omega,
-             bool turn_slip, bool limits, bool book_slip, const std::string& side) {
+             const py::object& p, const py::object& phit, const py::object& omega, bool turn_slip,
+             bool limits, bool book_slip, const std::string& side) {
             return h.evaluate({Fz, kappa, alpha, gamma, phit, Vx, p, omega},
                               options_of(turn_slip, limits, book_slip, side));
           },
@@ -187,6 +201,10 @@ void bind_magic_formula(py::module_& m) {
           "Mzr_Nm, mux, muy, Kxk_N, Kya_Nprad, Cx_Npm, Cy_Npm, Cz_Npm, sigmax_m, sigmay_m,\n"
           "omega_radps_used.")
       .def_property_readonly("path", &MagicFormulaHandle::path, "the file read")
+      .def_property_readonly(
+          "nominal_load_N",
+          [](const MagicFormulaHandle& h) { return h.model().params().nominal_load_N(); },
+          "(N) nominal load F'_z0 = LFZO FNOMIN of the file")
       .def_property_readonly("format", &MagicFormulaHandle::format_name,
                              "the file's formulation, e.g. 'MF 6.1'")
       .def_property_readonly_static(

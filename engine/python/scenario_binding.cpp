@@ -115,7 +115,8 @@ std::string toml_value_text(const py::handle& v) {
     return t + "]";
   }
   // NumPy scalars and other numbers: through float.
-  if (py::hasattr(v, "__float__")) return toml_value_text(py::float_(py::reinterpret_borrow<py::object>(v)));
+  if (py::hasattr(v, "__float__"))
+    return toml_value_text(py::float_(py::reinterpret_borrow<py::object>(v)));
   throw py::type_error("set: cannot write a " +
                        py::str(v.get_type().attr("__name__")).cast<std::string>() +
                        " as a TOML value (use bool, int, float, str or a list of them)");
@@ -166,8 +167,7 @@ void bind_scenario(py::module_& m) {
                              "A scenario (TOML) read and checked as `beamtire run` does.\n"
                              "Keys, sections and units: docs/scenario-reference.md.")
       .def_static(
-          "load",
-          [](const fs::path& path, const py::object& set) { return load(path, set); },
+          "load", [](const fs::path& path, const py::object& set) { return load(path, set); },
           py::arg("path"), py::kw_only(), py::arg("set") = py::none(),
           "Reads a scenario file. set: {'section.key': value} overrides, as\n"
           "`--set section.key=value` (values: bool, int, float, str or lists). Every\n"
@@ -177,8 +177,8 @@ void bind_scenario(py::module_& m) {
           "from_toml",
           [](const std::string& text, const py::object& set, const std::string& name,
              const fs::path& dir) { return from_toml(text, set, name, dir); },
-          py::arg("text"), py::kw_only(), py::arg("set") = py::none(),
-          py::arg("name") = "<string>", py::arg("scenario_dir") = "",
+          py::arg("text"), py::kw_only(), py::arg("set") = py::none(), py::arg("name") = "<string>",
+          py::arg("scenario_dir") = "",
           "Parses scenario text. name stands for the file name in error messages;\n"
           "relative paths inside are read from scenario_dir (default: working directory).")
       .def_static(
@@ -210,19 +210,18 @@ void bind_scenario(py::module_& m) {
       .def_property_readonly(
           "scenario_dir", [](const ScenarioHandle& s) { return s.scenario_dir; },
           "Folder relative paths inside the scenario are read from.")
-      .def("__repr__", [](const ScenarioHandle& s) {
-        return "<beamtire.Scenario " + s.name + ">";
-      });
+      .def("__repr__",
+           [](const ScenarioHandle& s) { return "<beamtire.Scenario " + s.name + ">"; });
 
   m.def(
       "run",
       [](const py::object& scenario, const py::object& out, const py::object& set, int threads,
          bool progress) {
-        ScenarioHandle s = py::isinstance<ScenarioHandle>(scenario)
-                               ? scenario.cast<ScenarioHandle>()
-                               : load(py::module_::import("os").attr("fspath")(scenario)
-                                          .cast<std::string>(),
-                                      py::none());
+        ScenarioHandle s =
+            py::isinstance<ScenarioHandle>(scenario)
+                ? scenario.cast<ScenarioHandle>()
+                : load(py::module_::import("os").attr("fspath")(scenario).cast<std::string>(),
+                       py::none());
         return run(std::move(s), out, set, threads, progress);
       },
       py::arg("scenario"), py::kw_only(), py::arg("out") = py::none(), py::arg("set") = py::none(),

@@ -92,11 +92,11 @@ class SimulationHandle {
     static const std::vector<std::string> cols = hub_columns();
     const engine::RimState& r = sim_->rim();
     const engine::TyreOutput& o = sim_->tyre_output();
-    const double v[] = {sim_->t(),  r.p_W.x(), r.p_W.y(), r.p_W.z(),   r.phi_rad,
-                        r.v_W.x(),  r.v_W.y(), r.v_W.z(), r.omega_radps, o.slip,
-                        o.slip_angle_rad, o.F_H.x(), o.F_H.y(), o.F_H.z(), o.M_H.x(),
-                        o.M_H.y(),  o.M_H.z(), o.F_W.x(), o.F_W.y(),   o.F_W.z(),
-                        o.M_W.x(),  o.M_W.y(), o.M_W.z(), o.loaded_radius_m};
+    const double v[] = {sim_->t(),        r.p_W.x(), r.p_W.y(), r.p_W.z(),        r.phi_rad,
+                        r.v_W.x(),        r.v_W.y(), r.v_W.z(), r.omega_radps,    o.slip,
+                        o.slip_angle_rad, o.F_H.x(), o.F_H.y(), o.F_H.z(),        o.M_H.x(),
+                        o.M_H.y(),        o.M_H.z(), o.F_W.x(), o.F_W.y(),        o.F_W.z(),
+                        o.M_W.x(),        o.M_W.y(), o.M_W.z(), o.loaded_radius_m};
     constexpr std::size_t kFloats = sizeof v / sizeof v[0];
     if (cols.size() != kFloats + 4) throw std::logic_error("hub.csv columns changed");
     py::dict d;
@@ -183,11 +183,10 @@ py::dict SimulationHandle::elements(bool contact_only) const {
       tyre.element_out(e, o);
       ic(r) = e / nl;
       jc(r) = e % nl;
-      const double v[kValues + 2] = {o.tip_W.x(), o.tip_W.y(), o.tip_W.z(), o.u[0],
-                                     o.u[1],      o.u[2],      o.F[0],      o.F[1],
-                                     o.F[2],      o.F_W.x(),   o.F_W.y(),   o.F_W.z(),
-                                     o.p_W.x(),   o.p_W.y(),   o.p_W.z(),   o.pressure_Pa,
-                                     o.sinkage_m, o.shear_disp_m};
+      const double v[kValues + 2] = {
+          o.tip_W.x(), o.tip_W.y(), o.tip_W.z(), o.u[0],        o.u[1],      o.u[2],
+          o.F[0],      o.F[1],      o.F[2],      o.F_W.x(),     o.F_W.y(),   o.F_W.z(),
+          o.p_W.x(),   o.p_W.y(),   o.p_W.z(),   o.pressure_Pa, o.sinkage_m, o.shear_disp_m};
       for (std::size_t k = 0; k < n_float; ++k) out[k][r] = v[k];
       cc(r) = o.contact;
     }
@@ -249,8 +248,7 @@ void bind_simulation(py::module_& m) {
           "ground", [](const SimulationHandle& s) { return s.sim().ground().describe(); },
           "the ground, as run.json describes it")
       .def_property_readonly(
-          "initial_height_m",
-          [](const SimulationHandle& s) { return s.sim().initial_height_m(); },
+          "initial_height_m", [](const SimulationHandle& s) { return s.sim().initial_height_m(); },
           "(m) hub height at t = 0 (after settling when [rig] settle = true)")
       .def_property_readonly(
           "hub", &SimulationHandle::hub,
@@ -261,8 +259,7 @@ void bind_simulation(py::module_& m) {
       .def_property_readonly_static(
           "hub_columns", [](const py::object&) { return hub_columns(); },
           "the keys of hub, in hub.csv order")
-      .def("elements", &SimulationHandle::elements, py::kw_only(),
-           py::arg("contact_only") = false,
+      .def("elements", &SimulationHandle::elements, py::kw_only(), py::arg("contact_only") = false,
            "The elements.csv columns of the current step (beam tyre) as a dict of NumPy\n"
            "arrays, one entry per element (e = i n_lat + j) or per contact element:\n"
            "i, j (int32), x_m..z_m (deformed tip, world), u_theta_m, u_z_m, u_r_m,\n"

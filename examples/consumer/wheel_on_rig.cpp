@@ -4,8 +4,8 @@
 //
 //   wheel_on_rig SCENARIO.toml [TYRE.tir]
 //
-// Prints the hub state at the end of the run and, with a .tir file, the lateral force
-// at 4 degrees of slip at the file's nominal load.
+// Prints "name value" pairs: the hub state at the end of the run and, with a .tir file,
+// the lateral force and aligning moment at 4 degrees of slip at the file's nominal load.
 #include <cmath>
 #include <cstdio>
 #include <exception>
@@ -32,7 +32,7 @@ int main(int argc, char** argv) {
     while (!sim.done()) sim.step();
     const bt::engine::RimState& rim = sim.rim();
     const bt::engine::TyreOutput& out = sim.tyre_output();
-    std::printf("tyre %s, %ld steps, t_s %.6f\n", sim.tyre().name().c_str(), sim.step_index(),
+    std::printf("tyre %s steps %ld t_s %.6f\n", sim.tyre().name().c_str(), sim.step_index(),
                 sim.t());
     std::printf("z_m %.9g vz_mps %.9g Fz_N %.9g\n", rim.p_W.z(), rim.v_W.z(), out.F_H.z());
     std::printf("mass_kg %.9g extra_load_N %.9g gravity_mps2 %.9g\n", sim.rig_params().mass_kg,
@@ -44,8 +44,8 @@ int main(int argc, char** argv) {
       in.alpha_rad = 4.0 * M_PI / 180.0;
       in.Vx_mps = 16.7;
       const bt::mf::MfOutput r = mf.evaluate(in);
-      std::printf("mf Fz_N %.9g alpha_rad %.9g Fy_N %.9g Mz_Nm %.9g\n", in.Fz_N, in.alpha_rad,
-                  r.Fy_N, r.Mz_Nm);
+      std::printf("mf_Fz_N %.9g mf_alpha_rad %.9g mf_Fy_N %.9g mf_Mz_Nm %.9g\n", in.Fz_N,
+                  in.alpha_rad, r.Fy_N, r.Mz_Nm);
     }
   } catch (const bt::engine::ScenarioError& e) {
     std::fprintf(stderr, "wheel_on_rig: bad input: %s\n", e.what());
