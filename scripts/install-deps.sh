@@ -10,7 +10,9 @@ pkgs=(build-essential cmake pkg-config libeigen3-dev libfcl-dev libccd-dev
       # Outputs: `beamtire plot` (matplotlib) and the VTK read-back tests (VTK's
       # readers). python3-vtk9 pulls openmpi-bin without headers, and CMake's FindMPI
       # then fails unless libopenmpi-dev is installed too.
-      python3-matplotlib python3-numpy python3-vtk9)
+      python3-matplotlib python3-numpy python3-vtk9
+      # The Python module `beamtire` (pybind11 against Debian's python3) and its tests.
+      pybind11-dev python3-dev python3-pytest)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

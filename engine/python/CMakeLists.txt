@@ -7,7 +7,9 @@ set(PYBIND11_FINDPYTHON ON)
 find_package(Python 3 REQUIRED COMPONENTS Interpreter Development.Module)
 find_package(pybind11 2.6 CONFIG REQUIRED)
 
-pybind11_add_module(bt_python MODULE
+# NO_EXTRAS: no link-time optimisation of the module (keeps its link short; the engine
+# code is in the static libraries anyway).
+pybind11_add_module(bt_python MODULE NO_EXTRAS
   module.cpp
   errors.cpp
   scenario_binding.cpp

@@ -82,3 +82,28 @@ def test_run_until_and_step_follow_the_clock(source_dir):
     assert sim.done and sim.t == pytest.approx(sim.duration_s)
     sim.step()  # at the end: nothing happens
     assert sim.step_index == sim.total_steps
+
+
+def test_stepping_releases_the_gil(source_dir):
+    # While a worker thread runs the simulation, the main thread keeps running Python.
+    # With the GIL held it would stall for whole chunks of steps (200 ms): count the time
+    # the main thread spent in stalls longer than 50 ms.
+    import threading
+    import time
+
+    sim = beamtire.Simulation(beamtire.Scenario.load(source_dir / "examples" / "pull.toml",
+                                                     set={"scenario.duration_s": 6.0}))
+    worker = threading.Thread(target=sim.run)
+    t0 = last = time.perf_counter()
+    stalled = 0.0
+    worker.start()  # returns once the worker runs: a GIL held by it would stall here too
+    while worker.is_alive():
+        now = time.perf_counter()
+        if now - last > 0.05:
+            stalled += now - last
+        last = now
+    busy = time.perf_counter() - t0
+    worker.join()
+    assert sim.done
+    assert busy > 0.3, "the run was too short to tell"
+    assert stalled < 0.5 * busy, f"main thread stalled {stalled:.2f} s of {busy:.2f} s"
