@@ -8,9 +8,9 @@ import pytest
 import beamtire
 
 
-def program_error(run_program, path, *args):
+def program_error(run_program, path, out, *args):
     """The message `beamtire run` prints for bad input (exit status 2)."""
-    r = run_program("run", path, "--out", Path(path).parent / "out", *args, check=False)
+    r = run_program("run", path, "--out", out, *args, check=False)
     assert r.returncode == 2, r.stderr
     prefix = "beamtire: error: "
     line = [l for l in r.stderr.splitlines() if l.startswith(prefix)][0]
@@ -32,7 +32,7 @@ def test_out_of_range_value_names_file_line_and_key(source_dir, run_program, tmp
     with pytest.raises(beamtire.ScenarioError) as e:
         beamtire.Scenario.load(path)
     assert (e.value.file, e.value.line, e.value.key) == (str(path), line, "rig.mass_kg")
-    assert str(e.value) == program_error(run_program, path)
+    assert str(e.value) == program_error(run_program, path, tmp_path / "cli")
     assert isinstance(e.value, ValueError)
 
 
@@ -42,7 +42,7 @@ def test_unknown_key_and_wrong_type(source_dir, run_program, tmp_path):
         beamtire.Scenario.load(path)
     assert (e.value.line, e.value.key) == (line, "tyre.stiffnes_Npm")
     assert "unknown key" in str(e.value)
-    assert str(e.value) == program_error(run_program, path)
+    assert str(e.value) == program_error(run_program, path, tmp_path / "cli")
     path, line = bad_copy(source_dir, tmp_path, "dt_s", 'dt_s = "fast"')
     with pytest.raises(beamtire.ScenarioError) as e:
         beamtire.Scenario.load(path)
@@ -77,7 +77,8 @@ def test_overrides_as_the_set_option(source_dir, run_program, tmp_path):
         beamtire.Scenario.load(pull, set={"rig.mass_kg": -1})
     assert (e.value.line, e.value.key) == (None, "rig.mass_kg")
     assert "(--set)" in str(e.value)
-    assert str(e.value) == program_error(run_program, pull, "--set", "rig.mass_kg=-1")
+    assert str(e.value) == program_error(run_program, pull, tmp_path / "cli", "--set",
+                                         "rig.mass_kg=-1")
     with pytest.raises(TypeError):
         beamtire.Scenario.load(pull, set={"rig.mass_kg": object()})
     s.set("tyre.n_lat", 2)
