@@ -14,4 +14,9 @@ void bind_scenario(py::module_& m);  // Scenario and run()
 void bind_simulation(py::module_& m);
 void bind_magic_formula(py::module_& m);
 
+// OpenMP threads for a run: `threads` if > 0, else the OpenMP default as it was when the
+// module was imported (a Simulation with threads = 1 sets the process-wide number, so
+// a later "0" must not mean "whatever was set last").
+int threads_or_default(int threads);
+
 }  // namespace bt::python

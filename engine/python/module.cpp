@@ -1,6 +1,16 @@
 // The Python module `beamtire`: scenarios, runs, stepping, the Magic Formula.
 // docs/python.md is the user's guide.
+#include <omp.h>
+
 #include "engine/python/bindings.h"
+
+namespace {
+int g_default_threads = 1;
+}
+
+int bt::python::threads_or_default(int threads) {
+  return threads > 0 ? threads : g_default_threads;
+}
 
 PYBIND11_MODULE(beamtire, m) {
   m.doc() =
@@ -11,6 +21,7 @@ PYBIND11_MODULE(beamtire, m) {
       "  run(path, out=..., set=...)      what `beamtire run` does; returns run.json as a dict\n"
       "  MagicFormula.load(path)          .tir / .tire; evaluate(...) over NumPy arrays";
   m.attr("__version__") = BT_VERSION;
+  g_default_threads = omp_get_max_threads();
   bt::python::bind_errors(m);
   bt::python::bind_scenario(m);
   bt::python::bind_simulation(m);

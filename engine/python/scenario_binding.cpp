@@ -72,7 +72,7 @@ py::dict run(ScenarioHandle s, const py::object& out, const py::object& override
   opt.out_dir = out.is_none() ? std::string() : py::str(out).cast<std::string>();
   opt.scenario_label = s.label;
   opt.scenario_dir = s.scenario_dir;
-  opt.threads = threads;
+  opt.threads = threads_or_default(threads);
   opt.progress = progress;
   engine::ScenarioDocument doc = s.document();
   std::ostringstream text, err;

@@ -36,7 +36,7 @@ class SimulationHandle {
  public:
   SimulationHandle(const ScenarioHandle& s, int threads) : doc_(s.document()) {
     engine::SimulationOptions so;
-    so.threads = threads;
+    so.threads = threads_or_default(threads);
     so.scenario_dir = s.scenario_dir;
     try {
       sim_ = std::make_unique<engine::Simulation>(doc_, so);
