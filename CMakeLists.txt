@@ -13,10 +13,6 @@ option(BT_WERROR "Treat warnings as errors" ON)
 option(BT_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(BT_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(BT_BUILD_PYTHON "Build the Python module beamtire (pybind11, NumPy)" ON)
-# The Python module is a shared object that links the static libraries: they need PIC.
-if(BT_BUILD_PYTHON)
-  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
-endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(fcl 0.7 REQUIRED)           # imported target `fcl` (see docs/contact.md)

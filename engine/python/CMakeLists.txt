@@ -17,6 +17,10 @@ pybind11_add_module(bt_python MODULE NO_EXTRAS
   magic_formula_binding.cpp
 )
 target_link_libraries(bt_python PRIVATE bt_engine)
+# The module is a shared object that links the static libraries: they need PIC (the
+# programs, tests and benchmarks do not).
+set_target_properties(bt_integrators bt_terrain bt_contact bt_beamtire bt_magicformula
+                      bt_mf_fit bt_engine PROPERTIES POSITION_INDEPENDENT_CODE ON)
 set_target_properties(bt_python PROPERTIES OUTPUT_NAME beamtire
                       LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python)
 
