@@ -55,6 +55,8 @@ def test_consumer_builds_and_runs(prefix, source_dir, tmp_path):
 
 def test_module_imports_from_the_prefix(prefix, tmp_path):
     site = next(prefix.glob("lib/python3*/site-packages"))
+    config = (prefix / "lib/cmake/beamtire/beamtireConfig.cmake").read_text()
+    assert str(site.relative_to(prefix)) in config  # beamtire_PYTHON_DIR
     env = dict(os.environ, PYTHONPATH=str(site))
     where = sh(sys.executable, "-c", "import beamtire; print(beamtire.__file__)", env=env,
                cwd=tmp_path)
