@@ -19,8 +19,12 @@ pybind11_add_module(bt_python MODULE NO_EXTRAS
 target_link_libraries(bt_python PRIVATE bt_engine)
 # The module is a shared object that links the static libraries: they need PIC (the
 # programs, tests and benchmarks do not).
-set_target_properties(bt_integrators bt_terrain bt_contact bt_beamtire bt_magicformula
-                      bt_mf_fit bt_engine PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# -fno-semantic-interposition: the libraries are never interposed, so GCC may inline
+# and call directly within them as it does without -fPIC.
+foreach(lib bt_integrators bt_terrain bt_contact bt_beamtire bt_magicformula bt_mf_fit bt_engine)
+  set_target_properties(${lib} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  target_compile_options(${lib} PRIVATE -fno-semantic-interposition)
+endforeach()
 set_target_properties(bt_python PROPERTIES OUTPUT_NAME beamtire
                       LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python)
 
