@@ -12,6 +12,8 @@ endif()
 option(BT_WERROR "Treat warnings as errors" ON)
 option(BT_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(BT_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(BT_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(BT_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only)" OFF)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(fcl 0.7 REQUIRED)           # imported target `fcl` (see docs/contact.md)
@@ -33,6 +35,20 @@ target_compile_options(bt_options INTERFACE -Wall -Wextra -Wpedantic -Wshadow
                        -Wnon-virtual-dtor -Wconversion -Wno-sign-conversion)
 if(BT_WERROR)
   target_compile_options(bt_options INTERFACE -Werror)
+endif()
+# Sanitizer and fuzz build (preset `asan`, run by scripts/test-all.sh; see docs/testing.md):
+# one tree holds the ASan + UBSan suite and the fuzz targets. Every report aborts.
+if(BT_SANITIZE)
+  target_compile_options(bt_options INTERFACE -fsanitize=address,undefined
+                         -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  target_link_options(bt_options INTERFACE -fsanitize=address,undefined)
+endif()
+if(BT_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "BT_FUZZ=ON needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++-14")
+  endif()
+  # Coverage feedback for the fuzzer in every library; the targets add -fsanitize=fuzzer.
+  target_compile_options(bt_options INTERFACE -fsanitize=fuzzer-no-link)
 endif()
 target_include_directories(bt_options INTERFACE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(bt_options INTERFACE BT_VERSION="${PROJECT_VERSION}"

@@ -5,6 +5,8 @@ add_library(bt_contact
   mesh_io.cpp
   heightfield_mesh.cpp
   heightfield_ground.cpp
+  scene_build.cpp
+  scene_ray.cpp
   scene_ground.cpp
 )
 target_link_libraries(bt_contact PUBLIC bt_options Eigen3::Eigen bt_terrain

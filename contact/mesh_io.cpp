@@ -2,91 +2,105 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
-#include <fstream>
 #include <map>
-#include <sstream>
+#include <set>
+#include <string_view>
+
+#include "terrain/text_io.h"
 
 namespace bt::contact {
 namespace {
 
+using text::lower;
+using text::split_ws;
+
 [[noreturn]] void fail(const std::string& path, long line, const std::string& what) {
-  std::ostringstream s;
-  s << path;
-  if (line > 0) s << ":" << line;
-  s << ": " << what;
-  throw MeshFormatError(s.str());
+  text::fail_at<MeshFormatError>(path, line, what);
 }
 
-bool parse_double(const std::string& tok, double& v) {
-  const char* b = tok.data();
-  const char* e = b + tok.size();
-  if (b != e && *b == '+') ++b;
-  const auto r = std::from_chars(b, e, v);
-  return r.ec == std::errc() && r.ptr == e && std::isfinite(v);
+// A finite number (OBJ and STL coordinates).
+bool parse_coordinate(const std::string& tok, double& v) {
+  return text::parse_double(tok, v) && std::isfinite(v);
 }
 
-bool parse_int(const std::string& tok, long& v) {
-  const char* b = tok.data();
-  const char* e = b + tok.size();
-  const auto r = std::from_chars(b, e, v);
-  return r.ec == std::errc() && r.ptr == e;
-}
+// Collects a mesh: merges bit-identical vertices and drops degenerate triangles (two
+// corners at one point, or an area below 1e-12 of the longest edge squared: slivers
+// give ray tests no stable answer) and repeated ones (the same three vertices as an
+// earlier triangle, in any order). A polygon fan over a few vertices can otherwise
+// put ~1e5 useless triangles into the BVH and every ray query.
+struct MeshBuilder {
+  TriangleMesh mesh;
+  std::map<std::array<double, 3>, int> vertex_index;
+  std::set<std::array<int, 3>> triangle_keys;
+  std::size_t faces_read = 0;
+  long first_line = 0, last_line = 0;  // of the face statements (text formats)
 
-std::vector<std::string> split_ws(const std::string& s) {
-  std::vector<std::string> out;
-  std::istringstream in(s);
-  for (std::string t; in >> t;) out.push_back(t);
-  return out;
-}
+  void at_line(long line) {
+    if (first_line == 0) first_line = line;
+    last_line = line;
+  }
 
-std::string lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
-
-double area2(const TriangleMesh& m, const std::array<int, 3>& t) {
-  const Eigen::Vector3d& a = m.vertices_m[static_cast<std::size_t>(t[0])];
-  return (m.vertices_m[static_cast<std::size_t>(t[1])] - a)
-      .cross(m.vertices_m[static_cast<std::size_t>(t[2])] - a)
-      .norm();
-}
-
-// Merges bit-identical vertices (STL stores each facet's corners separately).
-struct Welder {
-  std::map<std::array<double, 3>, int> index;
-  TriangleMesh* mesh;
-  int add(const Eigen::Vector3d& p) {
-    const std::array<double, 3> key{p.x(), p.y(), p.z()};
-    auto [it, fresh] = index.try_emplace(key, static_cast<int>(mesh->vertices_m.size()));
-    if (fresh) mesh->vertices_m.push_back(p);
+  int add_vertex(const Eigen::Vector3d& p) {
+    // + 0.0 makes -0 and +0 one key.
+    const std::array<double, 3> key{p.x() + 0.0, p.y() + 0.0, p.z() + 0.0};
+    auto [it, fresh] = vertex_index.try_emplace(key, static_cast<int>(mesh.vertices_m.size()));
+    if (fresh) mesh.vertices_m.push_back(p);
     return it->second;
+  }
+
+  void add_triangle(const std::array<int, 3>& t) {
+    ++faces_read;
+    const auto& v = mesh.vertices_m;
+    const Eigen::Vector3d& a = v[static_cast<std::size_t>(t[0])];
+    const Eigen::Vector3d& b = v[static_cast<std::size_t>(t[1])];
+    const Eigen::Vector3d& c = v[static_cast<std::size_t>(t[2])];
+    const double edge2 =
+        std::max({(b - a).squaredNorm(), (c - b).squaredNorm(), (a - c).squaredNorm()});
+    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2] ||
+        !((b - a).cross(c - a).norm() > 1e-12 * edge2)) {
+      ++mesh.degenerate_dropped;
+      return;
+    }
+    std::array<int, 3> key = t;
+    std::sort(key.begin(), key.end());
+    if (!triangle_keys.insert(key).second) {
+      ++mesh.duplicate_dropped;
+      return;
+    }
+    mesh.triangles.push_back(t);
+  }
+
+  // what: "face statements" (OBJ) or "facets" (STL).
+  TriangleMesh finish(const std::string& path, const char* what) {
+    if (mesh.triangles.empty()) {
+      fail(path, 0,
+           faces_read == 0 ? std::string("mesh has no triangles (no ") + what + " in the file)"
+                           : "mesh has no triangles of non-zero area: all " +
+                                 std::to_string(faces_read) + " triangles read from its " + what +
+                                 (first_line > 0 ? " (lines " + std::to_string(first_line) + "-" +
+                                                       std::to_string(last_line) + ")"
+                                                 : std::string()) +
+                                 " are degenerate (zero area or a repeated vertex)");
+    }
+    return std::move(mesh);
   }
 };
 
-void add_facet(const std::string& path, long where, TriangleMesh& mesh, Welder& w,
-               const Eigen::Vector3d& n, const Eigen::Vector3d (&v)[3]) {
-  (void)path;
-  (void)where;
-  std::array<int, 3> t{w.add(v[0]), w.add(v[1]), w.add(v[2])};
+// A facet whose stored normal disagrees with its vertex order is flipped to match.
+void add_facet(MeshBuilder& b, const Eigen::Vector3d& n, const Eigen::Vector3d (&v)[3]) {
+  std::array<int, 3> t{b.add_vertex(v[0]), b.add_vertex(v[1]), b.add_vertex(v[2])};
   const Eigen::Vector3d vn = (v[1] - v[0]).cross(v[2] - v[0]);
-  if (!(vn.norm() > 0.0)) return;  // degenerate facet
   if (n.squaredNorm() > 0.0 && vn.dot(n) < 0.0) std::swap(t[1], t[2]);
-  mesh.triangles.push_back(t);
+  b.add_triangle(t);
 }
 
-void finish_mesh(const std::string& path, TriangleMesh& mesh) {
-  if (mesh.triangles.empty()) fail(path, 0, "mesh has no triangles of non-zero area");
-}
-
-TriangleMesh load_stl_binary(const std::string& path, const std::string& data) {
+TriangleMesh parse_stl_binary(const std::string& path, const std::string& data) {
   std::uint32_t n = 0;
   std::memcpy(&n, data.data() + 80, 4);
-  TriangleMesh mesh;
-  Welder w{{}, &mesh};
+  MeshBuilder b;
   for (std::uint32_t k = 0; k < n; ++k) {
     float f[12];
     std::memcpy(f, data.data() + 84 + 50 * static_cast<std::size_t>(k), sizeof f);
@@ -97,17 +111,15 @@ TriangleMesh load_stl_binary(const std::string& path, const std::string& data) {
     }
     const Eigen::Vector3d nrm(f[0], f[1], f[2]);
     const Eigen::Vector3d v[3] = {{f[3], f[4], f[5]}, {f[6], f[7], f[8]}, {f[9], f[10], f[11]}};
-    add_facet(path, k, mesh, w, nrm, v);
+    add_facet(b, nrm, v);
   }
-  finish_mesh(path, mesh);
-  return mesh;
+  return b.finish(path, "facets");
 }
 
-TriangleMesh load_stl_ascii(const std::string& path, const std::string& data) {
-  std::istringstream in(data);
-  TriangleMesh mesh;
-  Welder w{{}, &mesh};
-  std::string line;
+TriangleMesh parse_stl_ascii(const std::string& path, const std::string& data) {
+  text::LineCursor lines(data);
+  MeshBuilder b;
+  std::string_view line;
   long lineno = 0;
   // Expected statement sequence; each facet is facet/outer/vertex x3/endloop/endfacet.
   enum class St { start, body, loop, vertices, endloop, endfacet, done } st = St::start;
@@ -118,16 +130,15 @@ TriangleMesh load_stl_ascii(const std::string& path, const std::string& data) {
     if (t.size() != first + 3) fail(path, lineno, std::string(what) + ": expected 3 numbers");
     Eigen::Vector3d p;
     for (int a = 0; a < 3; ++a) {
-      if (!parse_double(t[first + static_cast<std::size_t>(a)], p[a])) {
-        fail(path, lineno,
-             std::string(what) + ": '" + t[first + static_cast<std::size_t>(a)] +
-                 "' is not a finite number");
+      const std::string& tok = t[first + static_cast<std::size_t>(a)];
+      if (!parse_coordinate(tok, p[a])) {
+        fail(path, lineno, std::string(what) + ": '" + tok + "' is not a finite number");
       }
     }
     return p;
   };
-  while (std::getline(in, line)) {
-    ++lineno;
+  while (lines.next(line)) {
+    lineno = lines.number();
     const auto t = split_ws(line);
     if (t.empty()) continue;
     const std::string k = lower(t[0]);
@@ -165,7 +176,8 @@ TriangleMesh load_stl_ascii(const std::string& path, const std::string& data) {
         break;
       case St::endfacet:
         if (k != "endfacet") fail(path, lineno, "expected 'endfacet'");
-        add_facet(path, lineno, mesh, w, n, v);
+        b.at_line(lineno);
+        add_facet(b, n, v);
         st = St::body;
         break;
       case St::done:
@@ -173,58 +185,66 @@ TriangleMesh load_stl_ascii(const std::string& path, const std::string& data) {
     }
   }
   if (st != St::done) fail(path, lineno, "file ends inside the solid (missing 'endsolid')");
-  finish_mesh(path, mesh);
-  return mesh;
+  return b.finish(path, "facets");
+}
+
+// One OBJ face statement `f a b c ...`, fan-triangulated.
+void add_obj_face(const std::string& path, long lineno, const std::vector<std::string>& t,
+                  const std::vector<int>& welded, MeshBuilder& b) {
+  if (t.size() < 4) fail(path, lineno, "face needs at least 3 vertices");
+  b.at_line(lineno);
+  std::vector<int> idx;
+  idx.reserve(t.size() - 1);
+  const long nvert = static_cast<long>(welded.size());
+  for (std::size_t a = 1; a < t.size(); ++a) {
+    const std::string first = t[a].substr(0, t[a].find('/'));
+    long v = 0;
+    if (!text::parse_long(first, v) || v == 0) {
+      fail(path, lineno, "face index '" + t[a] + "' is not a non-zero integer");
+    }
+    const long i0 = v > 0 ? v - 1 : nvert + v;  // negative: relative to the end
+    if (i0 < 0 || i0 >= nvert) {
+      fail(path, lineno,
+           "face index " + std::to_string(v) + " out of range (" + std::to_string(nvert) +
+               " vertices so far)");
+    }
+    idx.push_back(welded[static_cast<std::size_t>(i0)]);
+  }
+  for (std::size_t a = 1; a + 1 < idx.size(); ++a) b.add_triangle({idx[0], idx[a], idx[a + 1]});
+}
+
+std::string read_mesh_file(const std::string& path) {
+  try {
+    return text::read_file(path, "mesh file");
+  } catch (const std::runtime_error& e) {
+    throw MeshFormatError(e.what());
+  }
 }
 
 }  // namespace
 
-TriangleMesh load_obj(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) fail(path, 0, "cannot open mesh file");
-  TriangleMesh mesh;
-  std::string line;
-  long lineno = 0;
-  while (std::getline(in, line)) {
-    ++lineno;
-    const auto hash = line.find('#');
-    if (hash != std::string::npos) line.resize(hash);
-    const auto t = split_ws(line);
+TriangleMesh parse_obj(const std::string& file_text, const std::string& path) {
+  text::LineCursor lines(file_text);
+  MeshBuilder b;
+  std::vector<int> welded;  // OBJ vertex k -> merged vertex
+  std::string_view raw;
+  while (lines.next(raw)) {
+    const long lineno = lines.number();
+    const auto t = split_ws(raw.substr(0, raw.find('#')));
     if (t.empty()) continue;
     const std::string& k = t[0];
     if (k == "v") {
       if (t.size() != 4 && t.size() != 5) fail(path, lineno, "vertex needs 3 coordinates");
       Eigen::Vector3d p;
       for (int a = 0; a < 3; ++a) {
-        if (!parse_double(t[static_cast<std::size_t>(a) + 1], p[a])) {
-          fail(path, lineno,
-               "vertex coordinate '" + t[static_cast<std::size_t>(a) + 1] +
-                   "' is not a finite number");
+        const std::string& tok = t[static_cast<std::size_t>(a) + 1];
+        if (!parse_coordinate(tok, p[a])) {
+          fail(path, lineno, "vertex coordinate '" + tok + "' is not a finite number");
         }
       }
-      mesh.vertices_m.push_back(p);
+      welded.push_back(b.add_vertex(p));
     } else if (k == "f") {
-      if (t.size() < 4) fail(path, lineno, "face needs at least 3 vertices");
-      std::vector<int> idx;
-      for (std::size_t a = 1; a < t.size(); ++a) {
-        const std::string first = t[a].substr(0, t[a].find('/'));
-        long v = 0;
-        if (!parse_int(first, v) || v == 0) {
-          fail(path, lineno, "face index '" + t[a] + "' is not a non-zero integer");
-        }
-        const long nvert = static_cast<long>(mesh.vertices_m.size());
-        const long i0 = v > 0 ? v - 1 : nvert + v;  // negative: relative to the end
-        if (i0 < 0 || i0 >= nvert) {
-          fail(path, lineno,
-               "face index " + std::to_string(v) + " out of range (" + std::to_string(nvert) +
-                   " vertices so far)");
-        }
-        idx.push_back(static_cast<int>(i0));
-      }
-      for (std::size_t a = 1; a + 1 < idx.size(); ++a) {
-        const std::array<int, 3> tri{idx[0], idx[a], idx[a + 1]};
-        if (area2(mesh, tri) > 0.0) mesh.triangles.push_back(tri);
-      }
+      add_obj_face(path, lineno, t, welded, b);
     } else if (k == "vn" || k == "vt" || k == "vp" || k == "o" || k == "g" || k == "s" ||
                k == "l" || k == "p" || k == "usemtl" || k == "mtllib") {
       continue;
@@ -232,25 +252,27 @@ TriangleMesh load_obj(const std::string& path) {
       fail(path, lineno, "unknown OBJ statement '" + k + "'");
     }
   }
-  finish_mesh(path, mesh);
-  return mesh;
+  return b.finish(path, "face statements ('f' lines)");
 }
 
-TriangleMesh load_stl(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) fail(path, 0, "cannot open mesh file");
-  std::stringstream buf;
-  buf << in.rdbuf();
-  const std::string data = buf.str();
+TriangleMesh parse_stl(const std::string& data, const std::string& path) {
   if (data.size() >= 84) {
     std::uint32_t n = 0;
     std::memcpy(&n, data.data() + 80, 4);
-    if (data.size() == 84 + 50 * static_cast<std::size_t>(n)) return load_stl_binary(path, data);
+    if (data.size() == 84 + 50 * static_cast<std::size_t>(n)) return parse_stl_binary(path, data);
   }
-  if (data.compare(0, 5, "solid") == 0) return load_stl_ascii(path, data);
+  if (data.compare(0, 5, "solid") == 0) return parse_stl_ascii(path, data);
   fail(path, 0,
        "neither ASCII STL (starts with 'solid') nor binary STL (size 84 + 50 n); " +
            std::to_string(data.size()) + " bytes");
+}
+
+TriangleMesh load_obj(const std::string& path) {
+  return parse_obj(read_mesh_file(path), path);
+}
+
+TriangleMesh load_stl(const std::string& path) {
+  return parse_stl(read_mesh_file(path), path);
 }
 
 TriangleMesh load_mesh(const std::string& path) {

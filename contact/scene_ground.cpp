@@ -1,14 +1,11 @@
+// The scene's queries: broadphase candidates, ray casts, sphere contact, poses,
+// description and display. Objects are built in scene_build.cpp, rays cast exactly in
+// scene_ray.cpp.
 #include "contact/scene_ground.h"
 
-// FCL: collision.h must come before BVH_model.h (docs/contact.md).
-#include <fcl/narrowphase/collision.h>
-// (keep this order)
-#include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
-#include <fcl/geometry/bvh/BVH_model.h>
+#include "contact/scene_object.h"
+// (after scene_object.h: FCL's include order)
 #include <fcl/geometry/shape/box.h>
-#include <fcl/geometry/shape/convex.h>
-#include <fcl/geometry/shape/cylinder.h>
-#include <fcl/geometry/shape/halfspace.h>
 #include <fcl/geometry/shape/sphere.h>
 
 #include <algorithm>
@@ -20,6 +17,7 @@
 
 #include "contact/display_mesh.h"
 #include "contact/ray_cast.h"
+#include "contact/scene_ground_testing.h"
 
 namespace bt::contact {
 
@@ -34,217 +32,9 @@ void set_libccd_throw_hook(NarrowPhaseThrowHook hook) {
 
 namespace {
 
+using scene::Object;
+using scene::type_name;
 using Type = SceneShape::Type;
-using Mesh = fcl::BVHModel<fcl::OBBRSSd>;
-
-const char* type_name(Type t) {
-  switch (t) {
-    case Type::halfspace:
-      return "halfspace";
-    case Type::box:
-      return "box";
-    case Type::sphere:
-      return "sphere";
-    case Type::cylinder:
-      return "cylinder";
-    case Type::convex:
-      return "convex";
-    case Type::mesh:
-      return "mesh";
-  }
-  return "?";
-}
-
-// A mesh's triangles with their outward unit normals and FCL BVH.
-struct MeshData {
-  std::shared_ptr<Mesh> bvh;
-  std::vector<Eigen::Vector3d> v;
-  std::vector<std::array<int, 3>> tri;
-  std::vector<Eigen::Vector3d> n;
-  Eigen::Vector3d lo, hi;  // local AABB of the vertices
-};
-
-struct Object {
-  Type type = Type::box;
-  std::string label;
-  Eigen::Isometry3d X_WS = Eigen::Isometry3d::Identity();
-  Eigen::Isometry3d X_SW = Eigen::Isometry3d::Identity();
-  Eigen::Vector3d half = Eigen::Vector3d::Zero();
-  double radius = 0.0, half_len = 0.0;
-  Eigen::Vector3d n = Eigen::Vector3d::UnitZ();
-  double offset = 0.0;
-  std::vector<Eigen::Vector4d> planes;  // convex faces
-  std::shared_ptr<MeshData> mesh;
-  std::shared_ptr<const TriangleMesh> hull;  // convex: its faces, for display_mesh
-  std::shared_ptr<fcl::CollisionGeometryd> geom;
-  std::unique_ptr<fcl::CollisionObjectd> obj;
-  bool bounded = true;
-  Eigen::Vector3d lo_W = Eigen::Vector3d::Zero(), hi_W = Eigen::Vector3d::Zero();
-
-  void refresh_aabb() {
-    obj->setTransform(X_WS);
-    obj->computeAABB();  // setTransform does not (docs/contact.md)
-    lo_W = obj->getAABB().min_;
-    hi_W = obj->getAABB().max_;
-  }
-};
-
-std::shared_ptr<MeshData> make_mesh(const TriangleMesh& tm, const std::string& label) {
-  if (tm.triangles.empty() || tm.vertices_m.empty()) {
-    throw std::invalid_argument(label + ": mesh has no triangles");
-  }
-  auto m = std::make_shared<MeshData>();
-  m->v = tm.vertices_m;
-  m->lo = m->hi = m->v.front();
-  for (const auto& p : m->v) {
-    m->lo = m->lo.cwiseMin(p);
-    m->hi = m->hi.cwiseMax(p);
-  }
-  std::vector<fcl::Triangle> tris;
-  for (const auto& t : tm.triangles) {
-    for (int k : t) {
-      if (k < 0 || k >= static_cast<int>(m->v.size())) {
-        throw std::invalid_argument(label + ": triangle index out of range");
-      }
-    }
-    const Eigen::Vector3d& a = m->v[static_cast<std::size_t>(t[0])];
-    const Eigen::Vector3d c =
-        (m->v[static_cast<std::size_t>(t[1])] - a).cross(m->v[static_cast<std::size_t>(t[2])] - a);
-    if (!(c.norm() > 0.0)) continue;  // zero area: no normal, never hit
-    m->tri.push_back(t);
-    m->n.push_back(c.normalized());
-    tris.emplace_back(t[0], t[1], t[2]);
-  }
-  if (m->tri.empty())
-    throw std::invalid_argument(label + ": mesh has no triangles of non-zero area");
-  m->bvh = std::make_shared<Mesh>();
-  m->bvh->beginModel(static_cast<int>(tris.size()), static_cast<int>(m->v.size()));
-  m->bvh->addSubModel(m->v, tris);
-  m->bvh->endModel();
-  m->bvh->computeLocalAABB();
-  return m;
-}
-
-// Ray against an OBB (box axes as columns, centre, half extents), padded by 1e-9 m so
-// triangles lying in a face of their box are never culled by rounding.
-bool ray_obb(const fcl::OBBd& b, const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_lo,
-             double t_hi) {
-  const Eigen::Vector3d ol = b.axis.transpose() * (o - b.To);
-  const Eigen::Vector3d dl = b.axis.transpose() * d;
-  double tn = t_lo, tf = t_hi;
-  for (int a = 0; a < 3; ++a) {
-    const double e = b.extent[a] + 1e-9 * (1.0 + b.extent[a]);
-    if (dl[a] == 0.0) {
-      if (std::abs(ol[a]) > e) return false;
-      continue;
-    }
-    const double inv = 1.0 / dl[a];
-    double t0 = (-e - ol[a]) * inv, t1 = (e - ol[a]) * inv;
-    if (t0 > t1) std::swap(t0, t1);
-    tn = std::max(tn, t0);
-    tf = std::min(tf, t1);
-    if (tn > tf) return false;
-  }
-  return true;
-}
-
-// First triangle crossed by the ray for t in [t_lo, t_hi] (BVH traversal).
-bool mesh_first(const MeshData& m, const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_lo,
-                double t_hi, double& t_best, int& tri_best, bool& front_best) {
-  thread_local std::vector<int> stack;
-  stack.clear();
-  stack.push_back(0);
-  bool found = false;
-  double limit = t_hi;
-  while (!stack.empty()) {
-    const int id = stack.back();
-    stack.pop_back();
-    const auto& node = m.bvh->getBV(id);
-    if (!ray_obb(node.bv.obb, o, d, t_lo, limit)) continue;
-    if (node.isLeaf()) {
-      const int k = node.primitiveId();
-      const auto& t = m.tri[static_cast<std::size_t>(k)];
-      double th = 0.0;
-      bool front = false;
-      if (ray::triangle(o, d, m.v[static_cast<std::size_t>(t[0])],
-                        m.v[static_cast<std::size_t>(t[1])], m.v[static_cast<std::size_t>(t[2])],
-                        th, front) &&
-          th >= t_lo && (th < limit || (!found && th <= limit))) {
-        found = true;
-        limit = th;
-        t_best = th;
-        tri_best = k;
-        front_best = front;
-      }
-    } else {
-      stack.push_back(node.rightChild());
-      stack.push_back(node.leftChild());
-    }
-  }
-  return found;
-}
-
-// Exact first entry of a ray (in the object's frame) into one object.
-bool cast_local(const Object& ob, const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_max,
-                double& t, Eigen::Vector3d& n) {
-  switch (ob.type) {
-    case Type::halfspace:
-      return ray::first_entry(ray::halfspace(o, d, ob.n, ob.offset), t_max, t, n);
-    case Type::box:
-      return ray::first_entry(ray::box(o, d, ob.half), t_max, t, n);
-    case Type::sphere:
-      return ray::first_entry(ray::sphere(o, d, ob.radius), t_max, t, n);
-    case Type::cylinder:
-      return ray::first_entry(ray::cylinder(o, d, ob.radius, ob.half_len), t_max, t, n);
-    case Type::convex:
-      return ray::first_entry(ray::convex(o, d, ob.planes), t_max, t, n);
-    case Type::mesh: {
-      const MeshData& m = *ob.mesh;
-      int tri = -1;
-      bool front = false;
-      double th = 0.0;
-      if (mesh_first(m, o, d, 0.0, t_max, th, tri, front)) {
-        t = front ? th : 0.0;  // a back face first: the origin is inside
-        n = m.n[static_cast<std::size_t>(tri)];
-        return true;
-      }
-      // Nothing within reach; the origin may still be inside a closed mesh whose far
-      // side lies beyond t_max (only possible inside the mesh's bounding box).
-      const bool in_box = (o.array() >= m.lo.array()).all() && (o.array() <= m.hi.array()).all();
-      if (in_box && mesh_first(m, o, d, t_max, ray::kInf, th, tri, front) && !front) {
-        t = 0.0;
-        n = m.n[static_cast<std::size_t>(tri)];
-        return true;
-      }
-      return false;
-    }
-  }
-  return false;
-}
-
-// Closest point on triangle abc to p (Ericson, Real-Time Collision Detection §5.1.5).
-Eigen::Vector3d closest_on_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
-                                    const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
-  const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
-  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
-  if (d1 <= 0.0 && d2 <= 0.0) return a;
-  const Eigen::Vector3d bp = p - b;
-  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
-  if (d3 >= 0.0 && d4 <= d3) return b;
-  const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0) return a + d1 / (d1 - d3) * ab;
-  const Eigen::Vector3d cp = p - c;
-  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
-  if (d6 >= 0.0 && d5 <= d6) return c;
-  const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0) return a + d2 / (d2 - d6) * ac;
-  const double va = d3 * d6 - d5 * d4;
-  if (va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0) {
-    return b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b);
-  }
-  const double den = 1.0 / (va + vb + vc);
-  return a + ab * (vb * den) + ac * (vc * den);
-}
 
 bool collect(fcl::CollisionObjectd* o1, fcl::CollisionObjectd* o2, void* data) {
   auto* out = static_cast<std::vector<int>*>(data);
@@ -295,7 +85,7 @@ struct SceneGround::Impl {
       const Eigen::Vector3d d = ob.X_SW.linear() * r.dir_W;
       double t = 0.0;
       Eigen::Vector3d n;
-      if (cast_local(ob, o, d, r.t_max_m, t, n) && t < best.t_m) {
+      if (scene::cast_local(ob, o, d, r.t_max_m, t, n) && t < best.t_m) {
         best.t_m = t;
         best.normal_W = ob.X_WS.linear() * n;
         best.object = k;
@@ -329,12 +119,12 @@ struct SceneGround::Impl {
         // FCL's sphere-mesh depth is negative and o1 is the mesh: recompute from the
         // triangle itself (the contact only tells us which triangle).
         const int tri = ct.o1 == &sphere ? static_cast<int>(ct.b2) : static_cast<int>(ct.b1);
-        const MeshData& m = *ob.mesh;
+        const scene::MeshData& m = *ob.mesh;
         const auto& t = m.tri[static_cast<std::size_t>(tri)];
         const Eigen::Vector3d cl = ob.X_SW * c;
-        const Eigen::Vector3d p = closest_on_triangle(cl, m.v[static_cast<std::size_t>(t[0])],
-                                                      m.v[static_cast<std::size_t>(t[1])],
-                                                      m.v[static_cast<std::size_t>(t[2])]);
+        const Eigen::Vector3d p = scene::closest_on_triangle(
+            cl, m.v[static_cast<std::size_t>(t[0])], m.v[static_cast<std::size_t>(t[1])],
+            m.v[static_cast<std::size_t>(t[2])]);
         const Eigen::Vector3d gap = cl - p;
         const double dist = gap.norm();
         const Eigen::Vector3d& nt = m.n[static_cast<std::size_t>(tri)];
@@ -364,104 +154,8 @@ SceneGround::SceneGround(const std::vector<SceneShape>& shapes) : impl_(std::mak
   auto& objs = impl_->objects;
   objs.reserve(shapes.size());
   for (std::size_t k = 0; k < shapes.size(); ++k) {
-    const SceneShape& s = shapes[k];
-    Object ob;
-    ob.type = s.type;
-    ob.label =
-        s.label.empty() ? std::string(type_name(s.type)) + " #" + std::to_string(k) : s.label;
-    ob.X_WS = s.X_WS;
-    ob.X_SW = s.X_WS.inverse();
-    const std::string& L = ob.label;
-    auto positive = [&L](double v, const char* what) {
-      if (!(v > 0.0) || !std::isfinite(v)) {
-        throw std::invalid_argument(L + ": " + what + " must be finite and > 0");
-      }
-    };
-    switch (s.type) {
-      case Type::halfspace: {
-        const double len = s.normal.norm();
-        if (!(len > 0.0) || !std::isfinite(len) || !std::isfinite(s.offset_m)) {
-          throw std::invalid_argument(L + ": half-space normal must be finite and non-zero");
-        }
-        ob.n = s.normal / len;
-        ob.offset = s.offset_m / len;
-        ob.geom = std::make_shared<fcl::Halfspaced>(ob.n, ob.offset);
-        ob.bounded = false;
-        break;
-      }
-      case Type::box:
-        for (int a = 0; a < 3; ++a) positive(s.size_m[a], "box size");
-        ob.half = 0.5 * s.size_m;
-        ob.geom = std::make_shared<fcl::Boxd>(s.size_m);
-        break;
-      case Type::sphere:
-        positive(s.radius_m, "sphere radius");
-        ob.radius = s.radius_m;
-        ob.geom = std::make_shared<fcl::Sphered>(s.radius_m);
-        break;
-      case Type::cylinder:
-        positive(s.radius_m, "cylinder radius");
-        positive(s.length_m, "cylinder length");
-        ob.radius = s.radius_m;
-        ob.half_len = 0.5 * s.length_m;
-        ob.geom = std::make_shared<fcl::Cylinderd>(s.radius_m, s.length_m);
-        break;
-      case Type::convex: {
-        ob.hull = s.mesh;
-        if (!s.mesh || s.mesh->triangles.size() < 4) {
-          throw std::invalid_argument(L + ": a convex shape needs a closed mesh of >= 4 faces");
-        }
-        const auto& v = s.mesh->vertices_m;
-        Eigen::Vector3d lo = v.front(), hi = v.front(), centroid = Eigen::Vector3d::Zero();
-        for (const auto& p : v) {
-          lo = lo.cwiseMin(p);
-          hi = hi.cwiseMax(p);
-          centroid += p;
-        }
-        centroid /= static_cast<double>(v.size());
-        const double tol = 1e-9 * (1.0 + (hi - lo).norm());
-        auto faces = std::make_shared<std::vector<int>>();
-        int nfaces = 0;
-        for (const auto& t : s.mesh->triangles) {
-          const Eigen::Vector3d& a = v[static_cast<std::size_t>(t[0])];
-          const Eigen::Vector3d c =
-              (v[static_cast<std::size_t>(t[1])] - a).cross(v[static_cast<std::size_t>(t[2])] - a);
-          if (!(c.norm() > 0.0)) continue;
-          const Eigen::Vector3d n = c.normalized();
-          const double off = n.dot(a);
-          for (const auto& p : v) {
-            if (n.dot(p) > off + tol) {
-              throw std::invalid_argument(
-                  L +
-                  ": mesh is not convex (a vertex lies outside a face plane); use type = "
-                  "\"mesh\" for non-convex shapes");
-            }
-          }
-          if (n.dot(centroid) >= off - tol) {
-            throw std::invalid_argument(L +
-                                        ": convex mesh has an inward or flat face (faces must "
-                                        "be counter-clockwise seen from outside)");
-          }
-          ob.planes.emplace_back(n.x(), n.y(), n.z(), off);
-          faces->insert(faces->end(), {3, t[0], t[1], t[2]});
-          ++nfaces;
-        }
-        auto verts = std::make_shared<std::vector<Eigen::Vector3d>>(v);
-        ob.geom = std::make_shared<fcl::Convexd>(verts, nfaces, faces);
-        break;
-      }
-      case Type::mesh:
-        if (!s.mesh) throw std::invalid_argument(L + ": no mesh");
-        ob.mesh = make_mesh(*s.mesh, L);
-        ob.geom = ob.mesh->bvh;
-        break;
-    }
-    ob.geom->computeLocalAABB();
-    ob.obj = std::make_unique<fcl::CollisionObjectd>(ob.geom);
-    ob.obj->setUserData(reinterpret_cast<void*>(static_cast<std::intptr_t>(k + 1)));
-    ob.refresh_aabb();
-    if (!ob.bounded) impl_->unbounded.push_back(static_cast<int>(k));
-    objs.push_back(std::move(ob));
+    objs.push_back(scene::build_object(shapes[k], k));
+    if (!objs.back().bounded) impl_->unbounded.push_back(static_cast<int>(k));
   }
   impl_->manager = std::make_unique<fcl::DynamicAABBTreeCollisionManagerd>();
   std::vector<fcl::CollisionObjectd*> bounded;

@@ -99,11 +99,4 @@ class SceneGround final : public Ground {
   std::unique_ptr<Impl> impl_;
 };
 
-// Test hook: the narrow-phase call behind sphere_contact, replaceable to check the
-// logic_error fallback (FCL's EPA failures are rare and configuration-specific).
-namespace detail {
-using NarrowPhaseThrowHook = bool (*)(int object);  // true: pretend libccd threw
-void set_libccd_throw_hook(NarrowPhaseThrowHook hook);
-}  // namespace detail
-
 }  // namespace bt::contact

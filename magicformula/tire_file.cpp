@@ -6,7 +6,6 @@
 #include <cmath>
 #include <fstream>
 #include <map>
-#include <regex>
 #include <sstream>
 
 #include "magicformula/mf_tir_reader.h"
@@ -58,19 +57,61 @@ const std::map<std::string, std::string>& lambda_names() {
 // Keys of the general block, handled explicitly.
 const char* const kGeneral[] = {"R_0", "R_e", "R_c", "F_z0", "V_0", "C_Fx", "C_Fy", "p_z1"};
 
+bool is_digit(char c) {
+  return std::isdigit(static_cast<unsigned char>(c)) != 0;
+}
+bool is_alpha(char c) {
+  return std::isalpha(static_cast<unsigned char>(c)) != 0;
+}
+
 // Maps a 2006 coefficient name to its TNO name, or "" when it has none:
 // p_Kx1 -> PKX1, q_Bz10 -> QBZ10, s_sz1 -> SSZ1, p_DyPhi3 -> PDYP3, p_epsGamPhi1 -> PECP1.
 std::string tno_name(const std::string& key) {
   const auto& lm = lambda_names();
   if (auto it = lm.find(key); it != lm.end()) return it->second;
-  static const std::regex turn(R"(^([pq])_([A-Za-z]{2})Phi([0-9])$)");
-  static const std::regex eps(R"(^p_epsGamPhi([0-9])$)");
-  static const std::regex coef(R"(^([pqrs])_([A-Za-z]{2,3})([0-9]{1,2})$)");
-  std::smatch m;
-  if (std::regex_match(key, m, eps)) return "PECP" + m[1].str();
-  if (std::regex_match(key, m, turn)) return upper(m[1].str() + m[2].str()) + "P" + m[3].str();
-  if (std::regex_match(key, m, coef)) return upper(m[1].str() + m[2].str()) + m[3].str();
-  return "";
+  const std::size_t n = key.size();
+  if (n < 4 || key[1] != '_') return "";
+  // p_epsGamPhi<d>
+  if (n == 12 && key.compare(0, 11, "p_epsGamPhi") == 0 && is_digit(key[11]))
+    return "PECP" + key.substr(11);
+  // [pq]_<2 letters>Phi<d>
+  if (n == 8 && (key[0] == 'p' || key[0] == 'q') && is_alpha(key[2]) && is_alpha(key[3]) &&
+      key.compare(4, 3, "Phi") == 0 && is_digit(key[7])) {
+    return upper(key.substr(0, 1) + key.substr(2, 2)) + "P" + key.substr(7);
+  }
+  // [pqrs]_<2-3 letters><1-2 digits>
+  if (key[0] != 'p' && key[0] != 'q' && key[0] != 'r' && key[0] != 's') return "";
+  std::size_t letters_end = 2;
+  while (letters_end < n && is_alpha(key[letters_end])) ++letters_end;
+  std::size_t digits_end = letters_end;
+  while (digits_end < n && is_digit(key[digits_end])) ++digits_end;
+  const std::size_t letters = letters_end - 2, digits = digits_end - letters_end;
+  if (digits_end != n || letters < 2 || letters > 3 || digits < 1 || digits > 2) return "";
+  return upper(key.substr(0, 1) + key.substr(2, letters)) + key.substr(letters_end);
+}
+
+// The inflation pressure a header comment names ("Tire: 205/60R15 91V, 2.2bar"): the
+// first "<digits>[.<digits>] bar" (any case, blanks allowed before "bar"), in Pa; 0
+// when there is none.
+double pressure_in_comment_Pa(const std::string& c) {
+  const std::size_t n = c.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!is_digit(c[i]) || (i > 0 && is_digit(c[i - 1]))) continue;
+    std::size_t e = i;
+    while (e < n && is_digit(c[e])) ++e;
+    if (e + 1 < n && c[e] == '.' && is_digit(c[e + 1])) {
+      e += 2;
+      while (e < n && is_digit(c[e])) ++e;
+    }
+    std::size_t u = e;
+    while (u < n && std::isspace(static_cast<unsigned char>(c[u]))) ++u;
+    double bar = 0.0;
+    if (u + 3 <= n && upper(c.substr(u, 3)) == "BAR" &&
+        std::from_chars(c.data() + i, c.data() + e, bar).ec == std::errc()) {
+      return bar * 1e5;
+    }
+  }
+  return 0.0;
 }
 
 bool parse_double(const std::string& s, double& v) {
@@ -93,7 +134,6 @@ TireFile parse_tire_text(const std::string& text, const std::string& file_name) 
   std::istringstream in(text);
   std::string raw;
   int line_no = 0;
-  static const std::regex bar(R"(([0-9]+(\.[0-9]+)?)\s*bar)", std::regex::icase);
   while (std::getline(in, raw)) {
     ++line_no;
     std::string code = raw, comment;
@@ -102,10 +142,8 @@ TireFile parse_tire_text(const std::string& text, const std::string& file_name) 
       comment = raw.substr(pc + 1);
     }
     // The header names the inflation pressure ("Tire: 205/60R15 91V, 2.2bar").
-    std::smatch pm;
-    if (pressure_Pa == 0.0 && comment.find("ire") != std::string::npos &&
-        std::regex_search(comment, pm, bar)) {
-      pressure_Pa = std::stod(pm[1].str()) * 1e5;
+    if (pressure_Pa == 0.0 && comment.find("ire") != std::string::npos) {
+      pressure_Pa = pressure_in_comment_Pa(comment);
     }
     code = trim(code);
     if (code.empty()) continue;

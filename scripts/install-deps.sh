@@ -10,7 +10,10 @@ pkgs=(build-essential cmake pkg-config libeigen3-dev libfcl-dev libccd-dev
       # Outputs: `beamtire plot` (matplotlib) and the VTK read-back tests (VTK's
       # readers). python3-vtk9 pulls openmpi-bin without headers, and CMake's FindMPI
       # then fails unless libopenmpi-dev is installed too.
-      python3-matplotlib python3-numpy python3-vtk9)
+      python3-matplotlib python3-numpy python3-vtk9
+      # The sanitizer + fuzz tree (CMake preset `asan`): clang with libFuzzer and the
+      # sanitizer runtimes, and clang's OpenMP runtime.
+      clang-14 libclang-rt-14-dev libomp-14-dev)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -1,6 +1,7 @@
 # terrain/: heightfield grids and deformable soil (no FCL here).
 add_library(bt_terrain
   height_grid.cpp
+  text_io.cpp
   grid_io.cpp
   soil_params.cpp
   soil_presets.cpp

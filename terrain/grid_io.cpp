@@ -1,59 +1,32 @@
 #include "terrain/grid_io.h"
 
 #include <algorithm>
-#include <cctype>
-#include <charconv>
 #include <cmath>
-#include <fstream>
+#include <iomanip>
 #include <map>
 #include <sstream>
+#include <string_view>
 #include <vector>
+
+#include "terrain/text_io.h"
 
 namespace bt::terrain {
 namespace {
 
+using text::lower;
+using text::parse_double;
+using text::split_ws;
+
 [[noreturn]] void fail(const std::string& path, long line, const std::string& what) {
-  std::ostringstream s;
-  s << path;
-  if (line > 0) s << ":" << line;
-  s << ": " << what;
-  throw GridFormatError(s.str());
-}
-
-std::string lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
-
-// Parses one whole token as a number; false if it is not one.
-bool parse_number(const std::string& tok, double& v) {
-  const char* b = tok.data();
-  const char* e = b + tok.size();
-  if (b != e && *b == '+') ++b;
-  const auto r = std::from_chars(b, e, v);
-  return r.ec == std::errc() && r.ptr == e;
+  text::fail_at<GridFormatError>(path, line, what);
 }
 
 double finite_number(const std::string& path, long line, const std::string& tok,
                      const std::string& what) {
   double v = 0.0;
-  if (!parse_number(tok, v)) fail(path, line, what + ": '" + tok + "' is not a number");
+  if (!parse_double(tok, v)) fail(path, line, what + ": '" + tok + "' is not a number");
   if (!std::isfinite(v)) fail(path, line, what + ": '" + tok + "' is not finite (NaN or inf)");
   return v;
-}
-
-std::vector<std::string> split_ws(const std::string& s) {
-  std::vector<std::string> out;
-  std::istringstream in(s);
-  for (std::string t; in >> t;) out.push_back(t);
-  return out;
-}
-
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r\n");
-  if (b == std::string::npos) return "";
-  const auto e = s.find_last_not_of(" \t\r\n");
-  return s.substr(b, e - b + 1);
 }
 
 HeightGrid build(const std::string& path, int nx, int ny, double x0, double y0, double dx,
@@ -65,26 +38,73 @@ HeightGrid build(const std::string& path, int nx, int ny, double x0, double y0, 
   }
 }
 
+std::string read_grid_file(const std::string& path) {
+  try {
+    return text::read_file(path, "heightfield file");
+  } catch (const std::runtime_error& e) {
+    throw GridFormatError(e.what());
+  }
+}
+
+// The header keywords with their values and lines.
+struct AscHeader {
+  std::map<std::string, std::pair<double, long>> values;
+  const std::string* path = nullptr;
+  bool has(const char* k) const { return values.count(k) > 0; }
+  long line(const char* k) const { return has(k) ? values.at(k).second : 0; }
+  double get(const char* k) const {
+    auto it = values.find(k);
+    if (it == values.end()) fail(*path, 0, std::string("missing header keyword '") + k + "'");
+    return it->second.first;
+  }
+};
+
+constexpr double kMaxGridSide = 1e8;   // columns or rows
+constexpr double kMaxGridNodes = 2e8;  // 1.6 GB of heights
+
+std::string number_text(double v) {
+  std::ostringstream s;
+  s << std::setprecision(17) << v;
+  return s.str();
+}
+
+// ncols or nrows: a whole number from 1 to kMaxGridSide.
+int grid_count(const AscHeader& h, const char* key) {
+  const double v = h.get(key);
+  if (v != std::floor(v) || v < 1) {
+    fail(*h.path, h.line(key),
+         std::string(key) + " must be a positive whole number of cells, got " + number_text(v));
+  }
+  if (v > kMaxGridSide) {
+    fail(*h.path, h.line(key),
+         std::string(key) + " = " + std::to_string(static_cast<long long>(v)) +
+             " is more than the 100000000 a grid side may have; crop or resample the grid");
+  }
+  return static_cast<int>(v);
+}
+
 }  // namespace
 
 HeightGrid load_esri_ascii(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) fail(path, 0, "cannot open heightfield file");
-  std::map<std::string, std::pair<double, long>> header;
-  std::string line;
-  long lineno = 0;
-  std::vector<double> values;
-  long first_data_line = 0;
+  return parse_esri_ascii(read_grid_file(path), path);
+}
+
+HeightGrid parse_esri_ascii(const std::string& file_text, const std::string& path) {
+  text::LineCursor lines(file_text);
+  AscHeader header;
+  header.path = &path;
+  std::string_view line;
+  std::vector<std::string> first_row;  // the first data line, read while looking for the header end
   // Header: keyword/value pairs until the first line that starts with a number.
-  while (std::getline(in, line)) {
-    ++lineno;
-    const auto tok = split_ws(line);
+  while (lines.next(line)) {
+    auto tok = split_ws(line);
     if (tok.empty()) continue;
     double probe = 0.0;
-    if (parse_number(tok[0], probe) || lower(tok[0]) == "nan") {
-      first_data_line = lineno;
+    if (parse_double(tok[0], probe)) {
+      first_row = std::move(tok);
       break;
     }
+    const long lineno = lines.number();
     if (tok.size() != 2) fail(path, lineno, "expected a header line 'keyword value'");
     const std::string key = lower(tok[0]);
     static const char* known[] = {"ncols",     "nrows",       "xllcorner", "xllcenter",
@@ -93,65 +113,55 @@ HeightGrid load_esri_ascii(const std::string& path) {
     if (std::find(std::begin(known), std::end(known), key) == std::end(known)) {
       fail(path, lineno, "unknown header keyword '" + tok[0] + "'");
     }
-    if (header.count(key)) fail(path, lineno, "duplicate header keyword '" + tok[0] + "'");
-    header[key] = {finite_number(path, lineno, tok[1], key), lineno};
+    if (header.values.count(key)) fail(path, lineno, "duplicate header keyword '" + tok[0] + "'");
+    header.values[key] = {finite_number(path, lineno, tok[1], key), lineno};
   }
-  auto get = [&](const char* k) -> double {
-    auto it = header.find(k);
-    if (it == header.end()) fail(path, 0, std::string("missing header keyword '") + k + "'");
-    return it->second.first;
-  };
-  const double ncols_d = get("ncols"), nrows_d = get("nrows");
-  if (ncols_d != std::floor(ncols_d) || nrows_d != std::floor(nrows_d) || ncols_d < 1 ||
-      nrows_d < 1 || ncols_d > 1e8 || nrows_d > 1e8) {
-    fail(path, header["ncols"].second, "ncols and nrows must be positive integers");
-  }
-  if (ncols_d * nrows_d > 2e8) {
-    fail(path, header["ncols"].second,
-         "grid of " + std::to_string(static_cast<long long>(ncols_d)) + " x " +
-             std::to_string(static_cast<long long>(nrows_d)) +
+  const int ncols = grid_count(header, "ncols");
+  const int nrows = grid_count(header, "nrows");
+  if (static_cast<double>(ncols) * nrows > kMaxGridNodes) {
+    fail(path, header.line("nrows"),
+         "grid of " + std::to_string(ncols) + " x " + std::to_string(nrows) +
              " cells is larger than 2e8 nodes; crop or resample it");
   }
-  const int ncols = static_cast<int>(ncols_d), nrows = static_cast<int>(nrows_d);
   double dx = 0.0, dy = 0.0;
-  if (header.count("cellsize")) {
-    if (header.count("dx") || header.count("dy"))
-      fail(path, header["cellsize"].second, "give either cellsize or dx/dy, not both");
-    dx = dy = get("cellsize");
+  if (header.has("cellsize")) {
+    if (header.has("dx") || header.has("dy"))
+      fail(path, header.line("cellsize"), "give either cellsize or dx/dy, not both");
+    dx = dy = header.get("cellsize");
   } else {
-    dx = get("dx");
-    dy = get("dy");
+    dx = header.get("dx");
+    dy = header.get("dy");
   }
-  const bool xcorner = header.count("xllcorner") > 0, ycorner = header.count("yllcorner") > 0;
-  if (xcorner == (header.count("xllcenter") > 0))
+  const bool xcorner = header.has("xllcorner"), ycorner = header.has("yllcorner");
+  if (xcorner == header.has("xllcenter"))
     fail(path, 0, "give exactly one of xllcorner and xllcenter");
-  if (ycorner == (header.count("yllcenter") > 0))
+  if (ycorner == header.has("yllcenter"))
     fail(path, 0, "give exactly one of yllcorner and yllcenter");
-  const double x0 = xcorner ? get("xllcorner") + 0.5 * dx : get("xllcenter");
-  const double y0 = ycorner ? get("yllcorner") + 0.5 * dy : get("yllcenter");
-  const bool has_nodata = header.count("nodata_value") > 0;
-  const double nodata = has_nodata ? get("nodata_value") : 0.0;
+  const double x0 = xcorner ? header.get("xllcorner") + 0.5 * dx : header.get("xllcenter");
+  const double y0 = ycorner ? header.get("yllcorner") + 0.5 * dy : header.get("yllcenter");
+  const bool has_nodata = header.has("nodata_value");
+  const double nodata = has_nodata ? header.get("nodata_value") : 0.0;
 
-  std::vector<double> h(static_cast<std::size_t>(ncols) * static_cast<std::size_t>(nrows));
+  // Rows in file order (northmost first); memory grows with the data actually present,
+  // not with what the header claims.
+  std::vector<double> rows_north_first;
   long row = 0;
-  bool pending = first_data_line > 0;
-  while (pending || std::getline(in, line)) {
-    if (!pending) ++lineno;
+  bool pending = !first_row.empty();
+  while (pending || lines.next(line)) {
+    const auto tok = pending ? std::move(first_row) : split_ws(line);
     pending = false;
-    const auto tok = split_ws(line);
     if (tok.empty()) continue;
+    const long lineno = lines.number();
     if (row >= nrows) fail(path, lineno, "more data rows than nrows = " + std::to_string(nrows));
     if (static_cast<long>(tok.size()) != ncols) {
       fail(path, lineno,
            "row has " + std::to_string(tok.size()) + " values, ncols = " + std::to_string(ncols));
     }
-    const int j = nrows - 1 - static_cast<int>(row);  // first row is northmost
     for (int i = 0; i < ncols; ++i) {
+      const std::string& t = tok[static_cast<std::size_t>(i)];
       double v = 0.0;
-      if (!parse_number(tok[static_cast<std::size_t>(i)], v)) {
-        fail(path, lineno,
-             "column " + std::to_string(i + 1) + ": '" + tok[static_cast<std::size_t>(i)] +
-                 "' is not a number");
+      if (!parse_double(t, v)) {
+        fail(path, lineno, "column " + std::to_string(i + 1) + ": '" + t + "' is not a number");
       }
       if (!std::isfinite(v)) {
         fail(path, lineno, "column " + std::to_string(i + 1) + ": height is NaN or inf");
@@ -161,33 +171,41 @@ HeightGrid load_esri_ascii(const std::string& path) {
              "column " + std::to_string(i + 1) +
                  ": NODATA cell; a contact heightfield must be complete (fill the hole first)");
       }
-      h[static_cast<std::size_t>(i) + static_cast<std::size_t>(ncols) * j] = v;
+      rows_north_first.push_back(v);
     }
     ++row;
   }
   if (row < nrows) {
-    fail(path, lineno,
+    fail(path, lines.number(),
          "file ends after " + std::to_string(row) + " data rows, nrows = " + std::to_string(nrows));
+  }
+  // Node (i, j) with j = 0 southmost.
+  std::vector<double> h(rows_north_first.size());
+  const std::size_t nc = static_cast<std::size_t>(ncols);
+  for (std::size_t r = 0; r < static_cast<std::size_t>(nrows); ++r) {
+    const std::size_t j = static_cast<std::size_t>(nrows) - 1 - r;
+    std::copy_n(rows_north_first.begin() + static_cast<std::ptrdiff_t>(r * nc), nc,
+                h.begin() + static_cast<std::ptrdiff_t>(j * nc));
   }
   return build(path, ncols, nrows, x0, y0, dx, dy, std::move(h));
 }
 
 HeightGrid load_csv_grid(const std::string& path, double x0_m, double y0_m, double dx_m,
                          double dy_m) {
-  std::ifstream in(path);
-  if (!in) fail(path, 0, "cannot open heightfield file");
+  return parse_csv_grid(read_grid_file(path), path, x0_m, y0_m, dx_m, dy_m);
+}
+
+HeightGrid parse_csv_grid(const std::string& file_text, const std::string& path, double x0_m,
+                          double y0_m, double dx_m, double dy_m) {
+  text::LineCursor lines(file_text);
   std::vector<double> h;
-  std::string line;
-  long lineno = 0;
+  std::string_view line;
   int nx = -1, ny = 0;
-  while (std::getline(in, line)) {
-    ++lineno;
-    const std::string t = trim(line);
+  while (lines.next(line)) {
+    const std::string t = text::trim(line);
     if (t.empty() || t[0] == '#') continue;
-    std::vector<std::string> cells;
-    std::stringstream ss(t);
-    for (std::string c; std::getline(ss, c, ',');) cells.push_back(trim(c));
-    if (!t.empty() && t.back() == ',') cells.push_back("");
+    const long lineno = lines.number();
+    const std::vector<std::string> cells = text::split_csv(t);
     if (nx < 0) nx = static_cast<int>(cells.size());
     if (static_cast<int>(cells.size()) != nx) {
       fail(path, lineno,
@@ -199,7 +217,7 @@ HeightGrid load_csv_grid(const std::string& path, double x0_m, double y0_m, doub
     }
     ++ny;
   }
-  if (nx < 0) fail(path, lineno, "no data rows");
+  if (nx < 0) fail(path, lines.number(), "no data rows");
   return build(path, nx, ny, x0_m, y0_m, dx_m, dy_m, std::move(h));
 }
 

@@ -21,11 +21,15 @@ class GridFormatError : public std::runtime_error {
 // at the cell centres (xllcorner + cellsize/2, ...), as ESRI defines them. NODATA
 // cells are refused: a contact surface must be complete.
 HeightGrid load_esri_ascii(const std::string& path);
+// The same from the file's text; file_name stands in for the path in errors.
+HeightGrid parse_esri_ascii(const std::string& file_text, const std::string& file_name);
 
 // CSV grid: one row of comma-separated heights (m) per line; row k lies at
 // y = y0_m + k dy_m, column i at x = x0_m + i dx_m. Blank lines and lines starting
 // with '#' are skipped. Every row must have the same number of values.
 HeightGrid load_csv_grid(const std::string& path, double x0_m, double y0_m, double dx_m,
                          double dy_m);
+HeightGrid parse_csv_grid(const std::string& file_text, const std::string& file_name, double x0_m,
+                          double y0_m, double dx_m, double dy_m);
 
 }  // namespace bt::terrain

@@ -15,3 +15,6 @@ foreach(sub integrators engine terrain contact beamtire magicformula scripts)
     add_subdirectory(${sub})
   endif()
 endforeach()
+
+# Fuzz targets (libFuzzer with BT_FUZZ=ON) and the replay of their kept inputs.
+add_subdirectory(fuzz)

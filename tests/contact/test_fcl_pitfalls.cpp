@@ -7,6 +7,7 @@
 
 #include "contact/heightfield_mesh.h"
 #include "contact/scene_ground.h"
+#include "contact/scene_ground_testing.h"
 #include "contact_test_util.h"
 
 namespace bt::contact {

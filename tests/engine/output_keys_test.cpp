@@ -6,7 +6,7 @@
 
 #include <filesystem>
 #include <fstream>
-#include <regex>
+#include <optional>
 #include <sstream>
 
 #include "engine/run.h"
@@ -100,6 +100,32 @@ TEST(OutputKeys, FailedRunLeavesNoCompletePvd) {
   fs::remove_all(out);
 }
 
+// The number right after the first `prefix` in s that is followed by one.
+std::optional<double> number_after(const std::string& s, const std::string& prefix) {
+  for (auto at = s.find(prefix); at != std::string::npos; at = s.find(prefix, at + 1)) {
+    std::istringstream in(s.substr(at + prefix.size()));
+    double v = 0.0;
+    if (in >> v) return v;
+  }
+  return std::nullopt;
+}
+
+// "<file> 12.3 kB" in the summary: the size in bytes.
+std::optional<double> size_after(const std::string& s, const std::string& file) {
+  const std::string prefix = file + " ";
+  for (auto at = s.find(prefix); at != std::string::npos; at = s.find(prefix, at + 1)) {
+    std::istringstream in(s.substr(at + prefix.size()));
+    double v = 0.0;
+    std::string unit;
+    if (!(in >> v >> unit)) continue;
+    if (!unit.empty() && unit.back() == ',') unit.pop_back();
+    if (unit == "B") return v;
+    if (unit == "kB") return v * 1e3;
+    if (unit == "MB") return v * 1e6;
+  }
+  return std::nullopt;
+}
+
 TEST(OutputKeys, SummaryListsFilesWithSizesAndRunJsonKeepsItsPeaks) {
   const fs::path out = temp_dir("summary");
   std::string s;
@@ -107,12 +133,10 @@ TEST(OutputKeys, SummaryListsFilesWithSizesAndRunJsonKeepsItsPeaks) {
             0);
   // Every file named with its size as on disk (3 significant digits).
   for (const char* f : {"hub.csv", "elements.csv", "run.pvd", "scenario.toml", "run.json"}) {
-    const std::regex re(std::string(f) + " ([0-9.]+) (B|kB|MB)");
-    std::smatch m;
-    ASSERT_TRUE(std::regex_search(s, m, re)) << f << " not in: " << s;
-    const double unit = m[2] == "B" ? 1.0 : m[2] == "kB" ? 1e3 : 1e6;
+    const auto size = size_after(s, f);
+    ASSERT_TRUE(size) << f << " not in: " << s;
     const double bytes = static_cast<double>(fs::file_size(out / f));
-    EXPECT_NEAR(std::stod(m[1]) * unit, bytes, 0.006 * bytes) << f;
+    EXPECT_NEAR(*size, bytes, 0.006 * bytes) << f;
   }
   // vtk/: steps 0, 10, ..., 50 -> 6 tyre + 6 hub files + ground.vtp.
   EXPECT_NE(s.find("vtk/ (13 files)"), std::string::npos) << s;
@@ -120,13 +144,13 @@ TEST(OutputKeys, SummaryListsFilesWithSizesAndRunJsonKeepsItsPeaks) {
   std::ifstream in(out / "run.json");
   std::stringstream j;
   j << in.rdbuf();
-  std::smatch m;
-  ASSERT_TRUE(std::regex_search(s, m, std::regex("peak forces: Fz ([-0-9.e+]+) N")));
-  const double fz_summary = std::stod(m[1]);
-  std::string js = j.str();
-  ASSERT_TRUE(std::regex_search(js, m, std::regex("\"Fz_max_N\": ([-0-9.e+]+)")));
-  EXPECT_NEAR(std::stod(m[1]), fz_summary, 5e-4 * fz_summary);
-  EXPECT_GT(fz_summary, 100.0);
+  const auto fz_summary = number_after(s, "peak forces: Fz ");
+  ASSERT_TRUE(fz_summary) << s;
+  const std::string js = j.str();
+  const auto fz_json = number_after(js, "\"Fz_max_N\": ");
+  ASSERT_TRUE(fz_json) << js;
+  EXPECT_NEAR(*fz_json, *fz_summary, 5e-4 * *fz_summary);
+  EXPECT_GT(*fz_summary, 100.0);
   EXPECT_NE(js.find("\"output_bytes\""), std::string::npos);
   fs::remove_all(out);
 }

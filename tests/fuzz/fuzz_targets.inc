@@ -1,0 +1,13 @@
+// The fuzz targets: one BT_FUZZ_TARGET(name) per tests/fuzz/<name>_fuzz.cpp.
+BT_FUZZ_TARGET(scenario)
+BT_FUZZ_TARGET(set)
+BT_FUZZ_TARGET(soil)
+BT_FUZZ_TARGET(sweep)
+BT_FUZZ_TARGET(tir)
+BT_FUZZ_TARGET(tire_file)
+BT_FUZZ_TARGET(mf_eval_csv)
+BT_FUZZ_TARGET(fit_data)
+BT_FUZZ_TARGET(mesh_obj)
+BT_FUZZ_TARGET(mesh_stl)
+BT_FUZZ_TARGET(grid_asc)
+BT_FUZZ_TARGET(grid_csv)
