@@ -1,5 +1,7 @@
 #include "contact/heightfield_mesh.h"
 
+#include "contact/scene_ground.h"
+
 #include <stdexcept>
 
 namespace bt::contact {
@@ -46,6 +48,14 @@ TriangleMesh heightfield_mesh(const terrain::HeightGrid& g, double base_depth_m)
     m.triangles.push_back({centre, bb, ba});
   }
   return m;
+}
+
+double fcl_heightfield_bytes(int nx, int ny) {
+  const std::size_t cells = static_cast<std::size_t>(nx - 1) * static_cast<std::size_t>(ny - 1);
+  const std::size_t ring = 2 * static_cast<std::size_t>(nx - 1 + ny - 1);
+  const std::size_t vertices =
+      static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny) + ring + 1;
+  return mesh_object_bytes(vertices, 2 * cells + 3 * ring);
 }
 
 }  // namespace bt::contact

@@ -11,4 +11,9 @@ namespace bt::contact {
 
 TriangleMesh heightfield_mesh(const terrain::HeightGrid& grid, double base_depth_m);
 
+// Heap bytes the FCL back-end holds for a heightfield of nx x ny nodes once built
+// (mesh_object_bytes of its mesh: two triangles per cell plus walls and base); see
+// docs/contact.md. The grid back-end holds 8 bytes per node.
+double fcl_heightfield_bytes(int nx, int ny);
+
 }  // namespace bt::contact

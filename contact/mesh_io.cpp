@@ -9,6 +9,7 @@
 #include <set>
 #include <string_view>
 
+#include "terrain/height_grid.h"
 #include "terrain/text_io.h"
 
 namespace bt::contact {
@@ -21,9 +22,9 @@ using text::split_ws;
   text::fail_at<MeshFormatError>(path, line, what);
 }
 
-// A finite number (OBJ and STL coordinates).
+// A coordinate of OBJ and STL files: a number within terrain::kMaxCoordinate_m.
 bool parse_coordinate(const std::string& tok, double& v) {
-  return text::parse_double(tok, v) && std::isfinite(v);
+  return text::parse_double(tok, v) && std::abs(v) <= terrain::kMaxCoordinate_m;
 }
 
 // Collects a mesh: merges bit-identical vertices and drops degenerate triangles (two
@@ -105,8 +106,10 @@ TriangleMesh parse_stl_binary(const std::string& path, const std::string& data) 
     float f[12];
     std::memcpy(f, data.data() + 84 + 50 * static_cast<std::size_t>(k), sizeof f);
     for (float x : f) {
-      if (!std::isfinite(x)) {
-        fail(path, 0, "binary STL facet " + std::to_string(k) + ": non-finite coordinate");
+      if (!(std::abs(x) <= terrain::kMaxCoordinate_m)) {
+        fail(path, 0,
+             "binary STL facet " + std::to_string(k) +
+                 ": non-finite coordinate or one beyond 1e9 m");
       }
     }
     const Eigen::Vector3d nrm(f[0], f[1], f[2]);
@@ -132,7 +135,9 @@ TriangleMesh parse_stl_ascii(const std::string& path, const std::string& data) {
     for (int a = 0; a < 3; ++a) {
       const std::string& tok = t[first + static_cast<std::size_t>(a)];
       if (!parse_coordinate(tok, p[a])) {
-        fail(path, lineno, std::string(what) + ": '" + tok + "' is not a finite number");
+        fail(path, lineno,
+             std::string(what) + ": '" + tok +
+                 "' is not a finite number within 1e9 m of the origin");
       }
     }
     return p;
@@ -239,7 +244,8 @@ TriangleMesh parse_obj(const std::string& file_text, const std::string& path) {
       for (int a = 0; a < 3; ++a) {
         const std::string& tok = t[static_cast<std::size_t>(a) + 1];
         if (!parse_coordinate(tok, p[a])) {
-          fail(path, lineno, "vertex coordinate '" + tok + "' is not a finite number");
+          fail(path, lineno,
+               "vertex coordinate '" + tok + "' is not a finite number within 1e9 m of the origin");
         }
       }
       welded.push_back(b.add_vertex(p));

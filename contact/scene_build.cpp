@@ -13,29 +13,39 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "terrain/height_grid.h"
+
 namespace bt::contact::scene {
 namespace {
 
 // FCL's BVH fit (fcl::eigen_old, a Jacobi eigen-solver for the OBB axes) writes
-// "eigen: too many iterations in Jacobi transform." to std::cerr when its 50 sweeps
-// end with an off-diagonal element that is tiny but not exactly zero, which happens
-// for the covariance of coplanar triangles (flat parts of a heightfield, planar
-// meshes). The axes it returns are still a rotation, and the OBB computed on them
-// still bounds its triangles, so the culling stays exact: the line is noise. It is
-// dropped here, around the fit only; anything else FCL prints passes through.
+// "eigen: too many iterations in Jacobi transform." to std::cerr when the covariance
+// of a node's triangles is not finite: coordinates beyond sqrt(DBL_MAX) ~ 1.3e154 m
+// overflow its squares to inf and inf - inf to NaN, the solver never converges and the
+// node's box is NaN (no ray is culled correctly any more). Coordinates are limited to
+// 1e9 m before this point, so the message cannot come from a mesh we accept; should
+// it come anyway it is turned into an error naming the shape instead of reaching the
+// console. Anything else FCL prints passes through.
 class FclFitOutput {
  public:
   FclFitOutput() : saved_(std::cerr.rdbuf(buffer_.rdbuf())) {}
-  ~FclFitOutput() {
-    std::cerr.rdbuf(saved_);
-    std::istringstream lines(buffer_.str());
-    for (std::string line; std::getline(lines, line);) {
-      if (line.rfind("eigen: too many iterations in Jacobi transform", 0) != 0)
-        std::cerr << line << "\n";
-    }
-  }
+  ~FclFitOutput() { std::cerr.rdbuf(saved_); }
   FclFitOutput(const FclFitOutput&) = delete;
   FclFitOutput& operator=(const FclFitOutput&) = delete;
+  // Passes FCL's other lines on; the number of Jacobi failures.
+  int finish() {
+    std::cerr.rdbuf(saved_);
+    int jacobi = 0;
+    std::istringstream lines(buffer_.str());
+    for (std::string line; std::getline(lines, line);) {
+      if (line.rfind("eigen: too many iterations in Jacobi transform", 0) == 0) {
+        ++jacobi;
+      } else {
+        std::cerr << line << "\n";
+      }
+    }
+    return jacobi;
+  }
 
  private:
   std::ostringstream buffer_;
@@ -46,6 +56,15 @@ std::shared_ptr<MeshData> make_mesh(const TriangleMesh& tm, const std::string& l
   if (tm.triangles.empty() || tm.vertices_m.empty()) {
     throw std::invalid_argument(label + ": mesh has no triangles");
   }
+  for (std::size_t k = 0; k < tm.vertices_m.size(); ++k) {
+    const Eigen::Vector3d& p = tm.vertices_m[k];
+    if (!(p.cwiseAbs().maxCoeff() <= terrain::kMaxCoordinate_m)) {
+      std::ostringstream s;
+      s << label << ": vertex " << k << " at (" << p.x() << ", " << p.y() << ", " << p.z()
+        << ") m is not finite or beyond 1e9 m from the origin";
+      throw std::invalid_argument(s.str());
+    }
+  }
   auto m = std::make_shared<MeshData>();
   m->v = tm.vertices_m;
   m->lo = m->hi = m->v.front();
@@ -54,6 +73,9 @@ std::shared_ptr<MeshData> make_mesh(const TriangleMesh& tm, const std::string& l
     m->hi = m->hi.cwiseMax(p);
   }
   std::vector<fcl::Triangle> tris;
+  tris.reserve(tm.triangles.size());
+  m->tri.reserve(tm.triangles.size());
+  m->n.reserve(tm.triangles.size());
   for (const auto& t : tm.triangles) {
     for (int k : t) {
       if (k < 0 || k >= static_cast<int>(m->v.size())) {
@@ -71,12 +93,15 @@ std::shared_ptr<MeshData> make_mesh(const TriangleMesh& tm, const std::string& l
   if (m->tri.empty())
     throw std::invalid_argument(label + ": mesh has no triangles of non-zero area");
   m->bvh = std::make_shared<Mesh>();
-  {
-    const FclFitOutput quiet;
-    m->bvh->beginModel(static_cast<int>(tris.size()), static_cast<int>(m->v.size()));
-    m->bvh->addSubModel(m->v, tris);
-    m->bvh->endModel();
-    m->bvh->computeLocalAABB();
+  FclFitOutput fcl_output;
+  m->bvh->beginModel(static_cast<int>(tris.size()), static_cast<int>(m->v.size()));
+  m->bvh->addSubModel(m->v, tris);
+  m->bvh->endModel();
+  m->bvh->computeLocalAABB();
+  if (fcl_output.finish() > 0) {
+    throw std::invalid_argument(label +
+                                ": FCL could not fit bounding volumes to the mesh (its "
+                                "covariance is not finite)");
   }
   return m;
 }
@@ -206,3 +231,15 @@ Object build_object(const SceneShape& s, std::size_t k) {
 }
 
 }  // namespace bt::contact::scene
+
+namespace bt::contact {
+
+double mesh_object_bytes(std::size_t vertices, std::size_t triangles) {
+  const double per_vertex = sizeof(Eigen::Vector3d) + sizeof(fcl::Vector3d);  // ours + FCL's
+  const double per_triangle = sizeof(std::array<int, 3>) + sizeof(Eigen::Vector3d) +  // ours
+                              sizeof(fcl::Triangle) +                                 // FCL's
+                              2.0 * (sizeof(fcl::BVNode<fcl::OBBRSSd>) + sizeof(unsigned int));
+  return per_vertex * static_cast<double>(vertices) + per_triangle * static_cast<double>(triangles);
+}
+
+}  // namespace bt::contact

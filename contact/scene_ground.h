@@ -60,6 +60,13 @@ struct SphereContact {
   int object = -1;
 };
 
+// Heap bytes a mesh object holds once built, from the types' sizes: FCL's
+// BVHModel<OBBRSS> (vertices, triangles, and for n triangles 2 n - 1 bounding-volume
+// nodes and primitive indices) plus the copy the exact ray casts use (vertices,
+// triangles, unit normals). Checked against the allocator in
+// tests/contact/heightfield_ground_test.cpp; see docs/contact.md.
+double mesh_object_bytes(std::size_t vertices, std::size_t triangles);
+
 class SceneGround final : public Ground {
  public:
   // Throws std::invalid_argument naming the shape for bad sizes, a non-convex

@@ -19,6 +19,7 @@
 #include "magicformula/mf_fit.h"
 #include "magicformula/mf_tir_reader.h"
 #include "magicformula/mf_tir_writer.h"
+#include "terrain/text_io.h"
 
 namespace bt::engine {
 namespace {
@@ -255,15 +256,8 @@ Data read_data(const std::string& path, const std::vector<ColumnSpec>& spec,
   return d;
 }
 
-void write_text(const std::string& path, const std::string& text) {
-  const std::string partial = path + ".partial";
-  {
-    std::ofstream out(partial);
-    if (!out) throw std::runtime_error(path + ": cannot write");
-    out << text;
-    if (!out) throw std::runtime_error(path + ": write failed");
-  }
-  std::filesystem::rename(partial, path);
+void write_text(const std::string& path, const std::string& contents) {
+  text::write_file_atomically(path, contents);
 }
 
 std::string g(double v, int digits = 8) {

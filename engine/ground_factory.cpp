@@ -5,6 +5,9 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
 #include <stdexcept>
 
 #include "contact/heightfield_ground.h"
@@ -59,8 +62,14 @@ std::shared_ptr<const contact::TriangleMesh> read_mesh_file(SectionReader& r,
   if (file.empty()) r.fail("file", "is required (an .obj or .stl file)");
   const double scale = r.number("scale", 1.0, Range::positive());
   const std::string path = resolve(dir, file);
-  return std::make_shared<contact::TriangleMesh>(
+  auto mesh = std::make_shared<contact::TriangleMesh>(
       load(r, "file", [&] { return contact::scaled(contact::load_mesh(path), scale); }));
+  if (mesh->degenerate_dropped + mesh->duplicate_dropped > 0) {
+    std::cerr << "beamtire: note: " << path << ": dropped " << mesh->degenerate_dropped
+              << " degenerate and " << mesh->duplicate_dropped << " duplicate triangles, "
+              << mesh->triangles.size() << " kept\n";
+  }
+  return mesh;
 }
 
 // file, format, origin_m / cell_size_m (CSV only), offset_m.
@@ -93,6 +102,25 @@ std::shared_ptr<const terrain::HeightGrid> read_grid(SectionReader& r, const std
   for (double& z : h) z += off[2];
   return std::make_shared<terrain::HeightGrid>(g.nx(), g.ny(), g.x0_m() + off[0], g.y0_m() + off[1],
                                                g.dx_m(), g.dy_m(), std::move(h));
+}
+
+// The FCL back-end holds ~1.1 kB per heightfield cell (docs/contact.md), the grid
+// back-end 8 bytes per node for the same gaps and normals: past 256 MB a warning, past
+// 4 GB an error, both with the numbers.
+void check_fcl_heightfield_size(SectionReader& r, const terrain::HeightGrid& g) {
+  constexpr double kWarnBytes = 256e6, kMaxBytes = 4e9;
+  const double bytes = contact::fcl_heightfield_bytes(g.nx(), g.ny());
+  if (bytes <= kWarnBytes) return;
+  const double cells = static_cast<double>(g.nx() - 1) * static_cast<double>(g.ny() - 1);
+  std::ostringstream what;
+  what << std::setprecision(3) << "the FCL back-end needs about " << bytes / 1e6 << " MB for this "
+       << g.nx() << " x " << g.ny() << "-node grid (" << std::lround(bytes / cells)
+       << " bytes per cell); contact_backend = \"grid\" (the default) answers the same rays "
+          "with "
+       << 8.0 * g.nx() * g.ny() / 1e6 << " MB";
+  if (bytes > kMaxBytes) r.fail("contact_backend", what.str() + ", and 4 GB is the limit here");
+  std::cerr << "beamtire: warning: [" << r.path() << "] contact_backend = \"fcl\": " << what.str()
+            << "\n";
 }
 
 contact::SceneShape read_shape(SectionReader& s, const std::string& dir) {
@@ -190,6 +218,7 @@ std::unique_ptr<contact::Ground> make_ground(SectionReader& ground, const std::s
     if (backend == "grid") {
       g = std::make_unique<contact::HeightfieldGround>(grid, depth);
     } else {
+      check_fcl_heightfield_size(ground, *grid);
       contact::SceneShape m;
       m.type = contact::SceneShape::Type::mesh;
       m.label = "heightfield";

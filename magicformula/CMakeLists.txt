@@ -6,7 +6,7 @@ add_library(bt_magicformula STATIC
   transient.cpp
   tire_file.cpp
 )
-target_link_libraries(bt_magicformula PUBLIC bt_options Eigen3::Eigen bt_integrators)
+target_link_libraries(bt_magicformula PUBLIC bt_options Eigen3::Eigen bt_integrators bt_terrain)
 # The evaluation never reads errno: let the compiler inline sqrt and friends.
 target_compile_options(bt_magicformula PRIVATE -fno-math-errno)
 # `beamtire mf-fit`: the coefficient fit (Ceres) and the .tir writer.

@@ -9,6 +9,8 @@
 #include <numbers>
 #include <sstream>
 
+#include "terrain/text_io.h"
+
 namespace bt::mf {
 namespace {
 
@@ -17,12 +19,7 @@ std::string upper(std::string s) {
   return s;
 }
 
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r\n");
-  if (b == std::string::npos) return {};
-  const auto e = s.find_last_not_of(" \t\r\n");
-  return s.substr(b, e - b + 1);
-}
+using text::trim;
 
 [[noreturn]] void fail_at(const std::string& file, int line, const std::string& what) {
   throw TirError(file + ":" + std::to_string(line) + ": " + what);

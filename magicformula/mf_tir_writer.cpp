@@ -1,5 +1,7 @@
 #include "magicformula/mf_tir_writer.h"
 
+#include "terrain/text_io.h"
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -93,17 +95,10 @@ std::string tir_text(const MfParams& p, const std::vector<std::string>& comments
 
 void write_tir(const std::string& path, const MfParams& p,
                const std::vector<std::string>& comments) {
-  const std::string partial = path + ".partial";
   const std::filesystem::path parent = std::filesystem::path(path).parent_path();
   std::error_code mk;
   if (!parent.empty()) std::filesystem::create_directories(parent, mk);
-  {
-    std::ofstream out(partial);
-    if (!out) throw std::runtime_error(path + ": cannot write");
-    out << tir_text(p, comments);
-    if (!out) throw std::runtime_error(path + ": write failed");
-  }
-  std::filesystem::rename(partial, path);
+  text::write_file_atomically(path, tir_text(p, comments));
 }
 
 }  // namespace bt::mf

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "magicformula/mf_tir_reader.h"
+#include "terrain/text_io.h"
 
 namespace bt::mf {
 
@@ -26,12 +27,8 @@ struct Entry {
   throw TirError(os.str());
 }
 
-std::string trim(const std::string& s) {
-  std::size_t a = 0, b = s.size();
-  while (a < b && std::isspace(static_cast<unsigned char>(s[a]))) ++a;
-  while (b > a && std::isspace(static_cast<unsigned char>(s[b - 1]))) --b;
-  return s.substr(a, b - a);
-}
+using text::parse_double;
+using text::trim;
 
 std::string upper(std::string s) {
   for (char& c : s) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
@@ -112,13 +109,6 @@ double pressure_in_comment_Pa(const std::string& c) {
     }
   }
   return 0.0;
-}
-
-bool parse_double(const std::string& s, double& v) {
-  const char* b = s.data();
-  const char* e = b + s.size();
-  auto [ptr, ec] = std::from_chars(b, e, v);
-  return ec == std::errc() && ptr == e;
 }
 
 }  // namespace

@@ -119,7 +119,7 @@ HeightGrid parse_esri_ascii(const std::string& file_text, const std::string& pat
   const int ncols = grid_count(header, "ncols");
   const int nrows = grid_count(header, "nrows");
   if (static_cast<double>(ncols) * nrows > kMaxGridNodes) {
-    fail(path, header.line("nrows"),
+    fail(path, header.line("ncols"),
          "grid of " + std::to_string(ncols) + " x " + std::to_string(nrows) +
              " cells is larger than 2e8 nodes; crop or resample it");
   }

@@ -40,6 +40,15 @@ HeightGrid::HeightGrid(int nx, int ny, double x0_m, double y0_m, double dx_m, do
   const auto [lo, hi] = std::minmax_element(h_.begin(), h_.end());
   hmin_ = *lo;
   hmax_ = *hi;
+  const double reach = std::max({std::abs(x0_m), std::abs(y0_m), std::abs(x1_m()), std::abs(y1_m()),
+                                 std::abs(hmin_), std::abs(hmax_)});
+  if (!(reach <= kMaxCoordinate_m)) {
+    std::ostringstream s;
+    s << "heightfield reaches " << reach << " m from the origin (extent x " << x0_m << " .. "
+      << x1_m() << ", y " << y0_m << " .. " << y1_m() << ", heights " << hmin_ << " .. " << hmax_
+      << " m); coordinates are limited to 1e9 m";
+    throw std::invalid_argument(s.str());
+  }
 }
 
 HeightGrid::Plane HeightGrid::triangle(int i, int j, bool upper) const {

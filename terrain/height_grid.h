@@ -16,12 +16,17 @@
 
 namespace bt::terrain {
 
+// Largest coordinate (m) a ground geometry may have, heights and extents alike. Far
+// beyond any terrain, and far below sqrt(DBL_MAX) ~ 1.3e154, past which the squares in
+// FCL's bounding-volume fit overflow to inf/NaN (docs/contact.md).
+inline constexpr double kMaxCoordinate_m = 1e9;
+
 class HeightGrid {
  public:
   // nx × ny nodes; node (i, j) sits at (x0_m + i dx_m, y0_m + j dy_m) with height
   // heights_m[i + nx j]. Throws std::invalid_argument with a clear message for fewer
-  // than 2 × 2 nodes, non-positive or non-finite cell sizes, non-finite heights or a
-  // size mismatch.
+  // than 2 × 2 nodes, non-positive or non-finite cell sizes, non-finite heights, a
+  // height or extent beyond kMaxCoordinate_m, or a size mismatch.
   HeightGrid(int nx, int ny, double x0_m, double y0_m, double dx_m, double dy_m,
              std::vector<double> heights_m);
 

@@ -1,6 +1,6 @@
-bt_add_test(test_contact
-  SOURCES test_mesh_io.cpp test_ray_analytic.cpp test_heightfield_paths.cpp
-          test_fcl_pitfalls.cpp test_broadphase_threads.cpp
+bt_add_test(contact_test
+  SOURCES mesh_io_test.cpp ray_cast_test.cpp heightfield_ground_test.cpp
+          scene_ground_test.cpp scene_ground_threads_test.cpp
   LIBS bt_contact bt_terrain OpenMP::OpenMP_CXX)
 # [ground] parsing and the drop on heightfield vs plane need the engine.
-bt_add_test(test_ground_factory SOURCES test_ground_factory.cpp LIBS bt_engine bt_contact)
+bt_add_test(ground_factory_test SOURCES ground_factory_test.cpp LIBS bt_engine bt_contact)

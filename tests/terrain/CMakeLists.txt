@@ -1,1 +1,3 @@
-bt_add_test(test_terrain SOURCES test_height_grid.cpp test_grid_io.cpp test_soil.cpp LIBS bt_terrain)
+bt_add_test(terrain_test
+  SOURCES height_grid_test.cpp grid_io_test.cpp soil_grid_test.cpp text_io_test.cpp
+  LIBS bt_terrain)

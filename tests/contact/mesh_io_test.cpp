@@ -2,6 +2,7 @@
 // file and line (or facet) in the message.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 
@@ -58,6 +59,8 @@ TEST(MeshIo, ObjErrors) {
   expect_error([&] { load_obj(c); }, {c + ":2", "unknown OBJ statement"});
   const std::string d = write_file("nan.obj", "v 0 nan 0\n");
   expect_error([&] { load_obj(d); }, {d + ":1", "finite"});
+  expect_error([&] { parse_obj("v 0 0 0\nv 1e160 0 0\n", "far.obj"); },
+               {"far.obj:2", "'1e160' is not a finite number within 1e9 m"});
   const std::string e = write_file("flat.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n");
   expect_error([&] { load_obj(e); }, {e, "no triangles"});
   const std::string f = write_file("zero.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n");
@@ -82,6 +85,33 @@ std::string ascii_tetra(bool flip_order) {
     facet("1 1 1", "1 0 0", "0 1 0", "0 0 1");
   }
   return s + "endsolid tet\n";
+}
+
+// A polygon fan over six vertices repeated 20000 times, plus zero-area faces: 140000
+// triangles in the file, 4 distinct ones. The loader keeps the 4 and counts the rest.
+TEST(MeshIo, DegenerateAndDuplicateTrianglesAreDroppedAndCounted) {
+  // A hexagon (counter-clockwise from above), 7 on edge 1-2, 8 a copy of 1.
+  std::string obj =
+      "v 2 0 0\nv 1 2 0\nv -1 2 0\nv -2 0 0\nv -1 -2 0\nv 1 -2 0\nv 1.5 1 0\nv 2 0 0\n";
+  for (int k = 0; k < 20000; ++k) obj += "f 1 2 3 4 5 6\nf 1 2 2\nf 1 7 2\nf 8 3 4\n";
+  const TriangleMesh m = parse_obj(obj, "fan.obj");
+  EXPECT_EQ(m.triangles.size(), 4u);
+  EXPECT_EQ(m.vertices_m.size(), 7u) << "vertex 8 is vertex 1";
+  EXPECT_EQ(m.degenerate_dropped, 40000u);               // f 1 2 2, f 1 7 2
+  EXPECT_EQ(m.duplicate_dropped, 4u * 19999u + 20000u);  // the fans again, f 8 3 4
+  double area = 0.0;  // the hexagon's: 12 m^2, every kept triangle facing up
+  for (const auto& t : m.triangles) {
+    const Eigen::Vector3d n =
+        (m.vertices_m[t[1]] - m.vertices_m[t[0]]).cross(m.vertices_m[t[2]] - m.vertices_m[t[0]]);
+    EXPECT_GT(n.z(), 0.0);
+    area += 0.5 * n.norm();
+  }
+  EXPECT_DOUBLE_EQ(area, 12.0);
+  const std::string all_flat = "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\nf 1 1 2\n";
+  expect_error(
+      [&] { parse_obj(all_flat, "flat.obj"); },
+      {"flat.obj: mesh has no triangles of non-zero area", "all 2 triangles", "(lines 4-5)"});
+  expect_error([&] { parse_obj("v 0 0 0\n", "none.obj"); }, {"none.obj", "no face statements"});
 }
 
 TEST(MeshIo, AsciiStlMergesVerticesAndFixesOrder) {

@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <iostream>
 #include <random>
+#include <sstream>
 
 #include "contact/heightfield_mesh.h"
 #include "contact/scene_ground.h"
@@ -185,6 +187,50 @@ TEST(FclPitfalls, DeepestOfManyMeshContacts) {
   EXPECT_NEAR(c.depth_m, 0.02, 1e-12);
   EXPECT_NEAR((c.point_W - Eigen::Vector3d(0.0, 0.0, 0.03)).norm(), 0.0, 1e-12);
   EXPECT_NEAR(c.normal_W.z(), 1.0, 1e-12);
+}
+
+// FCL's OBB fit fails (and prints "eigen: too many iterations in Jacobi transform.")
+// when coordinates are so large that their squares overflow: such meshes are refused
+// with the vertex named, and a mesh of ordinary size builds without a word on stderr.
+TEST(SceneGround, HugeCoordinatesAreRefusedAndFclPrintsNothing) {
+  auto flat_mesh = [](double scale) {
+    TriangleMesh m;
+    for (int j = 0; j < 30; ++j) {
+      for (int i = 0; i < 30; ++i) m.vertices_m.emplace_back(scale * i, scale * j, 0.0);
+    }
+    for (int j = 0; j + 1 < 30; ++j) {
+      for (int i = 0; i + 1 < 30; ++i) {
+        m.triangles.push_back({i + 30 * j, i + 1 + 30 * j, i + 1 + 30 * (j + 1)});
+        m.triangles.push_back({i + 30 * j, i + 1 + 30 * (j + 1), i + 30 * (j + 1)});
+      }
+    }
+    SceneShape s;
+    s.type = SceneShape::Type::mesh;
+    s.label = "flat";
+    s.mesh = std::make_shared<TriangleMesh>(std::move(m));
+    return s;
+  };
+  std::ostringstream captured;
+  std::streambuf* saved = std::cerr.rdbuf(captured.rdbuf());
+  std::string error;
+  try {
+    const SceneGround huge({flat_mesh(1e160)});
+  } catch (const std::invalid_argument& e) {
+    error = e.what();
+  }
+  const SceneGround ordinary({flat_mesh(0.1)});
+  std::cerr.rdbuf(saved);
+  EXPECT_NE(error.find("flat: vertex 1 at (1e+160, 0, 0) m is not finite or beyond 1e9 m"),
+            std::string::npos)
+      << error;
+  EXPECT_EQ(captured.str(), "");
+  const RayHit hit = [&] {
+    RayHit h;
+    const Ray r = testing_util::ray({1.0, 1.0, 1.0}, {0.0, 0.0, -1.0});
+    ordinary.cast_rays(&r, &h, 1);
+    return h;
+  }();
+  EXPECT_NEAR(hit.t_m, 1.0, 1e-12);
 }
 
 }  // namespace

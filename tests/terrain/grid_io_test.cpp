@@ -76,6 +76,22 @@ TEST(EsriAscii, ErrorsNameFileAndLine) {
   expect_error([&] { load_esri_ascii(big); }, {big + ":1", "larger than 2e8"});
 }
 
+TEST(EsriAscii, GridSizesOutOfRangeSayWhichKeyAndWhy) {
+  const std::string tail = "xllcorner 0\nyllcorner 0\ncellsize 1\n1 2\n3 4\n";
+  const std::string a = write("int_max.asc", "nrows 2\nncols 2147483647\n" + tail);
+  expect_error([&] { load_esri_ascii(a); },
+               {a + ":2", "ncols = 2147483647 is more than the 100000000"});
+  const std::string b = write("half.asc", "ncols 2\nnrows 2.5\n" + tail);
+  expect_error([&] { load_esri_ascii(b); },
+               {b + ":2", "nrows must be a positive whole number of cells, got 2.5"});
+  const std::string c = write("neg.asc", "ncols -3\nnrows 2\n" + tail);
+  expect_error([&] { load_esri_ascii(c); }, {c + ":1", "ncols", "got -3"});
+  // A header that promises far more than the file holds fails on the data it has (no
+  // 1.6 GB allocation up front).
+  const std::string d = write("promise.asc", "ncols 10000\nnrows 20000\n" + tail);
+  expect_error([&] { load_esri_ascii(d); }, {d + ":6", "row has 2 values, ncols = 10000"});
+}
+
 TEST(CsvGrid, ReadsRowsAsIncreasingY) {
   const std::string p = write("ok.csv", "# heights in m\n0, 1, 2\n\n3,4,5\n");
   const HeightGrid g = load_csv_grid(p, -1.0, 2.0, 0.1, 0.2);

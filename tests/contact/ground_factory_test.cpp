@@ -251,3 +251,30 @@ TEST(ObstacleScenarios, StepRaisesTheHubBy50mm) {
 
 }  // namespace
 }  // namespace bt::engine
+
+namespace bt::engine {
+namespace {
+
+// A grid the FCL back-end would need more than 4 GB for (3.8 M cells at ~1.1 kB) is
+// refused before anything is built, with the numbers and the way out.
+TEST(GroundFactory, FclHeightfieldPastTheMemoryLimitIsRefusedWithTheNumbers) {
+  std::string row;
+  for (int i = 0; i < 2000; ++i) row += i == 0 ? "0" : ",0";
+  std::string csv;
+  for (int j = 0; j < 1900; ++j) csv += row + "\n";
+  const std::string path = contact::testing_util::write_file("huge.csv", csv);
+  const std::string e = error_of(
+      "[ground]\ntype = \"heightfield\"\ncontact_backend = \"fcl\"\n"
+      "file = \"" +
+      path +
+      "\"\norigin_m = [0.0, 0.0]\n"
+      "cell_size_m = 0.01\n");
+  EXPECT_HAS(e, "contact_backend");
+  EXPECT_HAS(e, "2000 x 1900-node grid");
+  EXPECT_HAS(e, "bytes per cell");
+  EXPECT_HAS(e, "contact_backend = \"grid\"");
+  EXPECT_HAS(e, "4 GB");
+}
+
+}  // namespace
+}  // namespace bt::engine

@@ -3,6 +3,9 @@
 // point must lie on the HeightGrid surface; a flat heightfield must answer like a plane.
 #include <gtest/gtest.h>
 
+#include <malloc.h>
+
+#include <cstdio>
 #include <random>
 
 #include "contact/heightfield_ground.h"
@@ -132,6 +135,48 @@ TEST(BadRays, NonFiniteRaysAreMissesNotCrashes) {
     r.t_max_m = nan;
     EXPECT_FALSE(g->cast_ray(r).hit());
   }
+}
+
+}  // namespace
+}  // namespace bt::contact
+
+#if defined(__SANITIZE_ADDRESS__)
+#define BT_UNDER_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define BT_UNDER_ASAN 1
+#endif
+#endif
+
+namespace bt::contact {
+namespace {
+
+#ifndef BT_UNDER_ASAN
+// Heap bytes in use (glibc's allocator: small chunks plus mmapped ones).
+std::size_t heap_in_use() {
+  const struct mallinfo2 mi = mallinfo2();
+  return mi.uordblks + mi.hblkhd;
+}
+#endif
+
+// The FCL back-end's memory per heightfield cell is what docs/contact.md states and
+// the ground factory's warning uses: measured on two grid sizes, each within 15 %.
+TEST(HeightfieldPaths, FclBackEndHoldsTheDocumentedBytesPerCell) {
+#ifdef BT_UNDER_ASAN
+  GTEST_SKIP() << "ASan's allocator does not report through mallinfo2";
+#else
+  for (const auto& [nx, ny] : {std::pair{401, 41}, std::pair{201, 161}}) {
+    const auto grid = rough_grid(nx, ny, 0.03, 3);
+    const double cells = static_cast<double>((nx - 1) * (ny - 1));
+    const std::size_t before = heap_in_use();
+    const auto scene = fcl_path(*grid, 0.5);
+    const double measured = static_cast<double>(heap_in_use() - before) / cells;
+    const double predicted = fcl_heightfield_bytes(nx, ny) / cells;
+    std::printf("%d x %d nodes: %.0f bytes per cell measured, %.0f predicted\n", nx, ny, measured,
+                predicted);
+    EXPECT_NEAR(measured, predicted, 0.15 * predicted) << nx << " x " << ny;
+  }
+#endif
 }
 
 }  // namespace

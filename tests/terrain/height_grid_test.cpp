@@ -54,6 +54,20 @@ TEST(HeightGrid, DiffersFromBilinearByTheStatedBoundAtCellCentre) {
   EXPECT_NEAR(g.height(0.3, 0.8), 0.3, 1e-15);  // upper triangle: h = u
 }
 
+TEST(HeightGrid, RefusesCoordinatesBeyondTheLimit) {
+  std::vector<double> h(4, 0.0);
+  h[3] = 2e9;
+  try {
+    HeightGrid(2, 2, 0, 0, 1, 1, h);
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("reaches 2e+09 m"), std::string::npos) << e.what();
+  }
+  // The far corner counts: x0 + dx = 2e9 m.
+  EXPECT_THROW(HeightGrid(2, 2, 0, 0, 2e9, 1, std::vector<double>(4, 0.0)), std::invalid_argument);
+  EXPECT_NO_THROW(HeightGrid(2, 2, -5e8, 0, 1e9, 1, std::vector<double>(4, 0.0)));
+}
+
 TEST(HeightGrid, RefusesUnusableGrids) {
   EXPECT_THROW(HeightGrid(1, 5, 0, 0, 1, 1, std::vector<double>(5, 0.0)), std::invalid_argument);
   EXPECT_THROW(HeightGrid(2, 2, 0, 0, 0.0, 1, std::vector<double>(4, 0.0)), std::invalid_argument);
