@@ -34,13 +34,16 @@ std::string examples_dir() {
 }
 
 std::string scratch_dir() {
-  static const std::string dir = [] {
+  // Never destroyed: the exit handler that removes the folder runs after the static
+  // objects are gone.
+  static const std::string* dir = [] {
     const fs::path d = fs::temp_directory_path() / ("bt_fuzz_" + std::to_string(::getpid()));
     fs::create_directories(d);
+    auto* name = new std::string(d.string());
     std::atexit(remove_scratch);
-    return d.string();
+    return name;
   }();
-  return dir;
+  return *dir;
 }
 
 std::string write_scratch(const std::string& name, const std::string& bytes) {
