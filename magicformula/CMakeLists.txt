@@ -19,6 +19,7 @@ add_library(bt_magicformula STATIC
   mf_tyre.cpp
 )
 target_link_libraries(bt_magicformula PUBLIC bt_options Eigen3::Eigen bt_integrators bt_contact
+                      bt_terrain
                       PRIVATE PkgConfig::SLEEF)
 # The AVX2 elementary functions, called only where the CPU has AVX2 and FMA.
 set_source_files_properties(mf_lane_math_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")

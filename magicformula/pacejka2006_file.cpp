@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "magicformula/mf_tir_reader.h"
+#include "terrain/text_io.h"
 
 namespace bt::mf {
 
@@ -26,12 +27,8 @@ struct Entry {
   throw TirError(os.str());
 }
 
-std::string trim(const std::string& s) {
-  std::size_t a = 0, b = s.size();
-  while (a < b && std::isspace(static_cast<unsigned char>(s[a]))) ++a;
-  while (b > a && std::isspace(static_cast<unsigned char>(s[b - 1]))) --b;
-  return s.substr(a, b - a);
-}
+using text::parse_double;
+using text::trim;
 
 std::string upper(std::string s) {
   for (char& c : s) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
@@ -57,64 +54,61 @@ const std::map<std::string, std::string>& lambda_names() {
 // Keys of the general block, handled explicitly.
 const char* const kGeneral[] = {"R_0", "R_e", "R_c", "F_z0", "V_0", "C_Fx", "C_Fy", "p_z1"};
 
+bool is_digit(char c) {
+  return std::isdigit(static_cast<unsigned char>(c)) != 0;
+}
+bool is_alpha(char c) {
+  return std::isalpha(static_cast<unsigned char>(c)) != 0;
+}
+
 // Maps a 2006 coefficient name to its TNO name, or "" when it has none:
 // p_Kx1 -> PKX1, q_Bz10 -> QBZ10, s_sz1 -> SSZ1, p_DyPhi3 -> PDYP3, p_epsGamPhi1 -> PECP1.
 std::string tno_name(const std::string& key) {
   const auto& lm = lambda_names();
   if (auto it = lm.find(key); it != lm.end()) return it->second;
-  auto alpha = [&](std::size_t from, std::size_t n) {
-    for (std::size_t i = from; i < from + n; ++i) {
-      if (!std::isalpha(static_cast<unsigned char>(key[i]))) return false;
-    }
-    return true;
-  };
-  auto digit = [&](std::size_t i) { return std::isdigit(static_cast<unsigned char>(key[i])) != 0; };
-  // p_epsGamPhiN
-  if (key.size() == 12 && key.compare(0, 11, "p_epsGamPhi") == 0 && digit(11))
+  const std::size_t n = key.size();
+  if (n < 4 || key[1] != '_') return "";
+  // p_epsGamPhi<d>
+  if (n == 12 && key.compare(0, 11, "p_epsGamPhi") == 0 && is_digit(key[11]))
     return "PECP" + key.substr(11);
-  // [pq]_XxPhiN
-  if (key.size() == 8 && (key[0] == 'p' || key[0] == 'q') && key[1] == '_' && alpha(2, 2) &&
-      key.compare(4, 3, "Phi") == 0 && digit(7))
+  // [pq]_<2 letters>Phi<d>
+  if (n == 8 && (key[0] == 'p' || key[0] == 'q') && is_alpha(key[2]) && is_alpha(key[3]) &&
+      key.compare(4, 3, "Phi") == 0 && is_digit(key[7])) {
     return upper(key.substr(0, 1) + key.substr(2, 2)) + "P" + key.substr(7);
-  // [pqrs]_Xx[x]N[N]
-  if (key.size() >= 5 && std::string("pqrs").find(key[0]) != std::string::npos && key[1] == '_') {
-    std::size_t n = 2;
-    while (n < key.size() && std::isalpha(static_cast<unsigned char>(key[n]))) ++n;
-    const std::size_t letters = n - 2, digits = key.size() - n;
-    bool all_digits = digits >= 1 && digits <= 2;
-    for (std::size_t i = n; all_digits && i < key.size(); ++i) all_digits = digit(i);
-    if (letters >= 2 && letters <= 3 && all_digits)
-      return upper(key.substr(0, 1) + key.substr(2, letters)) + key.substr(n);
   }
-  return "";
+  // [pqrs]_<2-3 letters><1-2 digits>
+  if (key[0] != 'p' && key[0] != 'q' && key[0] != 'r' && key[0] != 's') return "";
+  std::size_t letters_end = 2;
+  while (letters_end < n && is_alpha(key[letters_end])) ++letters_end;
+  std::size_t digits_end = letters_end;
+  while (digits_end < n && is_digit(key[digits_end])) ++digits_end;
+  const std::size_t letters = letters_end - 2, digits = digits_end - letters_end;
+  if (digits_end != n || letters < 2 || letters > 3 || digits < 1 || digits > 2) return "";
+  return upper(key.substr(0, 1) + key.substr(2, letters)) + key.substr(letters_end);
 }
 
-// The first "<digits>[.<digits>] bar" (any case, spaces allowed before "bar") in a
-// comment: its number, or "".
-std::string number_before_bar(const std::string& c) {
-  auto is_digit = [&](std::size_t i) {
-    return i < c.size() && std::isdigit(static_cast<unsigned char>(c[i])) != 0;
-  };
-  for (std::size_t i = 0; i < c.size(); ++i) {
-    if (!is_digit(i)) continue;
-    std::size_t j = i;
-    while (is_digit(j)) ++j;
-    if (j < c.size() && c[j] == '.' && is_digit(j + 1)) {
-      ++j;
-      while (is_digit(j)) ++j;
+// The inflation pressure a header comment names ("Tire: 205/60R15 91V, 2.2bar"): the
+// first "<digits>[.<digits>] bar" (any case, blanks allowed before "bar"), in Pa; 0
+// when there is none.
+double pressure_in_comment_Pa(const std::string& c) {
+  const std::size_t n = c.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!is_digit(c[i]) || (i > 0 && is_digit(c[i - 1]))) continue;
+    std::size_t e = i;
+    while (e < n && is_digit(c[e])) ++e;
+    if (e + 1 < n && c[e] == '.' && is_digit(c[e + 1])) {
+      e += 2;
+      while (e < n && is_digit(c[e])) ++e;
     }
-    std::size_t k = j;
-    while (k < c.size() && std::isspace(static_cast<unsigned char>(c[k]))) ++k;
-    if (k + 3 <= c.size() && upper(c.substr(k, 3)) == "BAR") return c.substr(i, j - i);
+    std::size_t u = e;
+    while (u < n && std::isspace(static_cast<unsigned char>(c[u]))) ++u;
+    double bar = 0.0;
+    if (u + 3 <= n && upper(c.substr(u, 3)) == "BAR" &&
+        std::from_chars(c.data() + i, c.data() + e, bar).ec == std::errc()) {
+      return bar * 1e5;
+    }
   }
-  return "";
-}
-
-bool parse_double(const std::string& s, double& v) {
-  const char* b = s.data();
-  const char* e = b + s.size();
-  auto [ptr, ec] = std::from_chars(b, e, v);
-  return ec == std::errc() && ptr == e;
+  return 0.0;
 }
 
 }  // namespace
@@ -139,8 +133,7 @@ Pacejka2006File parse_pacejka2006_text(const std::string& text, const std::strin
     }
     // The header names the inflation pressure ("Tire: 205/60R15 91V, 2.2bar").
     if (pressure_Pa == 0.0 && comment.find("ire") != std::string::npos) {
-      if (const std::string bar = number_before_bar(comment); !bar.empty())
-        pressure_Pa = std::stod(bar) * 1e5;
+      pressure_Pa = pressure_in_comment_Pa(comment);
     }
     code = trim(code);
     if (code.empty()) continue;

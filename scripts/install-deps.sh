@@ -13,7 +13,10 @@ pkgs=(build-essential cmake pkg-config libeigen3-dev libfcl-dev libccd-dev
       python3-matplotlib python3-numpy python3-vtk9
       libsleef-dev                        # vector elementary functions (MF batch path)
       # The Python module `beamtire` (pybind11 against Debian's python3) and its tests.
-      pybind11-dev python3-dev python3-pytest)
+      pybind11-dev python3-dev python3-pytest
+      # The sanitizer + fuzz tree (CMake preset `asan`): clang with libFuzzer and the
+      # sanitizer runtimes, and clang's OpenMP runtime.
+      clang-14 libclang-rt-14-dev libomp-14-dev)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
