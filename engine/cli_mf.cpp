@@ -1,6 +1,5 @@
 // `beamtire mf-eval` and `beamtire mf-curves`: the steady-state Magic Formula as a batch
 // evaluator (the job MF users run most) and as force-slip plot data.
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -22,6 +21,7 @@
 #include "magicformula/mf_model.h"
 #include "magicformula/mf_property_file.h"
 #include "magicformula/mf_tir_reader.h"
+#include "terrain/text_io.h"
 
 namespace bt::engine {
 namespace {
@@ -140,31 +140,13 @@ std::string header_line() {
   return h;
 }
 
-// Writes to a temporary name beside the target and renames it, so a reader never sees
-// a half-written file and a failed run leaves no partial output.
+// Write-then-rename (terrain/text_io.h), into an output folder made if missing (as
+// `run --out` does), so a failed command leaves no complete-looking output.
 void write_atomically(const std::string& path, const std::string& text) {
-  // The output folder is made if missing (as `run --out` does).
   const std::filesystem::path parent = std::filesystem::path(path).parent_path();
   std::error_code mk;
   if (!parent.empty()) std::filesystem::create_directories(parent, mk);
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) throw std::runtime_error(path + ": cannot open for writing");
-    f << text;
-    f.flush();
-    if (!f) {
-      std::error_code ec;
-      std::filesystem::remove(tmp, ec);
-      throw std::runtime_error(path + ": write failed");
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw std::runtime_error(path + ": cannot rename temporary output into place");
-  }
+  text::write_file_atomically(path, text);
 }
 
 // A non-finite result stops the command; the message names the row (where) and, from
