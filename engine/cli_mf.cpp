@@ -27,9 +27,6 @@ namespace bt::engine {
 namespace {
 
 constexpr int kNumInputs = mf::kMfGridColumns;
-constexpr const char* kOutputColumns =
-    "Fx_N,Fy_N,Mx_Nm,My_Nm,Mz_Nm,Re_m,rho_m,Rl_m,a_m,b_m,t_m,Mzr_Nm,mux,muy,Kxk_N,"
-    "Kya_Nprad,Cx_Npm,Cy_Npm,Cz_Npm,sigmax_m,sigmay_m,omega_radps_used";
 
 // Steady-state evaluation of many points through the batch path. For a .tire file
 // M_y is the 2006 rolling resistance (A.5.63), which MF 6.1 has no form for, exactly as
@@ -111,18 +108,9 @@ void append_row(std::string& out, const double* inputs, const mf::MfOutput& r) {
     out += fmt(inputs[i]);
     out += ',';
   }
-  const double vals[] = {r.Fx_N,     r.Fy_N,
-                         r.Mx_Nm,    r.My_Nm,
-                         r.Mz_Nm,    r.Re_m,
-                         r.rho_m,    r.Rl_m,
-                         r.a_m,      r.b_m,
-                         r.t_m,      r.Mzr_Nm,
-                         r.mux,      r.muy,
-                         r.Kxk_N,    r.Kya_Nprad,
-                         r.Cx_Npm,   r.Cy_Npm,
-                         r.Cz_Npm,   r.sigmax_m,
-                         r.sigmay_m, r.omega_used_radps};
-  const int n = static_cast<int>(sizeof vals / sizeof vals[0]);
+  double vals[mf::kMfOutputColumns];
+  mf::output_values(r, vals);
+  const int n = mf::kMfOutputColumns;
   for (int i = 0; i < n; ++i) {
     out += fmt(vals[i]);
     out += i + 1 < n ? ',' : '\n';
@@ -135,8 +123,10 @@ std::string header_line() {
     h += c;
     h += ',';
   }
-  h += kOutputColumns;
-  h += '\n';
+  for (int k = 0; k < mf::kMfOutputColumns; ++k) {
+    h += mf::kMfOutputColumnNames[k];
+    h += k + 1 < mf::kMfOutputColumns ? ',' : '\n';
+  }
   return h;
 }
 

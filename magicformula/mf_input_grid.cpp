@@ -138,4 +138,19 @@ MfInputGrid read_input_grid(const std::string& path) {
   return parse_input_grid_text(ss.str(), path);
 }
 
+void output_values(const MfOutput& r, double* v) {
+  const double vals[kMfOutputColumns] = {r.Fx_N,     r.Fy_N,
+                                         r.Mx_Nm,    r.My_Nm,
+                                         r.Mz_Nm,    r.Re_m,
+                                         r.rho_m,    r.Rl_m,
+                                         r.a_m,      r.b_m,
+                                         r.t_m,      r.Mzr_Nm,
+                                         r.mux,      r.muy,
+                                         r.Kxk_N,    r.Kya_Nprad,
+                                         r.Cx_Npm,   r.Cy_Npm,
+                                         r.Cz_Npm,   r.sigmax_m,
+                                         r.sigmay_m, r.omega_used_radps};
+  for (int k = 0; k < kMfOutputColumns; ++k) v[k] = vals[k];
+}
+
 }  // namespace bt::mf

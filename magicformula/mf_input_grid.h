@@ -17,6 +17,23 @@ constexpr int kMfGridColumns = 8;
 inline constexpr const char* kMfGridColumnNames[kMfGridColumns] = {
     "Fz_N", "kappa", "alpha_rad", "gamma_rad", "phit_1pm", "Vx_mps", "p_Pa", "omega_radps"};
 
+// Output columns of mf-eval (and of the Python module's MagicFormula.evaluate), in order.
+constexpr int kMfOutputColumns = 22;
+inline constexpr const char* kMfOutputColumnNames[kMfOutputColumns] = {
+    "Fx_N",     "Fy_N",
+    "Mx_Nm",    "My_Nm",
+    "Mz_Nm",    "Re_m",
+    "rho_m",    "Rl_m",
+    "a_m",      "b_m",
+    "t_m",      "Mzr_Nm",
+    "mux",      "muy",
+    "Kxk_N",    "Kya_Nprad",
+    "Cx_Npm",   "Cy_Npm",
+    "Cz_Npm",   "sigmax_m",
+    "sigmay_m", "omega_radps_used"};
+// One result's values in kMfOutputColumnNames order.
+void output_values(const MfOutput& r, double* v);
+
 struct MfInputGrid {
   std::vector<double> rows;  // kMfGridColumns values per row, in kMfGridColumnNames order
   std::size_t size() const { return rows.size() / kMfGridColumns; }

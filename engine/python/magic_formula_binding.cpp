@@ -12,43 +12,18 @@
 #include <pybind11/stl/filesystem.h>
 
 #include "engine/python/bindings.h"
+#include "magicformula/mf_input_grid.h"
 #include "magicformula/mf_model.h"
 #include "magicformula/mf_property_file.h"
 
 namespace bt::python {
 namespace {
 
-// mf-eval's input and output columns (engine/cli_mf.cpp), in its order.
-constexpr const char* kInputs[] = {"Fz_N",     "kappa",  "alpha_rad", "gamma_rad",
-                                   "phit_1pm", "Vx_mps", "p_Pa",      "omega_radps"};
-constexpr std::size_t kNumInputs = 8;
-constexpr const char* kOutputs[] = {"Fx_N",     "Fy_N",
-                                    "Mx_Nm",    "My_Nm",
-                                    "Mz_Nm",    "Re_m",
-                                    "rho_m",    "Rl_m",
-                                    "a_m",      "b_m",
-                                    "t_m",      "Mzr_Nm",
-                                    "mux",      "muy",
-                                    "Kxk_N",    "Kya_Nprad",
-                                    "Cx_Npm",   "Cy_Npm",
-                                    "Cz_Npm",   "sigmax_m",
-                                    "sigmay_m", "omega_radps_used"};
-constexpr std::size_t kNumOutputs = 22;
-
-void outputs_of(const mf::MfOutput& r, double* v) {
-  const double vals[kNumOutputs] = {r.Fx_N,     r.Fy_N,
-                                    r.Mx_Nm,    r.My_Nm,
-                                    r.Mz_Nm,    r.Re_m,
-                                    r.rho_m,    r.Rl_m,
-                                    r.a_m,      r.b_m,
-                                    r.t_m,      r.Mzr_Nm,
-                                    r.mux,      r.muy,
-                                    r.Kxk_N,    r.Kya_Nprad,
-                                    r.Cx_Npm,   r.Cy_Npm,
-                                    r.Cz_Npm,   r.sigmax_m,
-                                    r.sigmay_m, r.omega_used_radps};
-  std::copy(vals, vals + kNumOutputs, v);
-}
+// mf-eval's input and output columns (magicformula/mf_input_grid.h), in its order.
+constexpr const auto& kInputs = mf::kMfGridColumnNames;
+constexpr std::size_t kNumInputs = mf::kMfGridColumns;
+constexpr const auto& kOutputs = mf::kMfOutputColumnNames;
+constexpr std::size_t kNumOutputs = mf::kMfOutputColumns;
 
 // The side the tyre is mounted on, as mf-eval's --side.
 mf::MfOptions options_of(bool turn_slip, bool limits, bool book_slip, const std::string& side) {
@@ -132,7 +107,7 @@ py::dict MagicFormulaHandle::evaluate(const std::vector<py::object>& in,
       mf::MfOutput res = model_.evaluate(p, opt);
       res.My_Nm =
           file_.rolling_resistance_Nm(p.Fz_N, res.Fx_N, res.Re_m * res.omega_used_radps, res.My_Nm);
-      outputs_of(res, v);
+      mf::output_values(res, v);
       for (std::size_t k = 0; k < kNumOutputs; ++k) dst[k][r] = v[k];
       for (std::size_t k = 0; k < 8; ++k) {  // mf-eval's check: forces, moments, radii
         if (!std::isfinite(v[k])) bad = static_cast<long>(r);
