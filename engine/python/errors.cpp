@@ -47,6 +47,19 @@ PyObject* new_exception(py::module_& m, const char* name, const char* doc, PyObj
   return t;
 }
 
+// The unkeyed forms: "FILE:LINE: ..." or "FILE: ...".
+void place_of_unkeyed(const std::string& message, ErrorPlace& at) {
+  std::smatch m;
+  static const std::regex file_line(R"(^(.*?):(\d+): )");
+  static const std::regex file_only(R"(^(.*?): )");
+  if (std::regex_search(message, m, file_line)) {
+    at.file = group(m, 1);
+    at.line = std::stol(m[2].str());
+  } else if (std::regex_search(message, m, file_only)) {
+    at.file = group(m, 1);
+  }
+}
+
 }  // namespace
 
 ErrorPlace scenario_error_place(const std::string& message) {
@@ -58,19 +71,14 @@ ErrorPlace scenario_error_place(const std::string& message) {
       R"(^(.*?)(?::(\d+)| \(--set\))?: (?:key '([^']+)'|unknown key '([^']+)'|)"
       R"(unknown section or key '([^']+)'|section \[([^\]]+)\]|'([^']+)' must be a section))");
   static const std::regex set_option(R"(^--set '([^'=]*)=?)");
-  static const std::regex file_line(R"(^(.*?):(\d+): )");
-  static const std::regex file_only(R"(^(.*?): )");
   if (std::regex_search(message, m, keyed)) {
     at.file = group(m, 1);
     if (auto l = group(m, 2)) at.line = std::stol(*l);
     for (std::size_t k = 3; k <= 7 && !at.key; ++k) at.key = group(m, k);
   } else if (std::regex_search(message, m, set_option)) {
     at.key = group(m, 1);  // a malformed override: no file, the key as given
-  } else if (std::regex_search(message, m, file_line)) {
-    at.file = group(m, 1);
-    at.line = std::stol(m[2].str());
-  } else if (std::regex_search(message, m, file_only)) {
-    at.file = group(m, 1);
+  } else {
+    place_of_unkeyed(message, at);
   }
   return at;
 }
@@ -79,17 +87,12 @@ ErrorPlace tyre_file_error_place(const std::string& message) {
   ErrorPlace at;
   std::smatch m;
   static const std::regex keyed(R"(^(.*?):(\d+): (\[[A-Za-z0-9_]+\] )?([A-Za-z][A-Za-z0-9_]*): )");
-  static const std::regex file_line(R"(^(.*?):(\d+): )");
-  static const std::regex file_only(R"(^(.*?): )");
   if (std::regex_search(message, m, keyed)) {
     at.file = group(m, 1);
     at.line = std::stol(m[2].str());
     at.key = m[4].str();
-  } else if (std::regex_search(message, m, file_line)) {
-    at.file = group(m, 1);
-    at.line = std::stol(m[2].str());
-  } else if (std::regex_search(message, m, file_only)) {
-    at.file = group(m, 1);
+  } else {
+    place_of_unkeyed(message, at);
   }
   return at;
 }
