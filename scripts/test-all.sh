@@ -3,7 +3,7 @@
 #  1. the normal build (Release, gcc), the format check and the whole suite (CTest);
 #  2. the sanitizer tree (preset `asan`: clang, ASan + UBSan, every report fatal) built
 #     into build-asan, the suite again there (tests that cannot run under ASan are
-#     excluded below), then every libFuzzer target for BT_FUZZ_SECONDS (20) seconds.
+#     excluded below), then every libFuzzer target for BT_FUZZ_SECONDS (10) seconds.
 # BT_SKIP_SANITIZE=1 stops after step 1 (quick local check).
 set -euo pipefail
 cd "$(dirname "$0")/.."

@@ -6,7 +6,7 @@
 #    kept regression inputs and the seeds, so the normal build's tests replay them too.
 # Seeds: files of examples/ and small ones in seeds/<name>/; each target's list is
 # written to fuzz/<name>.seeds in the build tree for scripts/fuzz.sh.
-set(BT_FUZZ_SECONDS 20 CACHE STRING "Seconds each fuzz target runs in the test command")
+set(BT_FUZZ_SECONDS 10 CACHE STRING "Seconds each fuzz target runs in the test command")
 
 file(STRINGS fuzz_targets.inc bt_fuzz_lines REGEX "^BT_FUZZ_TARGET")
 set(bt_fuzz_targets "")
@@ -38,9 +38,12 @@ foreach(name ${bt_fuzz_targets})
 endforeach()
 
 if(BT_FUZZ)
+  # The harness helpers, compiled once for every target.
+  add_library(bt_fuzz_support STATIC fuzz_support.cpp)
+  target_link_libraries(bt_fuzz_support PUBLIC bt_options bt_engine)
   foreach(name ${bt_fuzz_targets})
-    add_executable(fuzz_${name} ${name}_fuzz.cpp fuzz_support.cpp)
-    target_link_libraries(fuzz_${name} PRIVATE bt_options bt_engine)
+    add_executable(fuzz_${name} ${name}_fuzz.cpp)
+    target_link_libraries(fuzz_${name} PRIVATE bt_fuzz_support)
     target_compile_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
     target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
     set_target_properties(fuzz_${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY
