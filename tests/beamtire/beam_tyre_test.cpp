@@ -6,33 +6,14 @@
 #include <vector>
 
 #include "beamtire/beam_tyre.h"
+#include "tests/beamtire/drum_ground.h"
 
 namespace bt::beamtire {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-// Every ray meets the ground at the same distance: a rigid drum around the tyre
-// squeezing all elements by the same amount.
-class ConcentricGround final : public contact::Ground {
- public:
-  explicit ConcentricGround(double t) : t_(t) {}
-  void cast_rays(const contact::Ray* rays, contact::RayHit* hits, std::size_t n) const override {
-    for (std::size_t k = 0; k < n; ++k) {
-      hits[k] = contact::RayHit{};
-      if (t_ <= rays[k].t_max_m) {
-        hits[k].t_m = t_;
-        hits[k].normal_W = -rays[k].dir_W;
-        hits[k].object = 0;
-      }
-    }
-  }
-  bool may_touch(const contact::Aabb&) const override { return true; }
-  std::string describe() const override { return "drum"; }
-
- private:
-  double t_;
-};
+using test::DrumGround;
 
 BeamTyreParams thesis(int nc, int nl) {
   BeamTyreParams p;
@@ -53,7 +34,7 @@ TEST(BeamTyre, UniformRadialCompressionGivesNkDelta) {
   const BeamTyreParams p = thesis(60, 4);
   BeamTyre tyre(p);
   const double delta = 0.004;
-  const ConcentricGround drum(p.r_ref_m - delta);
+  const DrumGround drum(p.r_ref_m - delta);
   const BeamResult& r = tyre.evaluate(hub_at(1.0), drum, 0.0);
   ASSERT_EQ(r.patch.n_contact, 240);
   double sum = 0.0;
@@ -193,7 +174,7 @@ class UniformLaw final : public TangentialLaw {
 TEST(BeamTyre, TangentialApiUniformDisplacementAndForce) {
   const BeamTyreParams p = thesis(60, 4);
   const double delta = 0.003;
-  const ConcentricGround drum(p.r_ref_m - delta);
+  const DrumGround drum(p.r_ref_m - delta);
   {
     BeamTyre tyre(p);
     UniformLaw law(TangentialMode::displacement, 0.002, -0.001);

@@ -16,6 +16,7 @@
 #include "beamtire/parallel.h"
 #include "contact/heightfield_ground.h"
 #include "terrain/height_grid.h"
+#include "tests/beamtire/drum_ground.h"
 
 namespace bt::beamtire {
 namespace {
@@ -34,26 +35,7 @@ BeamTyreParams tyre_at(int nc, int nl, long parallel_min_elements) {
   return p;
 }
 
-// Every ray meets the ground at the same distance (a drum squeezing the whole tread).
-class DrumGround final : public contact::Ground {
- public:
-  explicit DrumGround(double t) : t_(t) {}
-  void cast_rays(const contact::Ray* rays, contact::RayHit* hits, std::size_t n) const override {
-    for (std::size_t k = 0; k < n; ++k) {
-      hits[k] = contact::RayHit{};
-      if (t_ <= rays[k].t_max_m) {
-        hits[k].t_m = t_;
-        hits[k].normal_W = -rays[k].dir_W;
-        hits[k].object = 0;
-      }
-    }
-  }
-  bool may_touch(const contact::Aabb&) const override { return true; }
-  std::string describe() const override { return "drum"; }
-
- private:
-  double t_;
-};
+using test::DrumGround;
 
 // Level ground with a 20 mm cleat, 20 mm long, across the track at x = 0.04 m.
 std::unique_ptr<contact::HeightfieldGround> cleat_ground() {
