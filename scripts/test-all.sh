@@ -7,8 +7,9 @@
 # BT_SKIP_SANITIZE=1 stops after step 1 (quick local check).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/install-deps.sh
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
+bash scripts/install-deps.sh all
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DBT_BUILD_TESTS=ON -DBT_BUILD_BENCHMARKS=ON \
+  -DBT_BUILD_PYTHON=ON >/dev/null
 cmake --build build -j"$(nproc)"
 bash scripts/check-format.sh
 ctest --test-dir build --output-on-failure -j"$(nproc)" --timeout 600
