@@ -56,8 +56,10 @@ endif()
 target_compile_options(bt_options INTERFACE "$<BUILD_INTERFACE:${BT_WARNINGS}>")
 target_include_directories(bt_options INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
                            $<INSTALL_INTERFACE:include>)
+# The source path is defined only where it is used (the program's scripts folder, the
+# tests), so that the libraries compile to the same command line in any checkout.
 target_compile_definitions(bt_options INTERFACE
-  "$<BUILD_INTERFACE:BT_VERSION=\"${PROJECT_VERSION}\";BT_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\">")
+  "$<BUILD_INTERFACE:BT_VERSION=\"${PROJECT_VERSION}\">")
 
 # Dependency direction (arrows point down only):
 #   engine -> beamtire, magicformula -> contact, terrain -> integrators

@@ -52,7 +52,7 @@ if(NOT BT_PYTHON3)
   set(BT_PYTHON3 python3)
 endif()
 set_source_files_properties(python_scripts.cpp PROPERTIES COMPILE_DEFINITIONS
-  "BT_PYTHON3=\"${BT_PYTHON3}\"")
+  "BT_PYTHON3=\"${BT_PYTHON3}\";BT_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\"")
 
 # The built-in default scenario is the text of examples/drop.toml, compiled in at build
 # time; while that file does not exist, examples/spring_drop.toml stands in. Adding or

@@ -1,6 +1,7 @@
 // beamtire.Simulation: a run stepped from Python. The state of the current step is read
 // straight from the engine: sim.hub (the hub.csv row) and sim.elements() (the
 // elements.csv columns as NumPy arrays, filled in place from the tyre).
+#include <atomic>
 #include <chrono>
 #include <memory>
 #include <sstream>
@@ -40,6 +41,7 @@ class SimulationHandle {
     so.scenario_dir = s.scenario_dir;
     try {
       sim_ = std::make_unique<engine::Simulation>(doc_, so);
+      steps_taken_.store(sim_->step_index());
     } catch (const engine::ScenarioError&) {
       throw;
     } catch (const std::exception& e) {
@@ -112,11 +114,15 @@ class SimulationHandle {
   std::vector<std::string> element_columns() const;
 
   const engine::Simulation& sim() const { return *sim_; }
+  // Steps taken, readable from another Python thread while run() steps without the GIL
+  // (the Simulation itself is not to be read then).
+  long steps_taken() const { return steps_taken_.load(std::memory_order_relaxed); }
 
  private:
   std::string guarded_step() {
     try {
       sim_->step();
+      steps_taken_.store(sim_->step_index(), std::memory_order_relaxed);
     } catch (const std::exception& e) {
       return e.what();
     }
@@ -133,6 +139,7 @@ class SimulationHandle {
 
   engine::ScenarioDocument doc_;  // the simulation's own copy (it records resolved keys)
   std::unique_ptr<engine::Simulation> sim_;
+  std::atomic<long> steps_taken_{0};
 };
 
 // Column names of elements.csv after step and t_s (beamtire/element_csv.h).
@@ -227,8 +234,9 @@ void bind_simulation(py::module_& m) {
           "t", [](const SimulationHandle& s) { return s.sim().t(); },
           "(s) simulated time of the current step")
       .def_property_readonly(
-          "step_index", [](const SimulationHandle& s) { return s.sim().step_index(); },
-          "steps taken so far (hub.csv column step)")
+          "step_index", [](const SimulationHandle& s) { return s.steps_taken(); },
+          "steps taken so far (hub.csv column step); may be read from another thread\n"
+          "while run() steps")
       .def_property_readonly(
           "total_steps", [](const SimulationHandle& s) { return s.sim().total_steps(); },
           "steps of the whole run (duration_s / dt_s)")

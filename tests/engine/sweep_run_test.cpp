@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -107,12 +108,14 @@ Table read_table(const fs::path& p) {
 }
 
 // A 3 x 3 sweep of the beam tyre pull (examples/pull.toml), shortened to 0.1 s.
-fs::path pull_sweep(const fs::path& d) {
+fs::path pull_sweep(const fs::path& d,
+                    const std::string& mu_values = "[0.3, 0.4, 0.5]") {
   write(d / "sweep.toml", "[sweep]\nbase = \"" + source_path("examples/pull.toml") +
                               "\"\n"
                               "[[sweep.axis]]\nkey = \"rig.x.velocity_mps\"\n"
                               "values = [0.25, 0.5, 1.0]\n"
-                              "[[sweep.axis]]\nkey = \"friction.mu\"\nvalues = [0.3, 0.4, 0.5]\n");
+                              "[[sweep.axis]]\nkey = \"friction.mu\"\nvalues = " +
+                              mu_values + "\n");
   return d / "sweep.toml";
 }
 const char* kShort = " --set scenario.duration_s=0.1";
@@ -392,7 +395,10 @@ int count_run_json(const fs::path& dir) {
 // with a run.json is a complete run, and --resume runs exactly the rest.
 TEST(Sweep, MpiRankThatDiesLosesNoFinishedCase) {
   const fs::path d = temp_dir("dead_rank");
-  const fs::path sweep = pull_sweep(d);
+  // 24 cases, so that however fast the machine, the rank is killed long before the sweep
+  // could end (the kill follows the second finished case within a few polls).
+  constexpr std::size_t kCases = 24;
+  const fs::path sweep = pull_sweep(d, "[0.3, 0.35, 0.4, 0.45, 0.5, 0.55, 0.6, 0.65]");
   const fs::path out = d / "out";
   const pid_t mpirun = fork();
   ASSERT_GE(mpirun, 0);
@@ -430,7 +436,7 @@ TEST(Sweep, MpiRankThatDiesLosesNoFinishedCase) {
     EXPECT_TRUE(fs::exists(e.path() / "hub.csv")) << e.path();
   }
   ASSERT_GE(finished.size(), 2u);
-  ASSERT_LT(finished.size(), 9u);
+  ASSERT_LT(finished.size(), kCases);
 
   std::string err;
   ASSERT_EQ(run("sweep " + sweep.string() + " --out " + out.string() +
@@ -439,10 +445,12 @@ TEST(Sweep, MpiRankThatDiesLosesNoFinishedCase) {
             0)
       << err;
   const Table t = read_table(out / "sweep.csv");
-  ASSERT_EQ(t.rows.size(), 9u);
-  for (std::size_t r = 0; r < 9; ++r) {
+  ASSERT_EQ(t.rows.size(), kCases);
+  for (std::size_t r = 0; r < kCases; ++r) {
     EXPECT_EQ(t.at(r, "status"), "completed");
-    const bool kept = finished.count("case_000" + std::to_string(r)) != 0;
+    char name[16];
+    std::snprintf(name, sizeof name, "case_%04zu", r);
+    const bool kept = finished.count(name) != 0;
     EXPECT_EQ(t.at(r, "worker") == "earlier", kept) << r;
   }
 }

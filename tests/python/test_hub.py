@@ -85,25 +85,24 @@ def test_run_until_and_step_follow_the_clock(source_dir):
 
 
 def test_stepping_releases_the_gil(source_dir):
-    # While a worker thread runs the simulation, the main thread keeps running Python.
-    # With the GIL held it would stall for whole chunks of steps (200 ms): count the time
-    # the main thread spent in stalls longer than 50 ms.
+    # While a worker thread is inside sim.run(), the main thread keeps running Python and
+    # sees the step count move. Were the GIL held while stepping, the main thread could
+    # run only where run() takes the GIL back (between chunks of 200 ms of stepping, where
+    # the worker then waits for the GIL, so the count stands still): it would see at most
+    # one intermediate count per chunk, a few for this run. No clock is read here.
     import threading
-    import time
 
     sim = beamtire.Simulation(beamtire.Scenario.load(source_dir / "examples" / "pull.toml",
                                                      set={"scenario.duration_s": 6.0}))
+    total = sim.total_steps
+    assert total >= 6000
     worker = threading.Thread(target=sim.run)
-    t0 = last = time.perf_counter()
-    stalled = 0.0
-    worker.start()  # returns once the worker runs: a GIL held by it would stall here too
-    while worker.is_alive():
-        now = time.perf_counter()
-        if now - last > 0.05:
-            stalled += now - last
-        last = now
-    busy = time.perf_counter() - t0
+    seen = set()
+    worker.start()
+    while worker.is_alive() and len(seen) < 100:
+        k = sim.step_index
+        if 0 < k < total:
+            seen.add(k)
     worker.join()
-    assert sim.done
-    assert busy > 0.3, "the run was too short to tell"
-    assert stalled < 0.5 * busy, f"main thread stalled {stalled:.2f} s of {busy:.2f} s"
+    assert sim.done and sim.step_index == total
+    assert len(seen) >= 100, f"the main thread saw only {len(seen)} step counts during the run"

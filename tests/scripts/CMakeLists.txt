@@ -24,6 +24,9 @@ endif()
 # that no function in engine/ and integrators/ is longer than 150 lines.
 find_program(BT_SCRIPTS_PYTHON3 NAMES python3)
 if(BT_SCRIPTS_PYTHON3)
+  # No test reads a clock: speed is measured by the benchmarks only.
+  add_test(NAME scripts.no_wall_clock
+           COMMAND ${BT_SCRIPTS_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/no_wall_clock_test.py)
   add_test(NAME scripts.check_function_size
            COMMAND ${BT_SCRIPTS_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_function_size_test.py)
   add_test(NAME scripts.function_size_engine
