@@ -1,6 +1,9 @@
 # beamtire/: tread net, equilibrium solver, friction laws, per-element results.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)  # DCTs of the lateral modes
 add_library(bt_beamtire STATIC
   beam_params.cpp
+  lateral_modes.cpp
   tread_net.cpp
   tread_net_parallel.cpp
   parallel.cpp
@@ -19,4 +22,4 @@ add_library(bt_beamtire STATIC
   friction_stick_slip.cpp
 )
 target_link_libraries(bt_beamtire PUBLIC bt_options Eigen3::Eigen bt_contact bt_terrain
-                      OpenMP::OpenMP_CXX)
+                      OpenMP::OpenMP_CXX PkgConfig::FFTW3)

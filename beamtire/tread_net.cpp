@@ -66,7 +66,11 @@ void ColumnWindow::build(std::vector<int>& seeds, int halo) {
   for (int& s : start_) s = wrap(s);
 }
 
-TreadNet::TreadNet(int n_circ, int n_lat) : nc_(n_circ), nl_(n_lat) {
+TreadNet::TreadNet(int n_circ, int n_lat)
+    : TreadNet(n_circ, n_lat, LateralModes::automatic(n_lat)) {}
+
+TreadNet::TreadNet(int n_circ, int n_lat, LateralModes::Method lateral)
+    : nc_(n_circ), nl_(n_lat), modes_(std::max(n_lat, 1), lateral) {
   if (n_circ < 3 || n_lat < 1) throw std::invalid_argument("tread net: need N_c >= 3, N_l >= 1");
   const auto n = static_cast<std::size_t>(n_lat);
   b_.resize(n);
@@ -80,24 +84,10 @@ TreadNet::TreadNet(int n_circ, int n_lat) : nc_(n_circ), nl_(n_lat) {
   xt_.resize(n);
   trial_.resize(n);
   fixed_.resize(n);
-  // Lateral modes for the free-strip solver; beyond 1024 layers the N_l^2 table is too
-  // big and free runs fall back to over-relaxed line Gauss-Seidel.
-  modes_ = n_lat <= 1024;
-  if (modes_) {
-    phi_.resize(n * n);
-    lambda_.resize(n);
-    for (int m = 0; m < n_lat; ++m) {
-      const double c = m == 0 ? std::sqrt(1.0 / n_lat) : std::sqrt(2.0 / n_lat);
-      lambda_[static_cast<std::size_t>(m)] = 2.0 - 2.0 * std::cos(std::numbers::pi * m / n_lat);
-      for (int j = 0; j < n_lat; ++j)
-        phi_[static_cast<std::size_t>(m * n_lat + j)] =
-            c * std::cos(std::numbers::pi * m * (j + 0.5) / n_lat);
-    }
-    strip_.resize(static_cast<std::size_t>(n_circ) * n);
-    tri_c_.resize(static_cast<std::size_t>(n_circ));
-    tri_d_.resize(static_cast<std::size_t>(n_circ));
-    tri_r_.resize(static_cast<std::size_t>(n_circ));
-  }
+  strip_.resize(static_cast<std::size_t>(n_circ) * n);
+  tri_c_.resize(static_cast<std::size_t>(n_circ));
+  tri_d_.resize(static_cast<std::size_t>(n_circ));
+  tri_r_.resize(static_cast<std::size_t>(n_circ));
 }
 
 bool TreadNet::column_free(int i, const NodeSpec& spec) const {
@@ -112,7 +102,7 @@ bool TreadNet::column_free(int i, const NodeSpec& spec) const {
 }
 
 void TreadNet::strip_rhs(const DirectionStiffness& s, int k, int L, int i, const double* left,
-                         const double* right, const NodeSpec& spec, double* a) const {
+                         const double* right, const NodeSpec& spec, double* rcol, double* a) const {
   // Mode amplitudes of the right-hand side: the bounding columns' pull on the end
   // columns plus any on-site force.
   const int nl = nl_;
@@ -124,9 +114,9 @@ void TreadNet::strip_rhs(const DirectionStiffness& s, int k, int L, int i, const
     double r = rhs ? rhs[j] : 0.0;
     if (first && left) r += s.k_c * left[j];
     if (last && right) r += s.k_c * right[j];
-    if (r == 0.0) continue;
-    for (int m = 0; m < nl; ++m) a[m] += phi_[static_cast<std::size_t>(m * nl + j)] * r;
+    rcol[j] = r;
   }
+  modes_.to_modes(rcol, a);
 }
 
 double TreadNet::solve_free_run(const DirectionStiffness& s, int i0, int L, const double* left,
@@ -137,10 +127,11 @@ double TreadNet::solve_free_run(const DirectionStiffness& s, int i0, int L, cons
   const int nl = nl_;
   auto col = [&](int k) { return ((i0 + k) % nc_ + nc_) % nc_; };
   for (int k = 0; k < L; ++k)
-    strip_rhs(s, k, L, col(k), left, right, spec, strip_.data() + static_cast<std::size_t>(k) * nl);
+    strip_rhs(s, k, L, col(k), left, right, spec, x_.data(),
+              strip_.data() + static_cast<std::size_t>(k) * nl);
   // One tridiagonal system along the run per mode.
   for (int m = 0; m < nl; ++m) {
-    const double d = s.k_0 + s.k_l * lambda_[static_cast<std::size_t>(m)] + 2.0 * s.k_c;
+    const double d = s.k_0 + s.k_l * modes_.eigenvalue(m) + 2.0 * s.k_c;
     const double off = -s.k_c;
     double cprev = 0.0, dprev = 0.0;
     for (int k = 0; k < L; ++k) {
@@ -159,8 +150,7 @@ double TreadNet::solve_free_run(const DirectionStiffness& s, int i0, int L, cons
       strip_[static_cast<std::size_t>(k) * nl + m] = x;
     }
   }
-  // Back to the elements: v_j = sum over m (in order) of phi_m,j a_m, accumulated row
-  // by row of phi so the inner loop runs over contiguous j (vectorizes).
+  // Back to the elements: v_j = sum over m of phi_m,j a_m.
   double change = 0.0;
   for (int k = 0; k < L; ++k) {
     change = std::max(change, strip_back(col(k), strip_.data() + static_cast<std::size_t>(k) * nl,
@@ -169,16 +159,11 @@ double TreadNet::solve_free_run(const DirectionStiffness& s, int i0, int L, cons
   return change;
 }
 
-double TreadNet::strip_back(int i, const double* a, double* vcol, const NodeSpec& spec, double* u,
+double TreadNet::strip_back(int i, double* a, double* vcol, const NodeSpec& spec, double* u,
                             bool& changed) const {
   const int nl = nl_;
   double* uc = u + i * nl;
-  std::fill_n(vcol, nl, 0.0);
-  for (int m = 0; m < nl; ++m) {
-    const double am = a[m];
-    const double* pm = phi_.data() + static_cast<std::size_t>(m) * nl;
-    for (int j = 0; j < nl; ++j) vcol[j] += pm[j] * am;
-  }
+  modes_.from_modes(a, vcol);
   double change = 0.0;
   for (int j = 0; j < nl; ++j) {
     const double v = vcol[j];
@@ -447,11 +432,11 @@ SolveStats TreadNet::solve(const DirectionStiffness& s, const ColumnWindow& w, c
       const int k = forward ? kk : w.intervals() - 1 - kk;
       const int len = w.length(k);
       // A run covering a whole periodic ring has no bounding column: relax instead.
-      const bool use_runs = modes_ && !(ring && len == nc_ && column_free(w.start(k), spec) && [&] {
-                              for (int m = 0; m < len; ++m)
-                                if (!column_free(w.wrap(w.start(k) + m), spec)) return false;
-                              return true;
-                            }());
+      const bool use_runs = !(ring && len == nc_ && column_free(w.start(k), spec) && [&] {
+        for (int m = 0; m < len; ++m)
+          if (!column_free(w.wrap(w.start(k) + m), spec)) return false;
+        return true;
+      }());
       int m = forward ? 0 : len - 1;
       const int step = forward ? 1 : -1;
       while (m >= 0 && m < len) {

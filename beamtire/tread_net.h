@@ -25,7 +25,8 @@
 //    N_l scalar tridiagonal systems along i. This removes the slow smooth modes that
 //    make plain Gauss-Seidel's sweep count grow with the resolution: for a contact set
 //    made of whole columns (a level or inclined plane without camber) the solve
-//    converges in two sweeps, independent of the resolution. Cost per run: O(L N_l^2).
+//    converges in two sweeps, independent of the resolution. Cost per run: O(L N_l^2)
+//    with the dense mode table, O(L N_l log N_l) with FFTW's DCTs (lateral_modes.h).
 // The result is warm-started from whatever u holds on entry.
 #pragma once
 
@@ -33,6 +34,7 @@
 #include <vector>
 
 #include "beamtire/beam_params.h"
+#include "beamtire/lateral_modes.h"
 
 namespace bt::beamtire {
 
@@ -97,7 +99,11 @@ struct SolveStats {
 
 class TreadNet {
  public:
+  // The lateral transforms of free runs use LateralModes::automatic(n_lat) unless a
+  // method is given (both give the same solution to rounding; tests compare them).
   TreadNet(int n_circ, int n_lat);
+  TreadNet(int n_circ, int n_lat, LateralModes::Method lateral);
+  LateralModes::Method lateral_method() const { return modes_.method(); }
 
   int n_circ() const { return nc_; }
   int n_lat() const { return nl_; }
@@ -123,11 +129,13 @@ class TreadNet {
 
  private:
   // Column k (of L, ring index i) of a free run's right-hand side in the lateral modes.
+  // rcol: N_l scratch.
   void strip_rhs(const DirectionStiffness& s, int k, int L, int i, const double* left,
-                 const double* right, const NodeSpec& spec, double* a) const;
-  // Column i of a solved run back from the modes a to the elements (vcol: N_l scratch);
-  // returns the largest |Δu|, sets changed when an obstacle node joins the active set.
-  double strip_back(int i, const double* a, double* vcol, const NodeSpec& spec, double* u,
+                 const double* right, const NodeSpec& spec, double* rcol, double* a) const;
+  // Column i of a solved run back from the modes a (used as scratch) to the elements
+  // (vcol: N_l scratch); returns the largest |Δu|, sets changed when an obstacle node
+  // joins the active set.
+  double strip_back(int i, double* a, double* vcol, const NodeSpec& spec, double* u,
                     bool& changed) const;
   // The parallel form of solve_free_run (tread_net_parallel.cpp), same arguments.
   double solve_free_run_parallel(const DirectionStiffness& s, int i0, int L, const double* left,
@@ -149,9 +157,7 @@ class TreadNet {
   bool column_free(int i, const NodeSpec& spec) const;
 
   int nc_, nl_;
-  bool modes_ = false;                         // strip solver available (N_l small enough)
-  std::vector<double> phi_;                    // N_l x N_l: phi_[n * N_l + j], orthonormal modes
-  std::vector<double> lambda_;                 // N_l: eigenvalues of the open-chain Laplacian
+  LateralModes modes_;                         // the open chain's lateral eigenbasis
   std::vector<double> strip_;                  // N: mode amplitudes of a run, strip_[k * N_l + n]
   std::vector<double> tri_c_, tri_d_, tri_r_;  // N_c: Thomas scratch along a run
   // Column scratch (size N_l).

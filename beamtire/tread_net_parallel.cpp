@@ -33,12 +33,12 @@ double TreadNet::solve_free_run_parallel(const DirectionStiffness& s, int i0, in
     // Mode amplitudes of the right-hand side, column by column.
 #pragma omp for schedule(static)
     for (int k = 0; k < L; ++k)
-      strip_rhs(s, k, L, col(k), left, right, spec, strip + static_cast<std::size_t>(k) * nl);
+      strip_rhs(s, k, L, col(k), left, right, spec, vcol, strip + static_cast<std::size_t>(k) * nl);
       // One tridiagonal system along the run per mode; the elimination factors go to
       // strip_c_, the eliminated right-hand side overwrites the amplitudes in place.
 #pragma omp for schedule(static)
     for (int m = 0; m < nl; ++m) {
-      const double d = s.k_0 + s.k_l * lambda_[static_cast<std::size_t>(m)] + 2.0 * s.k_c;
+      const double d = s.k_0 + s.k_l * modes_.eigenvalue(m) + 2.0 * s.k_c;
       const double off = -s.k_c;
       double cprev = 0.0, dprev = 0.0;
       for (int k = 0; k < L; ++k) {

@@ -11,6 +11,7 @@ run_pkgs=(build-essential cmake pkg-config libeigen3-dev libfcl-dev libccd-dev
       libceres-dev                        # `beamtire mf-fit`
       openmpi-bin libopenmpi-dev          # `mpirun ... beamtire sweep` (BEAMTIRE_MPI)
       libsleef-dev                        # vector elementary functions (MF batch path)
+      libfftw3-dev                        # DCTs of the beam net's lateral modes
       libgdal-dev                         # GeoTIFF and other rasters as terrain
       python3-matplotlib python3-numpy)   # `beamtire plot`
 test_pkgs=(libgtest-dev libgmock-dev libbenchmark-dev clang-format

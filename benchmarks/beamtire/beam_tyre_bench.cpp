@@ -23,6 +23,7 @@
 
 #include "beamtire/beam_tyre.h"
 #include "beamtire/element_csv.h"
+#include "beamtire/lateral_modes.h"
 
 namespace bt::beamtire {
 namespace {
@@ -141,6 +142,31 @@ void free_run_args(benchmark::internal::Benchmark* b) {
   b->Unit(benchmark::kMicrosecond)->UseRealTime();
 }
 BENCHMARK(BM_FreeRun)->Apply(free_run_args);
+
+// The lateral transform of one column (to_modes then from_modes, the work of a free
+// run per column) with the dense table (method 0) or FFTW's DCTs (method 1), for N_l
+// layers: where FFTW overtakes the dense table sets LateralModes::kFftwMinLayers.
+//   build/bin/bench_beamtire --benchmark_filter=LateralModes
+void BM_LateralModes(benchmark::State& state) {
+  const int nl = static_cast<int>(state.range(0));
+  const auto method =
+      state.range(1) == 0 ? LateralModes::Method::dense : LateralModes::Method::fftw;
+  const LateralModes modes(nl, method);
+  std::vector<double> r(static_cast<std::size_t>(nl)), a(r.size()), v(r.size());
+  for (int j = 0; j < nl; ++j) r[static_cast<std::size_t>(j)] = std::sin(0.37 * j) + 0.1;
+  for (auto _ : state) {
+    modes.to_modes(r.data(), a.data());
+    modes.from_modes(a.data(), v.data());
+    benchmark::DoNotOptimize(v.data());
+  }
+  state.SetLabel(method == LateralModes::Method::dense ? "dense" : "fftw");
+}
+void lateral_mode_args(benchmark::internal::Benchmark* b) {
+  for (int nl : {8, 16, 24, 32, 48, 64, 96, 128, 256, 1024})
+    for (int method = 0; method < 2; ++method) b->Args({nl, method});
+  b->Unit(benchmark::kNanosecond);
+}
+BENCHMARK(BM_LateralModes)->Apply(lateral_mode_args);
 
 // Element CSV: all rows of a ~100k-element net (1040 x 96) per iteration.
 void csv(benchmark::State& state, bool to_file) {

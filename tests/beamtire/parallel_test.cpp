@@ -13,6 +13,7 @@
 
 #include "beamtire/beam_tyre.h"
 #include "beamtire/friction_kinematic.h"
+#include "beamtire/lateral_modes.h"
 #include "beamtire/parallel.h"
 #include "contact/heightfield_ground.h"
 #include "terrain/height_grid.h"
@@ -159,11 +160,13 @@ TEST(BeamTyreParallel, OneAndTwoThreadsAreBitIdenticalAndTheParallelPathRuns) {
 }
 
 // The parallel free-run solve does the serial arithmetic: the same equilibrium to the
-// last bit, on both nets, for every case (closed-form check of the equilibrium itself:
-// the uniform squeeze below).
+// last bit, on every net, for every case (closed-form check of the equilibrium itself:
+// the uniform squeeze below). The 48-layer net takes its lateral transforms from FFTW
+// (LateralModes::automatic), called from both threads at once.
 TEST(BeamTyreParallel, ParallelAndSerialSolvesReachTheSameEquilibrium) {
   omp_set_num_threads(2);
-  for (auto [nc, nl] : {std::pair{kNc, kNl}, std::pair{360, 3}}) {
+  ASSERT_EQ(LateralModes::automatic(48), LateralModes::Method::fftw);
+  for (auto [nc, nl] : {std::pair{kNc, kNl}, std::pair{360, 3}, std::pair{1440, 48}}) {
     const BeamTyreParams serial = tyre_at(nc, nl, 1L << 62);
     const BeamTyreParams parallel = tyre_at(nc, nl, 0);  // every free run in parallel
     for (Case c : {Case::drop, Case::pull, Case::obstacle}) {

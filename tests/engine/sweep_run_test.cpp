@@ -108,8 +108,7 @@ Table read_table(const fs::path& p) {
 }
 
 // A 3 x 3 sweep of the beam tyre pull (examples/pull.toml), shortened to 0.1 s.
-fs::path pull_sweep(const fs::path& d,
-                    const std::string& mu_values = "[0.3, 0.4, 0.5]") {
+fs::path pull_sweep(const fs::path& d, const std::string& mu_values = "[0.3, 0.4, 0.5]") {
   write(d / "sweep.toml", "[sweep]\nbase = \"" + source_path("examples/pull.toml") +
                               "\"\n"
                               "[[sweep.axis]]\nkey = \"rig.x.velocity_mps\"\n"
