@@ -373,8 +373,14 @@ void ScenarioDocument::finish(const std::set<std::string>& known_sections) const
     // A section some reader asked for (e.g. [friction] through a tyre) is known too.
     if (known_sections.count(key) == 0 && !resolved_.contains(key)) {
       std::ostringstream s;
+      // A section only an override made has no source line: tag it as SectionReader
+      // tags override values, so the message does not blame the file.
       s << file_;
-      if (node.source().begin.line > 0) s << ":" << node.source().begin.line;
+      if (node.source().begin.line > 0) {
+        s << ":" << node.source().begin.line;
+      } else {
+        s << " (--set)";
+      }
       s << ": unknown section or key '" << key << "'";
       throw ScenarioError(s.str());
     }

@@ -16,7 +16,8 @@ void bind_magic_formula(py::module_& m);
 
 // OpenMP threads for a run: `threads` if > 0, else the OpenMP default as it was when the
 // module was imported (a Simulation with threads = 1 sets the process-wide number, so
-// a later "0" must not mean "whatever was set last").
+// a later "0" must not mean "whatever was set last"). Outside 0..1024 (the program's
+// --threads range, plus 0 for all cores) raises ValueError naming the argument.
 int threads_or_default(int threads);
 
 }  // namespace bt::python

@@ -65,9 +65,7 @@ std::string resolved_toml(const ScenarioHandle& s) {
 }
 
 // `beamtire run`: outputs in OUT, the summary printed on sys.stdout, run.json returned.
-py::dict run(ScenarioHandle s, const py::object& out, const py::object& overrides, int threads,
-             bool progress) {
-  if (!overrides.is_none()) s.apply(overrides.cast<py::dict>());
+py::dict run(const ScenarioHandle& s, const py::object& out, int threads, bool progress) {
   engine::RunOptions opt;
   opt.out_dir = out.is_none() ? std::string() : py::str(out).cast<std::string>();
   opt.scenario_label = s.label;
@@ -120,6 +118,22 @@ std::string toml_value_text(const py::handle& v) {
   throw py::type_error("set: cannot write a " +
                        py::str(v.get_type().attr("__name__")).cast<std::string>() +
                        " as a TOML value (use bool, int, float, str or a list of them)");
+}
+
+ScenarioHandle scenario_of(const py::object& scenario, const py::object& set) {
+  ScenarioHandle s;
+  if (py::isinstance<ScenarioHandle>(scenario)) {
+    s = scenario.cast<ScenarioHandle>();
+  } else if (py::isinstance<py::str>(scenario) || py::hasattr(scenario, "__fspath__")) {
+    const py::object path = py::module_::import("os").attr("fspath")(scenario);
+    s = ScenarioHandle::from_file(path.cast<std::string>());
+  } else {
+    throw py::type_error(
+        "scenario: expected a beamtire.Scenario or a path (str or os.PathLike), got " +
+        py::str(scenario.get_type().attr("__name__")).cast<std::string>());
+  }
+  if (!set.is_none()) s.apply(set.cast<py::dict>());
+  return s;
 }
 
 ScenarioHandle ScenarioHandle::from_file(const std::string& path) {
@@ -216,21 +230,15 @@ void bind_scenario(py::module_& m) {
   m.def(
       "run",
       [](const py::object& scenario, const py::object& out, const py::object& set, int threads,
-         bool progress) {
-        ScenarioHandle s =
-            py::isinstance<ScenarioHandle>(scenario)
-                ? scenario.cast<ScenarioHandle>()
-                : load(py::module_::import("os").attr("fspath")(scenario).cast<std::string>(),
-                       py::none());
-        return run(std::move(s), out, set, threads, progress);
-      },
+         bool progress) { return run(scenario_of(scenario, set), out, threads, progress); },
       py::arg("scenario"), py::kw_only(), py::arg("out") = py::none(), py::arg("set") = py::none(),
       py::arg("threads") = 0, py::arg("progress") = false,
       "What `beamtire run SCENARIO --out OUT --set k=v` does: runs the scenario (a path or\n"
       "a Scenario) and writes OUT/hub.csv, OUT/run.json, OUT/scenario.toml and the\n"
       "outputs [output] asks for (OUT defaults to [output] dir). Prints the program's\n"
       "summary and returns run.json as a dict (steps, simulated_time_s, wall_time_s,\n"
-      "peaks, final, timings_s, ...). threads: OpenMP threads, 0 = all cores.\n"
+      "peaks, final, timings_s, ...). threads: OpenMP threads, 0 = all cores, 1 to 1024\n"
+      "explicit (anything else raises ValueError).\n"
       "Bad input raises ScenarioError; a failed run raises RunError (with .summary).");
 }
 

@@ -32,6 +32,12 @@ struct ScenarioHandle {
   void check() const;
 };
 
+// What Simulation(...) and run(...) take as the scenario: a Scenario (copied) or a path
+// (str or os.PathLike, read as Scenario.load reads it), with `set` ({"section.key":
+// value} or None) applied after the Scenario's own overrides. The result is checked by
+// the run that uses it. Anything else raises TypeError.
+ScenarioHandle scenario_of(const py::object& scenario, const py::object& set);
+
 // The TOML text of a Python value for ScenarioDocument::apply_override: bool, int,
 // float (inf and nan included), str (quoted) and lists or tuples of those.
 std::string toml_value_text(const py::handle& v);

@@ -37,7 +37,7 @@ class SimulationHandle {
  public:
   SimulationHandle(const ScenarioHandle& s, int threads) : doc_(s.document()) {
     engine::SimulationOptions so;
-    so.threads = threads_or_default(threads);
+    so.threads = threads_or_default(threads);  // before any model is built
     so.scenario_dir = s.scenario_dir;
     try {
       sim_ = std::make_unique<engine::Simulation>(doc_, so);
@@ -217,11 +217,15 @@ void bind_simulation(py::module_& m) {
       m, "Simulation",
       "One run of a scenario, stepped from Python (the engine's Simulation). Nothing is\n"
       "written to disk: read the state with t, hub and elements() after each step.")
-      .def(py::init<const ScenarioHandle&, int>(), py::arg("scenario"), py::kw_only(),
-           py::arg("threads") = 1,
+      .def(py::init([](const py::object& scenario, const py::object& set, int threads) {
+             return std::make_unique<SimulationHandle>(scenario_of(scenario, set), threads);
+           }),
+           py::arg("scenario"), py::kw_only(), py::arg("set") = py::none(), py::arg("threads") = 1,
            "Builds the models and the initial state (settling when [rig] settle = true).\n"
-           "threads: OpenMP threads of the tyre (0 = all cores). Bad input raises\n"
-           "ScenarioError.")
+           "scenario: a Scenario or a path (str or os.PathLike), read as Scenario.load\n"
+           "reads it. set: {'section.key': value} overrides applied on top (as --set).\n"
+           "threads: OpenMP threads of the tyre (0 = all cores, 1 to 1024; anything else\n"
+           "raises ValueError). Bad input raises ScenarioError.")
       .def("step", &SimulationHandle::step,
            "Advances one step of dt_s (GIL released). RunError when the run cannot go on;\n"
            "does nothing at the end of the run.")

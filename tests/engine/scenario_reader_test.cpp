@@ -41,6 +41,9 @@ TEST(ScenarioReader, UnknownKeyNamesFileLineAndKey) {
 TEST(ScenarioReader, UnknownSection) {
   EXPECT_EQ(load_error("[scenario]\nkind = \"drop\"\n[outputs]\ndir = \"x\"\n"),
             "case.toml:3: unknown section or key 'outputs'");
+  // A section only an override makes has no line of the file: tagged as overrides are.
+  EXPECT_EQ(load_error("[scenario]\nkind = \"drop\"\n", {"outputs.dir=x"}),
+            "case.toml (--set): unknown section or key 'outputs'");
 }
 
 TEST(ScenarioReader, WrongType) {

@@ -116,3 +116,68 @@ def test_failed_run_raises_run_error(source_dir, run_program, tmp_path):
     sim = beamtire.Simulation(beamtire.Scenario.load(drop, set=args))
     with pytest.raises(beamtire.RunError, match="rim"):
         sim.run()
+
+
+def test_simulation_takes_a_path_with_overrides(source_dir):
+    # Free fall before touch-down (0.35 m hub, 0.305 m tyre): z = z0 - g t^2 / 2, which
+    # Newmark's average acceleration integrates exactly; g and the duration come from
+    # set=, so the overrides are seen to apply to a scenario given by its path.
+    drop = source_dir / "examples" / "spring_drop.toml"
+    overrides = {"scenario.duration_s": 0.05, "rig.gravity_mps2": 4.0}
+    for scenario in (drop, str(drop), beamtire.Scenario.load(drop)):
+        sim = beamtire.Simulation(scenario, set=overrides, threads=1)
+        assert sim.total_steps == 50
+        sim.run()
+        assert sim.t == pytest.approx(0.05, rel=1e-12)
+        assert sim.hub["z_m"] == pytest.approx(0.35 - 0.5 * 4.0 * 0.05**2, rel=1e-12)
+        assert sim.hub["contact"] == 0
+    with pytest.raises(beamtire.ScenarioError) as e:
+        beamtire.Simulation(drop, set={"rig.mass_kg": -1.0})
+    assert (e.value.line, e.value.key) == (None, "rig.mass_kg")
+    with pytest.raises(beamtire.ScenarioError) as e:
+        beamtire.Simulation(source_dir / "examples" / "nowhere.toml")
+    assert e.value.file == str(source_dir / "examples" / "nowhere.toml")
+    with pytest.raises(TypeError, match="scenario: expected a beamtire.Scenario or a path"):
+        beamtire.Simulation(42)
+
+
+def test_negative_threads_are_refused(source_dir, tmp_path):
+    drop = source_dir / "examples" / "spring_drop.toml"
+    for threads in (-1, 1025):
+        with pytest.raises(ValueError, match="threads: expected 0 .all cores. or 1 to 1024"):
+            beamtire.Simulation(drop, threads=threads)
+        with pytest.raises(ValueError, match="threads"):
+            beamtire.run(drop, out=tmp_path / "out", threads=threads)
+        assert not (tmp_path / "out").exists()  # refused before anything is written
+    sim = beamtire.Simulation(drop, threads=0, set={"scenario.duration_s": 0.01})
+    assert sim.run() == 10
+
+
+# Overrides the scenario rejects: (scenario, key, value, the key the error names).
+BAD_OVERRIDES = [
+    ("spring_drop.toml", "rig.mass_kg", -1, "rig.mass_kg"),            # out of range
+    ("spring_drop.toml", "rig.masss_kg", 1.0, "rig.masss_kg"),         # unknown key
+    ("spring_drop.toml", "scenario.dt_s", "fast", "scenario.dt_s"),    # wrong type
+    ("spring_drop.toml", "rig.phi.motion", "spin", "rig.phi.motion"),  # a table set= makes
+    ("mf_pull.toml", "tyre.property_file", "nowhere.tir", "tyre.property_file"),
+    ("spring_drop.toml", "friction.law", "coulomb", "friction"),       # a section set= makes
+]
+
+
+@pytest.mark.parametrize("name,key,value,named", BAD_OVERRIDES)
+def test_override_errors_carry_the_set_tag(source_dir, run_program, tmp_path, name, key,
+                                           value, named):
+    # The value comes from set=, not from a line of the file: the message says so with
+    # the program's "FILE (--set): ..." for every entry point, and line is None.
+    path = source_dir / "examples" / name
+    expected = program_error(run_program, path, tmp_path / "cli", "--set", f"{key}={value}")
+    assert expected.startswith(f"{path} (--set): ")
+    calls = [lambda: beamtire.Scenario.load(path, set={key: value}),
+             lambda: beamtire.Scenario.load(path).set(key, value),
+             lambda: beamtire.Simulation(path, set={key: value}),
+             lambda: beamtire.run(path, out=tmp_path / "py", set={key: value})]
+    for call in calls:
+        with pytest.raises(beamtire.ScenarioError) as e:
+            call()
+        assert str(e.value) == expected
+        assert (e.value.file, e.value.line, e.value.key) == (str(path), None, named)
