@@ -15,6 +15,7 @@ pybind11_add_module(bt_python MODULE NO_EXTRAS
   scenario_binding.cpp
   simulation_binding.cpp
   magic_formula_binding.cpp
+  magic_formula_eval.cpp
 )
 target_link_libraries(bt_python PRIVATE bt_engine)
 # The module is a shared object that links the static libraries: they need PIC (the

@@ -1,6 +1,7 @@
 # beamtire.MagicFormula.evaluate: one vectorised call equals `beamtire mf-eval` on the
-# example grid (every column to its printed digits), broadcasts like NumPy, and keeps
-# the MF identities (cornering stiffness = slope of F_y at zero slip).
+# example grid (every column to its printed digits), broadcasts like NumPy, keeps the MF
+# identities (cornering stiffness = slope of F_y at zero slip), returns the columns
+# outputs= asks for, and its batch path agrees with the one-point path to rounding.
 import numpy as np
 import pytest
 
@@ -74,6 +75,9 @@ def test_bad_inputs_and_files(source_dir, tmp_path):
         tyre.evaluate(Fz=[1.0, 2.0], alpha=[0.0, 0.1, 0.2], Vx=10.0)  # shapes do not broadcast
     with pytest.raises(ValueError, match="side"):
         tyre.evaluate(Fz=1000.0, Vx=10.0, side="middle")
+    # A slip far beyond the model without the limits: mf-eval's check and explanation.
+    with pytest.raises(ValueError, match=r"non-finite result at point 1 .*Fx_N; .*kappa"):
+        tyre.evaluate(Fz=1000.0, kappa=[0.1, 1e300], Vx=10.0, limits=False)
     lines = (source_dir / "examples" / TYRES[1]).read_text().splitlines()
     at = next(k for k, l in enumerate(lines) if l.strip().startswith("FNOMIN"))
     lines[at] = "FNOMIN = abc"
@@ -82,3 +86,69 @@ def test_bad_inputs_and_files(source_dir, tmp_path):
     with pytest.raises(beamtire.TyreFileError) as e:
         beamtire.MagicFormula.load(bad)
     assert (e.value.file, e.value.line, e.value.key) == (str(bad), at + 1, "FNOMIN")
+
+
+def test_outputs_selects_the_returned_columns(source_dir):
+    tyre = beamtire.MagicFormula.load(source_dir / "examples" / TYRES[2])
+    alpha = np.radians(np.linspace(-10.0, 10.0, 5))
+    kw = dict(Fz=np.array([3000.0, 5000.0])[:, None], alpha=alpha[None, :], Vx=16.7)
+    full = tyre.evaluate(**kw)
+    assert list(full) == beamtire.MagicFormula.columns  # default: all, mf-eval's order
+    some = tyre.evaluate(**kw, outputs=["Mz_Nm", "Fy_N", "alpha_rad", "Fy_N"])
+    assert list(some) == ["Mz_Nm", "Fy_N", "alpha_rad"]  # as asked, repeats dropped
+    for name, values in some.items():
+        assert values.shape == (2, 5)
+        assert (values == full[name]).all(), name
+    with pytest.raises(ValueError) as e:
+        tyre.evaluate(**kw, outputs=["Fy_N", "Fy"])
+    assert "unknown column 'Fy'" in str(e.value)
+    for name in beamtire.MagicFormula.columns:
+        assert name in str(e.value)  # the message lists every valid name
+    with pytest.raises(TypeError, match="outputs"):
+        tyre.evaluate(**kw, outputs="Fy_N")  # a name, not a list of names
+    with pytest.raises(ValueError, match="outputs"):
+        tyre.evaluate(**kw, outputs=[])
+
+
+def dense_grid(F0):
+    """Loads from 0 to beyond FZMAX, slips inside and beyond the limits, camber, turn
+    slip, pressure, low and negative speed, given and estimated spin (as the C++ batch
+    test's grid), as broadcastable axes."""
+    Fz = np.array([0.0, 0.05, 0.5, 1.0, 1.8, 6.0]) * F0
+    kappa = np.array([-1.2, -0.3, -0.05, 0.0, 0.02, 0.15, 0.9])
+    alpha = np.array([-0.6, -0.2, -0.03, 0.0, 0.05, 0.3])
+    gamma = np.array([-0.2, 0.0, 0.04, 0.3])
+    cases = np.array([[0, 16.7, 0, 0], [0.3, 16.7, 0, 0], [0, 0.2, 0, 0], [0, -5, 0, 0],
+                      [0, 16.7, 1.5e5, 60], [-0.5, 3, 2.6e5, 0], [0, 16.7, 4e5, 0]])
+    ax = lambda v, k: v.reshape([-1 if i == k else 1 for i in range(5)])
+    return dict(Fz=ax(Fz, 0), kappa=ax(kappa, 1), alpha=ax(alpha, 2), gamma=ax(gamma, 3),
+                phit=ax(cases[:, 0], 4), Vx=ax(cases[:, 1], 4), p=ax(cases[:, 2], 4),
+                omega=ax(cases[:, 3], 4))
+
+
+@pytest.mark.parametrize("options", [{}, {"turn_slip": True}, {"limits": False},
+                                     {"book_slip": True}, {"side": "right"},
+                                     {"turn_slip": True, "limits": False, "side": "left"}])
+def test_batch_path_agrees_with_the_one_point_path(source_dir, options):
+    # The batch path (vector elementary functions) and the one-point path (the C
+    # library's) evaluate the same expressions, so they agree to rounding: 1e-12
+    # relative, or relative to 1e-3 of the channel's largest magnitude where a value
+    # passes through zero (the tolerance of the C++ batch test).
+    worst = 0.0
+    examples = source_dir / "examples"
+    for tyre_file in sorted((examples / "tir").glob("*.tir")) + [examples / TYRES[-1]]:
+        tyre = beamtire.MagicFormula.load(tyre_file)
+        grid = dense_grid(tyre.nominal_load_N)
+        batch = tyre.evaluate(**grid, **options)
+        one = tyre.evaluate(**grid, **options, batch=False)
+        assert list(batch) == list(one) == beamtire.MagicFormula.columns
+        for name in beamtire.MagicFormula.columns:
+            b, s = batch[name], one[name]
+            assert b.shape == (6, 7, 6, 4, 7)
+            assert np.isfinite(b).all() and np.isfinite(s).all(), name
+            ref = np.maximum(np.abs(s), 1e-3 * np.abs(s).max())
+            err = np.abs(b - s) / np.where(ref > 0, ref, 1.0)
+            assert err.max() <= 1e-12, (tyre_file.name, name, err.max())
+            worst = max(worst, err.max())
+    # Rounding differences were seen: batch=True is not the one-point path.
+    assert worst > 0.0
