@@ -8,8 +8,9 @@
 namespace bt::beamtire {
 
 const char* element_csv_header() {
-  return "step,t_s,i,j,x_m,y_m,z_m,u_theta_m,u_z_m,u_r_m,F_theta_N,F_z_N,F_r_N,Fx_W_N,Fy_W_N,"
-         "Fz_W_N,px_W_m,py_W_m,pz_W_m,pressure_Pa,in_contact";
+  return "step,t_s,i,j,x_m,y_m,z_m,u_theta_m,u_z_m,u_r_m,F_theta_N,F_z_N,F_r_N,Fx_world_N,Fy_world_"
+         "N,"
+         "Fz_world_N,px_world_m,py_world_m,pz_world_m,pressure_Pa,in_contact";
 }
 
 const char* element_csv_soil_columns() {

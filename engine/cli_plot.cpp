@@ -52,8 +52,9 @@ int plot_command(const PlotArgs& a) {
 
 constexpr const char* kPlotHelp =
     "PNG plots of an output (python3-matplotlib): for a run folder time_history.png\n"
-    "(F_z, z, omega, slip, F_x against time), contact_pressure.png (elements.csv, step of\n"
-    "peak load), on soil sinkage.png and rut_profile.png; slip_sweep.png for a slip-sweep\n"
+    "(the hub.csv loads and motion that vary, against time), contact_pressure.png\n"
+    "(elements.csv: footprint and pressure along the track at a rolling step of large\n"
+    "load), on soil sinkage.png and rut_profile.png; slip_sweep.png for a slip-sweep\n"
     "folder; mf_curves.png for an mf-curves CSV; a sweep folder (sweep.csv) goes to\n"
     "scripts/plot_sweep.py. Exit status: 0 done, 1 Python failed, 2 nothing to plot.";
 

@@ -182,7 +182,8 @@ std::unique_ptr<contact::Ground> make_scene(SectionReader& ground,
 
 std::unique_ptr<contact::Ground> make_ground(SectionReader& ground, const std::string& scenario_dir,
                                              ScenarioDocument* doc,
-                                             std::unique_ptr<terrain::SoilGrid>* soil) {
+                                             std::unique_ptr<terrain::SoilGrid>* soil,
+                                             std::string* soil_description) {
   const std::string type =
       ground.string("type", "plane", {"plane", "heightfield", "mesh", "scene", "soil"});
   std::unique_ptr<contact::Ground> g;
@@ -192,6 +193,7 @@ std::unique_ptr<contact::Ground> make_ground(SectionReader& ground, const std::s
     SoilSetup setup = make_soil(s, scenario_dir);
     s.finish();
     *soil = std::move(setup.grid);
+    if (soil_description) *soil_description = setup.description;
     g = std::move(setup.surface);
   } else if (type == "plane") {
     // A level or inclined rigid plane through the point (0, 0, height_m).

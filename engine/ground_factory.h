@@ -17,10 +17,12 @@ namespace bt::engine {
 // resolves relative file paths. The ground uses omp_get_max_threads() threads for
 // large ray batches.
 // type = "soil" reads the top-level [soil] section of `doc` (engine/soil_factory.h),
-// returns its undisturbed surface and hands the soil state to *soil; without doc and
-// soil that type is refused.
+// returns its undisturbed surface and hands the soil state to *soil (and, when given,
+// its description, SoilSetup::description, to *soil_description); without doc and soil
+// that type is refused.
 std::unique_ptr<contact::Ground> make_ground(SectionReader& ground, const std::string& scenario_dir,
                                              ScenarioDocument* doc = nullptr,
-                                             std::unique_ptr<terrain::SoilGrid>* soil = nullptr);
+                                             std::unique_ptr<terrain::SoilGrid>* soil = nullptr,
+                                             std::string* soil_description = nullptr);
 
 }  // namespace bt::engine

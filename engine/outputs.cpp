@@ -41,7 +41,8 @@ void PartialFile::commit() {
 
 const char* HubCsvWriter::header() {
   return "step,t_s,x_m,y_m,z_m,phi_rad,vx_mps,vy_mps,vz_mps,omega_radps,slip,slip_angle_rad,"
-         "Fx_N,Fy_N,Fz_N,Mx_Nm,My_Nm,Mz_Nm,FxW_N,FyW_N,FzW_N,MxW_Nm,MyW_Nm,MzW_Nm,"
+         "Fx_N,Fy_N,Fz_N,Mx_Nm,My_Nm,Mz_Nm,Fx_world_N,Fy_world_N,Fz_world_N,Mx_world_Nm,My_world_"
+         "Nm,Mz_world_Nm,"
          "loaded_radius_m,contact,newton_iterations,sinkage_m\n";
 }
 

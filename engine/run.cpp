@@ -155,7 +155,7 @@ void insert_simulation_sections(toml::table& t, const Simulation& s, const RunRe
     for (const std::string& d : defaulted) a.push_back(d);
     t.insert("tyre_defaulted_coefficients", std::move(a));
   }
-  t.insert("ground", s.ground().describe());
+  t.insert("ground", s.ground_description());
   t.insert("initial_height_m", s.initial_height_m());
   t.insert("timings_s", timings_table(s, r));
   // Where the tyre's evaluation time goes (beam tyre: rays, radial_solve, ...); the
@@ -210,7 +210,7 @@ void print_summary(std::ostream& out, const RunResult& res, const Simulation& si
   const SimulationCounters c = sim.counters();
   out << std::setprecision(4);
   out << "beamtire " BT_VERSION ": " << kind_name(sim.scenario().kind) << " scenario, "
-      << sim.tyre().name() << " tyre on " << sim.ground().describe() << " (" << opt.scenario_label
+      << sim.tyre().name() << " tyre on " << sim.ground_description() << " (" << opt.scenario_label
       << ")\n";
   out << "  simulated " << res.simulated_s << " s in " << res.steps << " steps of "
       << sim.scenario().dt_s << " s; wall time " << res.wall_s << " s; real-time factor "

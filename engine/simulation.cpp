@@ -44,7 +44,7 @@ Simulation::Simulation(ScenarioDocument& doc, const SimulationOptions& opt) {
   rig_params.finite_difference_jacobian = integrator_.finite_difference_jacobian;
 
   SectionReader gr = doc.section("ground");
-  ground_ = make_ground(gr, opt.scenario_dir, &doc, &soil_);
+  ground_ = make_ground(gr, opt.scenario_dir, &doc, &soil_, &soil_description_);
   gr.finish();
   TyreBuildContext ctx;
   ctx.scenario_dir = opt.scenario_dir;
@@ -86,6 +86,11 @@ Simulation::Simulation(ScenarioDocument& doc, const SimulationOptions& opt) {
 }
 
 Simulation::~Simulation() = default;
+
+std::string Simulation::ground_description() const {
+  if (!soil_) return ground_->describe();
+  return soil_description_ + " over " + ground_->describe();
+}
 
 void Simulation::step() {
   if (done()) return;
@@ -132,16 +137,16 @@ void Simulation::check_finite() const {
   const struct {
     const char* name;
     double v;
-  } q[] = {{"x_m", r.p_W.x()},    {"y_m", r.p_W.y()},
-           {"z_m", r.p_W.z()},    {"phi_rad", r.phi_rad},
-           {"vx_mps", r.v_W.x()}, {"vy_mps", r.v_W.y()},
-           {"vz_mps", r.v_W.z()}, {"omega_radps", r.omega_radps},
-           {"FxW_N", o.F_W.x()},  {"FyW_N", o.F_W.y()},
-           {"FzW_N", o.F_W.z()},  {"MxW_Nm", o.M_W.x()},
-           {"MyW_Nm", o.M_W.y()}, {"MzW_Nm", o.M_W.z()},
-           {"Fx_N", o.F_H.x()},   {"Fy_N", o.F_H.y()},
-           {"Fz_N", o.F_H.z()},   {"Mx_Nm", o.M_H.x()},
-           {"My_Nm", o.M_H.y()},  {"Mz_Nm", o.M_H.z()}};
+  } q[] = {{"x_m", r.p_W.x()},         {"y_m", r.p_W.y()},
+           {"z_m", r.p_W.z()},         {"phi_rad", r.phi_rad},
+           {"vx_mps", r.v_W.x()},      {"vy_mps", r.v_W.y()},
+           {"vz_mps", r.v_W.z()},      {"omega_radps", r.omega_radps},
+           {"Fx_world_N", o.F_W.x()},  {"Fy_world_N", o.F_W.y()},
+           {"Fz_world_N", o.F_W.z()},  {"Mx_world_Nm", o.M_W.x()},
+           {"My_world_Nm", o.M_W.y()}, {"Mz_world_Nm", o.M_W.z()},
+           {"Fx_N", o.F_H.x()},        {"Fy_N", o.F_H.y()},
+           {"Fz_N", o.F_H.z()},        {"Mx_Nm", o.M_H.x()},
+           {"My_Nm", o.M_H.y()},       {"Mz_Nm", o.M_H.z()}};
   for (const auto& e : q) {
     if (!std::isfinite(e.v)) {
       std::ostringstream s;

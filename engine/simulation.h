@@ -84,6 +84,9 @@ class Simulation {
   const RigParams& rig_params() const { return rig_->params(); }
   const TyreModel& tyre() const { return *tyre_; }
   const contact::Ground& ground() const { return *ground_; }
+  // For summaries and run.json: the ground's describe(), on deformable soil prefixed by
+  // the soil's preset and cell size ("soil (preset NAME, cell 5 mm) over plane ...").
+  std::string ground_description() const;
   // The deformable soil, or null on rigid ground.
   const terrain::SoilGrid* soil() const { return soil_.get(); }
   // Mutable, for benchmarks that pre-load a track (the run itself changes it only in
@@ -105,6 +108,7 @@ class Simulation {
   OutputParams output_;
   std::unique_ptr<contact::Ground> ground_;
   std::unique_ptr<terrain::SoilGrid> soil_;  // [ground] type = "soil"; outlives tyre_
+  std::string soil_description_;             // SoilSetup::description, on soil
   std::unique_ptr<TyreModel> tyre_;
   std::unique_ptr<Rig> rig_;
   std::unique_ptr<integrators::NewmarkIntegrator> newmark_;

@@ -1,7 +1,9 @@
 #include "engine/soil_factory.h"
 
 #include <filesystem>
+#include <iomanip>
 #include <numbers>
+#include <sstream>
 #include <stdexcept>
 
 #include "contact/heightfield_ground.h"
@@ -9,6 +11,19 @@
 #include "terrain/soil_presets.h"
 
 namespace bt::engine {
+
+std::string describe_soil(const std::string& preset, const terrain::SoilParams& preset_params,
+                          const terrain::SoilParams& p) {
+  const terrain::SoilParams& a = preset_params;
+  const bool same =
+      a.k_c == p.k_c && a.k_phi == p.k_phi && a.n == p.n && a.cohesion_Pa == p.cohesion_Pa &&
+      a.friction_angle_deg == p.friction_angle_deg && a.janosi_k_m == p.janosi_k_m &&
+      a.elastic_k_Pa_per_m == p.elastic_k_Pa_per_m && a.damping_Pa_s_per_m == p.damping_Pa_s_per_m;
+  std::ostringstream s;
+  s << "soil (" << (same ? "preset " : "custom, from preset ") << preset << ", cell "
+    << std::setprecision(6) << 1e3 * p.cell_m << " mm)";
+  return s.str();
+}
 
 SoilSetup make_soil(SectionReader& s, const std::string& scenario_dir) {
   const std::string preset = s.string("preset", "chrono_default");
@@ -39,6 +54,7 @@ SoilSetup make_soil(SectionReader& s, const std::string& scenario_dir) {
   }
 
   SoilSetup out;
+  out.description = describe_soil(preset, *base, p);
   const std::string surface = s.string("surface", "plane");
   if (surface == "plane") {
     const double h = s.number("height_m", 0.0);

@@ -17,7 +17,14 @@ namespace bt::engine {
 struct SoilSetup {
   std::unique_ptr<contact::Ground> surface;  // the undisturbed surface (rigid queries)
   std::unique_ptr<terrain::SoilGrid> grid;   // the soil columns' state
+  // For summaries: "soil (preset NAME, cell 5 mm)", or "soil (custom, from preset NAME,
+  // cell 5 mm)" when a soil parameter other than cell_m differs from the preset's.
+  std::string description;
 };
+
+// The description above for the parameters p read on top of the named preset.
+std::string describe_soil(const std::string& preset, const terrain::SoilParams& preset_params,
+                          const terrain::SoilParams& p);
 
 // Reads [soil] (the caller calls finish()). scenario_dir resolves a surface file.
 SoilSetup make_soil(SectionReader& soil, const std::string& scenario_dir);

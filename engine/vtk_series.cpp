@@ -79,8 +79,8 @@ void VtkSeriesWriter::write_step(const Simulation& sim) {
     pd.points = {"", vtk::ScalarType::float32, 3, fields_.tip_W.data(), ne};
     vtk::Cells& c = quads_ ? pd.polys : pd.lines;
     c = {conn_.data(), offs_.data(), offs_.size()};
-    pd.point_data = {{"displacement_m", vtk::ScalarType::float32, 3, fields_.u_W.data(), ne},
-                     {"force_N", vtk::ScalarType::float32, 3, fields_.F_W.data(), ne},
+    pd.point_data = {{"displacement_world_m", vtk::ScalarType::float32, 3, fields_.u_W.data(), ne},
+                     {"force_world_N", vtk::ScalarType::float32, 3, fields_.F_W.data(), ne},
                      {"pressure_Pa", vtk::ScalarType::float32, 1, fields_.pressure_Pa.data(), ne},
                      {"in_contact", vtk::ScalarType::uint8, 1, fields_.in_contact.data(), ne}};
     for (const auto& [name, v] : fields_.extra)
@@ -105,9 +105,9 @@ void VtkSeriesWriter::write_step(const Simulation& sim) {
     vtk::PolyData pd;
     pd.points = {"", vtk::ScalarType::float64, 3, p, 1};
     pd.verts = {conn, offs, 1};
-    pd.point_data = {{"force_N", vtk::ScalarType::float64, 3, F, 1},
-                     {"moment_Nm", vtk::ScalarType::float64, 3, M, 1},
-                     {"velocity_mps", vtk::ScalarType::float64, 3, v, 1},
+    pd.point_data = {{"force_world_N", vtk::ScalarType::float64, 3, F, 1},
+                     {"moment_world_Nm", vtk::ScalarType::float64, 3, M, 1},
+                     {"velocity_world_mps", vtk::ScalarType::float64, 3, v, 1},
                      {"omega_radps", vtk::ScalarType::float64, 1, &w, 1}};
     const std::string file = std::string("hub_") + num + ".vtp";
     bytes_ += vtk::write_polydata((vdir / file).string(), pd);

@@ -1,11 +1,11 @@
 // [output] vtk = true: the run as a ParaView time series (vtk_writer.h formats).
 //   OUT/vtk/tyre_NNNNNN.vtp  the tread net at step NNNNNN (models with elements): a quad
 //                            surface over the element tips (a closed line for n_lat = 1)
-//                            with point data displacement_m, force_N (ground force,
+//                            with point data displacement_world_m, force_world_N (ground force,
 //                            world), pressure_Pa, in_contact and any ElementFields::extra
-//   OUT/vtk/hub_NNNNNN.vtp   the hub centre as one vertex with force_N and moment_Nm
+//   OUT/vtk/hub_NNNNNN.vtp   the hub centre as one vertex with force_world_N and moment_world_Nm
 //                            (the tyre's wrench on the rim, world, about the hub),
-//                            velocity_mps and omega_radps
+//                            velocity_world_mps and omega_radps
 //   OUT/vtk/ground.vtp       the rigid ground (Ground::display_mesh) over the region the
 //                            run covered, written at the end; cell data object
 //   OUT/vtk/soil_NNNNNN.vtp  instead of ground.vtp for a ground whose surface changes

@@ -5,8 +5,10 @@
                                         or an mf-curves CSV file
 
 Written into DIR (default: OUT, or the CSV's folder), each only when its data exist:
-  time_history.png      F_z, z, omega, slip and F_x against time       (OUT/hub.csv)
-  contact_pressure.png  contact-patch pressure at the step of peak load (OUT/elements.csv)
+  time_history.png      the loads and hub motion that vary, against time; the constant
+                        channels named with their mean (OUT/hub.csv, plot_channels.py)
+  contact_pressure.png  footprint pressure map and pressure along the track at one step:
+                        rolling, the largest load past the start-up (OUT/elements.csv)
   sinkage.png           sinkage against time (deformable soil: hub.csv has sinkage_m)
   rut_profile.png       the rut left in the soil: along the track and across it
                         (OUT/soil_final.asc)
@@ -23,6 +25,8 @@ import json
 import os
 import sys
 import textwrap
+
+import plot_channels
 
 plt = np = PatchCollection = Rectangle = None  # imported by load_matplotlib()
 
@@ -87,9 +91,10 @@ def run_title(out_dir):
     return f"{desc} ({label})" if desc else label or os.path.basename(out_dir)
 
 
-def heading(title, what):
-    """Figure title: the scenario (wrapped to the figure) and what the plot shows."""
-    return "\n".join(textwrap.wrap(title, 80) + [what])
+def heading(title, what, width=80):
+    """Figure title: the scenario (wrapped to the figure: width characters) and what the
+    plot shows."""
+    return "\n".join(textwrap.wrap(title, width) + [what])
 
 
 def save(fig, path, written):
@@ -99,21 +104,61 @@ def save(fig, path, written):
 
 
 def plot_time_history(out_dir, dest, title, written):
+    """The hub.csv channels that vary against time: loads (TYDEX W) on the left, the
+    hub's motion on the right; the constant ones named with their value below."""
     path = os.path.join(out_dir, "hub.csv")
     c, _ = read_table(path)
-    need(c, path, "t_s", "Fz_N", "z_m", "omega_radps", "slip", "Fx_N")
-    panels = [("Fz_N", "$F_z$ (N)", 1.0), ("z_m", "hub height $z$ (mm)", 1e3),
-              ("omega_radps", r"spin rate $\omega$ (rad/s)", 1.0),
-              ("slip", r"slip $\kappa$ (-)", 1.0), ("Fx_N", "$F_x$ (N)", 1.0)]
-    fig, axes = plt.subplots(len(panels), 1, figsize=(8, 10), sharex=True)
-    for ax, (col, label, scale) in zip(axes, panels):
-        ax.plot(c["t_s"], scale * c[col], lw=1.2)
-        ax.set_ylabel(label)
-        ax.grid(True, alpha=0.3)
-    axes[-1].set_xlabel("time $t$ (s)")
-    fig.suptitle(heading(title, "hub forces (TYDEX W) and state against time"))
-    fig.tight_layout()
+    need(c, path, "t_s")
+    loads, motion, const = plot_channels.select(c)
+    groups = [g for g in (loads, motion) if g]
+    if not groups:
+        raise InputError(f"{path}: none of the columns "
+                         f"{', '.join(ch.column for ch in plot_channels.LOADS + plot_channels.MOTION)}")
+    nrows = max(len(g) for g in groups)
+    notes = [n for n in (plot_channels.constant_text(ch, c[ch.column]) for ch in const) if n]
+    # The constants go into a free cell below the shorter column when there is one
+    # (one per line), else into a line under the panels.
+    free = [(len(g), k) for k, g in enumerate(groups) if len(g) < nrows]
+    footer = bool(notes) and not (free and len(notes) <= 7 * (nrows - free[0][0]))
+    fig, axes = plt.subplots(nrows, len(groups), figsize=(6.5 * len(groups), 1.7 * nrows + 1.8),
+                             sharex=True, squeeze=False)
+    t = c["t_s"]
+    for k, group in enumerate(groups):
+        for r in range(nrows):
+            ax = axes[r, k]
+            if r >= len(group):
+                ax.set_visible(False)
+                continue
+            ch = group[r]
+            ax.plot(t, ch.scale * c[ch.column], lw=1.2, color=f"C{k}")
+            ax.set_ylim(*plot_channels.limits(ch, c[ch.column]))
+            ax.set_ylabel(ch.label())
+            ax.ticklabel_format(axis="y", useOffset=False)
+            ax.grid(True, alpha=0.3)
+        # The bottom panel of each column carries the time axis.
+        axes[len(group) - 1, k].set_xlabel("time $t$ (s)")
+        axes[len(group) - 1, k].xaxis.set_tick_params(labelbottom=True)
+        axes[0, k].set_title("loads (TYDEX W)" if group is loads else "hub motion")
+    fig.suptitle(heading(title, "hub loads and motion against time",
+                         80 if len(groups) == 1 else 130))
+    fig.tight_layout(rect=(0, 0.05 if footer else 0, 1, 1))
+    # After the layout, which places the (hidden) free cell.
+    if notes and not footer:
+        r, k = free[0]
+        box = axes[r, k].get_position()
+        fig.text(box.x0, box.y1, "constant over the run (means):\n" + "\n".join(notes), ha="left",
+                 va="top", fontsize=10, transform=fig.transFigure)
+    elif notes:
+        fig.text(0.5, 0.01, textwrap.fill("constant: " + ", ".join(notes), 80 * len(groups)),
+                 ha="center", va="bottom", fontsize=9)
     save(fig, os.path.join(dest, "time_history.png"), written)
+    report(written, "drawn", [ch.column for ch in loads + motion])
+    report(written, "constant", [ch.column for ch in const])
+
+
+def report(written, what, columns):
+    """Lines printed under the PNG's path: which channels it shows (tests read them)."""
+    written.append(f"  {what}: {' '.join(columns) if columns else '-'}")
 
 
 def plot_sinkage(out_dir, dest, title, written):
@@ -128,11 +173,11 @@ def plot_sinkage(out_dir, dest, title, written):
     save(fig, os.path.join(dest, "sinkage.png"), written)
 
 
-def plot_contact_pressure(out_dir, dest, title, written):
-    path = os.path.join(out_dir, "elements.csv")
-    names = ("step", "t_s", "px_W_m", "py_W_m", "Fz_W_N", "pressure_Pa", "in_contact")
-    # Two passes holding one step at a time (a whole-net file can be gigabytes): the
-    # written step whose elements carry the largest vertical force, then its rows.
+def element_loads(path):
+    """elements.csv -> (column index, {step: (t_s, summed Fz_world_N)}), one pass holding
+    one row at a time (a whole-net file can be gigabytes)."""
+    names = ("step", "t_s", "i", "j", "px_world_m", "py_world_m", "Fz_world_N", "pressure_Pa",
+             "in_contact")
     with open(path, newline="") as f:
         rows = csv.reader(f)
         head = next(rows, None)
@@ -140,39 +185,92 @@ def plot_contact_pressure(out_dir, dest, title, written):
             raise InputError(f"{path}: empty file")
         col = {n: k for k, n in enumerate(head)}
         need(col, path, *names)
-        ks, kf = col["step"], col["Fz_W_N"]
+        ks, kt, kf = col["step"], col["t_s"], col["Fz_world_N"]
         load = {}
         try:
             for r in rows:
                 if r:
-                    load[r[ks]] = load.get(r[ks], 0.0) + float(r[kf])
+                    t, f_sum = load.get(r[ks], (float(r[kt]), 0.0))
+                    load[r[ks]] = (t, f_sum + float(r[kf]))
         except (ValueError, IndexError):
-            raise InputError(f"{path}:{rows.line_num}: not a number in column Fz_W_N")
+            raise InputError(f"{path}:{rows.line_num}: not a number in column Fz_world_N or t_s")
+    return col, load
+
+
+def pick_step(out_dir, load):
+    """The step to show and why. A rolling run (the hub moves or spins: hub.csv): the
+    largest load in the second half of the written steps' time span, after the start-up
+    transient; otherwise the largest load of all."""
+    hub = os.path.join(out_dir, "hub.csv")
+    rolling = False
+    if os.path.exists(hub):
+        c, _ = read_table(hub)
+        speed = [np.nanmax(np.abs(c[k])) for k in ("vx_mps", "vy_mps", "omega_radps")
+                 if k in c and c[k].size]
+        rolling = bool(speed) and max(speed) > 1e-3
+    steps = list(load)
+    if rolling:
+        t0 = min(load[k][0] for k in steps)
+        t1 = max(load[k][0] for k in steps)
+        steps = [k for k in steps if load[k][0] >= t0 + 0.5 * (t1 - t0)]
+    best = max(steps, key=lambda k: load[k][1])
+    return best, ("rolling, largest load after the start-up" if rolling else "largest load")
+
+
+def plot_contact_pressure(out_dir, dest, title, written):
+    path = os.path.join(out_dir, "elements.csv")
+    col, load = element_loads(path)
     if not load:
         return
-    best = max(load, key=load.get)
+    best, why = pick_step(out_dir, load)
     sel = []
+    ks = col["step"]
     with open(path, newline="") as f:
         rows = csv.reader(f)
         next(rows)
         for r in rows:
             if r and r[ks] == best and r[col["in_contact"]] == "1":
-                sel.append([float(r[col[n]]) for n in ("t_s", "px_W_m", "py_W_m", "pressure_Pa")])
+                sel.append([float(r[col[n]]) for n in ("px_world_m", "py_world_m", "pressure_Pa", "j")])
     if not sel:
         return
     sel = np.array(sel)
-    t_best, x, y, p = sel[0, 0], sel[:, 1], sel[:, 2], sel[:, 3]
+    x, y, p, j = sel[:, 0], sel[:, 1], sel[:, 2], sel[:, 3].astype(int)
+    t_best, f_best = load[best]
     w = p / p.sum()
     xc, yc = float((w * x).sum()), float((w * y).sum())
     dx, dy = 1e3 * (x - xc), 1e3 * (y - yc)
-    fig, ax = plt.subplots(figsize=(8, 6))
-    # Squares the size of the element spacing (from the contact points' spacing).
+    fig, (ax, prof) = plt.subplots(1, 2, figsize=(12, 5.5), width_ratios=(1, 1.3))
+    draw_pressure_map(fig, ax, dx, dy, p)
+    # Along the track, one line per layer across the tread (j): the pressure profile.
+    # (Dashes and markers differ: on a level road the layers' lines coincide.)
+    for n, layer in enumerate(sorted(set(j))):
+        m = j == layer
+        order = np.argsort(dx[m])
+        prof.plot(dx[m][order], 1e-3 * p[m][order], marker="os^Dv"[n % 5],
+                  ls=("-", "--", ":", "-.")[n % 4], ms=3, lw=1.4, mfc="none",
+                  label=f"layer j = {layer} ($y$ = {round(float(np.mean(dy[m]))) + 0:+d} mm)")
+    prof.set_xlabel("$x_W - x_{cp}$ (mm), along the track")
+    prof.set_ylabel("normal pressure (kPa)")
+    prof.set_ylim(bottom=0.0)
+    prof.grid(True, alpha=0.3)
+    prof.legend(fontsize="small")
+    prof.set_title("pressure along the track")
+    fig.suptitle(heading(title, f"contact pressure ({why}): step {best}, t = {t_best:g} s, "
+                             f"{f_best:.0f} N on {len(p)} elements", 120))
+    fig.tight_layout()
+    save(fig, os.path.join(dest, "contact_pressure.png"), written)
+    report(written, "step", [best])
+
+
+def draw_pressure_map(fig, ax, dx, dy, p):
+    """The contact elements as cells the size of their spacing, coloured by pressure."""
     sx = np.diff(np.unique(np.round(dx, 3)))
     sy = np.diff(np.unique(np.round(dy, 3)))
     hx = float(np.median(sx)) if sx.size else 5.0
     hy = float(np.median(sy)) if sy.size else hx
     rects = [Rectangle((xi - hx / 2, yi - hy / 2), hx, hy) for xi, yi in zip(dx, dy)]
-    pc = PatchCollection(rects, cmap="viridis")
+    # Edges in the face colour: no hairline gaps where the spacing is uneven.
+    pc = PatchCollection(rects, cmap="viridis", edgecolor="face", linewidth=0.5)
     pc.set_array(1e-3 * p)
     ax.add_collection(pc)
     ax.set_xlim(dx.min() - hx, dx.max() + hx)
@@ -181,11 +279,8 @@ def plot_contact_pressure(out_dir, dest, title, written):
     fig.colorbar(pc, ax=ax, label="normal pressure (kPa)")
     ax.set_xlabel("$x_W - x_{cp}$ (mm)")
     ax.set_ylabel("$y_W - y_{cp}$ (mm)")
-    fig.suptitle(heading(title, f"contact pressure at the peak load: step {best}, "
-                             f"t = {t_best:g} s, {load[best]:.0f} N on {len(p)} elements"))
+    ax.set_title("footprint (centre of pressure at 0, 0)")
     ax.grid(True, alpha=0.3)
-    fig.tight_layout()
-    save(fig, os.path.join(dest, "contact_pressure.png"), written)
 
 
 def read_esri(path):

@@ -253,7 +253,7 @@ void bind_simulation(py::module_& m) {
           "tyre", [](const SimulationHandle& s) { return s.sim().tyre().name(); },
           "the tyre model: 'beam', 'mf' or 'spring'")
       .def_property_readonly(
-          "ground", [](const SimulationHandle& s) { return s.sim().ground().describe(); },
+          "ground", [](const SimulationHandle& s) { return s.sim().ground_description(); },
           "the ground, as run.json describes it")
       .def_property_readonly(
           "initial_height_m", [](const SimulationHandle& s) { return s.sim().initial_height_m(); },
@@ -261,7 +261,7 @@ void bind_simulation(py::module_& m) {
       .def_property_readonly(
           "hub", &SimulationHandle::hub,
           "The hub.csv row of the current step as a dict, keyed by the hub.csv columns\n"
-          "(units in the names; forces Fx_N.. in TYDEX W at the contact point, FxW_N.. in\n"
+          "(units in the names; forces Fx_N.. in TYDEX W at the contact point, Fx_world_N.. in\n"
           "world axes at the hub centre): step, t_s, x_m, ..., contact, newton_iterations,\n"
           "sinkage_m. docs/outputs.md describes each column.")
       .def_property_readonly_static(
@@ -271,7 +271,7 @@ void bind_simulation(py::module_& m) {
            "The elements.csv columns of the current step (beam tyre) as a dict of NumPy\n"
            "arrays, one entry per element (e = i n_lat + j) or per contact element:\n"
            "i, j (int32), x_m..z_m (deformed tip, world), u_theta_m, u_z_m, u_r_m,\n"
-           "F_theta_N, F_z_N, F_r_N, Fx_W_N..Fz_W_N, px_W_m..pz_W_m, pressure_Pa,\n"
+           "F_theta_N, F_z_N, F_r_N, Fx_world_N..Fz_world_N, px_world_m..pz_world_m, pressure_Pa,\n"
            "in_contact (bool); on soil also sinkage_m, shear_disp_m. Fresh arrays each\n"
            "call, written once from the tyre's state.")
       .def_property_readonly("element_columns", &SimulationHandle::element_columns,

@@ -111,8 +111,8 @@ SumStats check_sums(const Case& c) {
     if (h == hub_row.end()) continue;
     const Eigen::Vector3d hub_p(hub.at(h->second, "x_m"), hub.at(h->second, "y_m"),
                                 hub.at(h->second, "z_m"));
-    const Eigen::Vector3d F(el.at(k, "Fx_W_N"), el.at(k, "Fy_W_N"), el.at(k, "Fz_W_N"));
-    const Eigen::Vector3d p(el.at(k, "px_W_m"), el.at(k, "py_W_m"), el.at(k, "pz_W_m"));
+    const Eigen::Vector3d F(el.at(k, "Fx_world_N"), el.at(k, "Fy_world_N"), el.at(k, "Fz_world_N"));
+    const Eigen::Vector3d p(el.at(k, "px_world_m"), el.at(k, "py_world_m"), el.at(k, "pz_world_m"));
     // The element-frame columns are components of the same vector.
     EXPECT_NEAR(std::hypot(el.at(k, "F_theta_N"), el.at(k, "F_z_N"), el.at(k, "F_r_N")), F.norm(),
                 2e-9 + 1e-12 * F.norm());
@@ -125,8 +125,10 @@ SumStats check_sums(const Case& c) {
   SumStats st;
   for (const auto& [step, a] : acc) {
     const std::size_t h = hub_row.at(step);
-    const Eigen::Vector3d F(hub.at(h, "FxW_N"), hub.at(h, "FyW_N"), hub.at(h, "FzW_N"));
-    const Eigen::Vector3d M(hub.at(h, "MxW_Nm"), hub.at(h, "MyW_Nm"), hub.at(h, "MzW_Nm"));
+    const Eigen::Vector3d F(hub.at(h, "Fx_world_N"), hub.at(h, "Fy_world_N"),
+                            hub.at(h, "Fz_world_N"));
+    const Eigen::Vector3d M(hub.at(h, "Mx_world_Nm"), hub.at(h, "My_world_Nm"),
+                            hub.at(h, "Mz_world_Nm"));
     const double r_ref = 0.305;  // every example's unloaded radius
     const double scale_F = F.norm(), scale_M = M.norm() + r_ref * F.norm();
     // hub.csv: 10 significant digits per component.

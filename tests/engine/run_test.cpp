@@ -240,6 +240,58 @@ TEST(Run, BeamTyreStageTimesAreInRunJson) {
   fs::remove_all(out);
 }
 
+// A run on deformable soil names the soil, its preset (or "custom" when a soil
+// parameter differs from the preset's) and its cell size, not just the undisturbed
+// surface, in the summary's first line and in run.json's "ground".
+TEST(Run, SoilRunSaysSoilWithPresetAndCellSize) {
+  const std::string base = R"(
+[scenario]
+kind = "drop"
+duration_s = 0.002
+dt_s = 0.001
+[rig]
+mass_kg = 20.0
+[rig.z]
+motion = "free"
+initial_m = 0.35
+[tyre]
+model = "beam"
+n_circ = 24
+n_lat = 1
+[ground]
+type = "soil"
+[soil]
+preset = "chrono_soft"
+cell_m = 0.02
+)";
+  const struct {
+    std::string extra, ground;
+  } cases[] = {{"", "soil (preset chrono_soft, cell 20 mm) over plane n=(0,0,1) offset=0 m"},
+               // k_phi differs from chrono_soft's 2e5.
+               {"k_phi = 3e5\n",
+                "soil (custom, from preset chrono_soft, cell 20 mm) over plane n=(0,0,1) "
+                "offset=0 m"},
+               // The preset's own value written out is still the preset.
+               {"k_phi = 2e5\nheight_m = -0.01\n",
+                "soil (preset chrono_soft, cell 20 mm) over plane n=(0,0,1) offset=-0.01 m"}};
+  for (const auto& c : cases) {
+    const fs::path out = temp_dir("soil_ground");
+    ScenarioDocument doc = ScenarioDocument::from_string(base + c.extra, "soil.toml");
+    RunOptions opt;
+    opt.out_dir = out.string();
+    opt.scenario_label = "soil.toml";
+    std::ostringstream o, e;
+    ASSERT_EQ(run_scenario(doc, opt, o, e).exit_code, 0) << e.str();
+    const std::string summary = o.str();
+    const std::string first = summary.substr(0, summary.find('\n'));
+    EXPECT_NE(first.find("beam tyre on " + c.ground + " (soil.toml)"), std::string::npos) << first;
+    std::ifstream in(out / "run.json");
+    const nlohmann::json j = nlohmann::json::parse(in);
+    EXPECT_EQ(j.at("ground").get<std::string>(), c.ground);
+    fs::remove_all(out);
+  }
+}
+
 TEST(Run, BadInputExitsWithTwoAndWritesOnlyAFailedRunJson) {
   const fs::path out = temp_dir("badinput");
   const RunResult r = run_text("[rig]\nmass_kg = -3\n", out);

@@ -111,8 +111,8 @@ def check_tyre_series(out, n_circ, n_lat, dt, every):
         p0, p1, p3 = pts[quads[:, 0]], pts[quads[:, 1]], pts[quads[:, 3]]
         outward = np.einsum("ij,ij->i", np.cross(p1 - p0, p3 - p0), p0 - hub_p)
         check(np.all(outward > 0), f"{f}: {np.sum(outward <= 0)} quads face inward")
-        disp = point_array(pd, "displacement_m")
-        force = point_array(pd, "force_N")
+        disp = point_array(pd, "displacement_world_m")
+        force = point_array(pd, "force_world_N")
         pres = point_array(pd, "pressure_Pa")
         cont = point_array(pd, "in_contact")
         rows = by_step.get(step)
@@ -122,7 +122,7 @@ def check_tyre_series(out, n_circ, n_lat, dt, every):
         for r in rows:
             e = int(r["i"]) * n_lat + int(r["j"])
             tip = [float(r["x_m"]), float(r["y_m"]), float(r["z_m"])]
-            F = [float(r["Fx_W_N"]), float(r["Fy_W_N"]), float(r["Fz_W_N"])]
+            F = [float(r["Fx_world_N"]), float(r["Fy_world_N"]), float(r["Fz_world_N"])]
             u = math.sqrt(sum(float(r[k]) ** 2 for k in ("u_theta_m", "u_z_m", "u_r_m")))
             ok = (close(pts[e], tip, abs_=1e-7) and close(force[e], F, abs_=1e-5)
                   and close(pres[e], float(r["pressure_Pa"]), abs_=1e-3)
@@ -134,11 +134,11 @@ def check_tyre_series(out, n_circ, n_lat, dt, every):
         hpd = read_vtp(os.path.join(out, hubs[tyres.index((t, f))][1]))
         check(hpd.GetNumberOfPoints() == 1 and hpd.GetNumberOfVerts() == 1, "hub: one vertex")
         h = hub[step]
-        check(close(point_array(hpd, "force_N")[0],
-                    [float(h[k]) for k in ("FxW_N", "FyW_N", "FzW_N")], rel=1e-9, abs_=1e-9),
+        check(close(point_array(hpd, "force_world_N")[0],
+                    [float(h[k]) for k in ("Fx_world_N", "Fy_world_N", "Fz_world_N")], rel=1e-9, abs_=1e-9),
               f"hub step {step}: force differs from hub.csv")
-        check(close(point_array(hpd, "moment_Nm")[0],
-                    [float(h[k]) for k in ("MxW_Nm", "MyW_Nm", "MzW_Nm")], rel=1e-9, abs_=1e-9),
+        check(close(point_array(hpd, "moment_world_Nm")[0],
+                    [float(h[k]) for k in ("Mx_world_Nm", "My_world_Nm", "Mz_world_Nm")], rel=1e-9, abs_=1e-9),
               f"hub step {step}: moment differs from hub.csv")
         check(close(vtk_to_numpy(hpd.GetPoints().GetData())[0],
                     [float(h[k]) for k in ("x_m", "y_m", "z_m")], rel=1e-9, abs_=1e-12),

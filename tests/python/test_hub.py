@@ -57,7 +57,7 @@ def test_elements_equal_elements_csv_and_sum_to_hub(source_dir, run_program, tmp
         # Force balance: the element forces are the hub's ground force (world axes).
         hub = sim.hub
         for axis in "xyz":
-            assert e[f"F{axis}_W_N"].sum() == pytest.approx(hub[f"F{axis}W_N"], rel=1e-9, abs=1e-9)
+            assert e[f"F{axis}_world_N"].sum() == pytest.approx(hub[f"F{axis}_world_N"], rel=1e-9, abs=1e-9)
         if hub["contact"]:
             checked_contact += 1
             c = sim.elements(contact_only=True)

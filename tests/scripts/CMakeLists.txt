@@ -15,8 +15,10 @@ endforeach()
 if(BT_PYTHON3)
   add_test(NAME scripts.plot_sweep
            COMMAND ${BT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/plot_sweep_test.py)
+  add_test(NAME scripts.plot_results
+           COMMAND ${BT_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/plot_results_test.py)
 else()
-  message(WARNING "no python3 with matplotlib: scripts.plot_sweep test not added "
+  message(WARNING "no python3 with matplotlib: scripts.plot_sweep, scripts.plot_results not added "
                   "(install python3-matplotlib)")
 endif()
 
