@@ -112,15 +112,17 @@ def plot_time_history(out_dir, dest, title, written):
     loads, motion, const = plot_channels.select(c)
     groups = [g for g in (loads, motion) if g]
     if not groups:
-        raise InputError(f"{path}: none of the columns "
-                         f"{', '.join(ch.column for ch in plot_channels.LOADS + plot_channels.MOTION)}")
+        known = plot_channels.LOADS + plot_channels.MOTION
+        raise InputError(f"{path}: none of the columns {', '.join(ch.column for ch in known)}")
     nrows = max(len(g) for g in groups)
     notes = [n for n in (plot_channels.constant_text(ch, c[ch.column]) for ch in const) if n]
     # The constants go into a free cell below the shorter column when there is one
     # (one per line), else into a line under the panels.
     free = [(len(g), k) for k, g in enumerate(groups) if len(g) < nrows]
     footer = bool(notes) and not (free and len(notes) <= 7 * (nrows - free[0][0]))
-    fig, axes = plt.subplots(nrows, len(groups), figsize=(6.5 * len(groups), 1.7 * nrows + 1.8),
+    # Panels 1.7 in high, taller when there are few (one or two rows fill 3.6 in).
+    row_in = max(1.7, 3.6 / nrows)
+    fig, axes = plt.subplots(nrows, len(groups), figsize=(6.5 * len(groups), row_in * nrows + 1.8),
                              sharex=True, squeeze=False)
     t = c["t_s"]
     for k, group in enumerate(groups):
@@ -141,7 +143,11 @@ def plot_time_history(out_dir, dest, title, written):
         axes[0, k].set_title("loads (TYDEX W)" if group is loads else "hub motion")
     fig.suptitle(heading(title, "hub loads and motion against time",
                          80 if len(groups) == 1 else 130))
-    fig.tight_layout(rect=(0, 0.05 if footer else 0, 1, 1))
+    # The footer's lines (9 pt, ~0.18 in each) below the panels, in figure units.
+    footer_text = textwrap.fill("constant: " + ", ".join(notes), 80 * len(groups)) if footer else ""
+    height_in = fig.get_size_inches()[1]
+    bottom = (0.18 * (footer_text.count("\n") + 1) + 0.1) / height_in if footer else 0.0
+    fig.tight_layout(rect=(0, bottom, 1, 1))
     # After the layout, which places the (hidden) free cell.
     if notes and not footer:
         r, k = free[0]
@@ -149,8 +155,7 @@ def plot_time_history(out_dir, dest, title, written):
         fig.text(box.x0, box.y1, "constant over the run (means):\n" + "\n".join(notes), ha="left",
                  va="top", fontsize=10, transform=fig.transFigure)
     elif notes:
-        fig.text(0.5, 0.01, textwrap.fill("constant: " + ", ".join(notes), 80 * len(groups)),
-                 ha="center", va="bottom", fontsize=9)
+        fig.text(0.5, 0.05 / height_in, footer_text, ha="center", va="bottom", fontsize=9)
     save(fig, os.path.join(dest, "time_history.png"), written)
     report(written, "drawn", [ch.column for ch in loads + motion])
     report(written, "constant", [ch.column for ch in const])
@@ -230,7 +235,8 @@ def plot_contact_pressure(out_dir, dest, title, written):
         next(rows)
         for r in rows:
             if r and r[ks] == best and r[col["in_contact"]] == "1":
-                sel.append([float(r[col[n]]) for n in ("px_world_m", "py_world_m", "pressure_Pa", "j")])
+                sel.append([float(r[col[n]])
+                            for n in ("px_world_m", "py_world_m", "pressure_Pa", "j")])
     if not sel:
         return
     sel = np.array(sel)

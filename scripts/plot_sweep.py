@@ -263,7 +263,8 @@ def main(argv=None):
                 fig.legend(handles, labels, loc="center", title=title,
                            bbox_to_anchor=(box.x0, box.y0, box.width, box.height))
             else:
-                fig.legend(handles, labels, loc="upper center", ncol=min(len(handles), 6), title=title,
+                fig.legend(handles, labels, loc="upper center", ncol=min(len(handles), 6),
+                           title=title,
                            bbox_to_anchor=(0.5, 0.965), fontsize="small")
         out = os.path.join(a.out, "overview.png")
         fig.savefig(out, dpi=90)

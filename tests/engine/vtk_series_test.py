@@ -135,10 +135,12 @@ def check_tyre_series(out, n_circ, n_lat, dt, every):
         check(hpd.GetNumberOfPoints() == 1 and hpd.GetNumberOfVerts() == 1, "hub: one vertex")
         h = hub[step]
         check(close(point_array(hpd, "force_world_N")[0],
-                    [float(h[k]) for k in ("Fx_world_N", "Fy_world_N", "Fz_world_N")], rel=1e-9, abs_=1e-9),
+                    [float(h[k]) for k in ("Fx_world_N", "Fy_world_N", "Fz_world_N")],
+                    rel=1e-9, abs_=1e-9),
               f"hub step {step}: force differs from hub.csv")
         check(close(point_array(hpd, "moment_world_Nm")[0],
-                    [float(h[k]) for k in ("Mx_world_Nm", "My_world_Nm", "Mz_world_Nm")], rel=1e-9, abs_=1e-9),
+                    [float(h[k]) for k in ("Mx_world_Nm", "My_world_Nm", "Mz_world_Nm")],
+                    rel=1e-9, abs_=1e-9),
               f"hub step {step}: moment differs from hub.csv")
         check(close(vtk_to_numpy(hpd.GetPoints().GetData())[0],
                     [float(h[k]) for k in ("x_m", "y_m", "z_m")], rel=1e-9, abs_=1e-12),
