@@ -63,7 +63,7 @@ def varies(ch, values):
 def limits(ch, values):
     """(lo, hi) of the axis in shown units: the data with 5 % margins, widened about the
     data's middle to the smallest span the channel's magnitude allows."""
-    v = [ch.scale * x for x in finite(values)]
+    v = [ch.scale * x for x in finite(values)] or [0.0]  # no finite value: around 0
     lo, hi = min(v), max(v)
     mag = max(abs(x) for x in v) if ch.relative else 0.0
     span = max(1.1 * (hi - lo), REL_SPAN * mag, ch.min_span)
