@@ -22,7 +22,7 @@ class LateralModes {
   // Layers from which `automatic` takes FFTW (below it the dense table is faster;
   // docs/benchmarks.md, BM_LateralModes). Above kDenseMaxLayers the N_l^2 table is not
   // built at all.
-  static constexpr int kFftwMinLayers = 48;
+  static constexpr int kFftwMinLayers = 32;
   static constexpr int kDenseMaxLayers = 1024;
   static Method automatic(int n_lat) {
     return n_lat >= kFftwMinLayers ? Method::fftw : Method::dense;
