@@ -30,13 +30,27 @@ std::string join(const std::string& a, const std::string& b) {
   return a.empty() ? b : a + "." + b;
 }
 
-std::string format_range(const Range& r) {
+}  // namespace
+
+std::string Range::text() const {
   std::ostringstream s;
-  s << (r.lo_open ? "(" : "[") << r.lo << ", " << r.hi << "]";
+  const bool lo_inf = std::isinf(lo);
+  const bool hi_inf = std::isinf(hi);
+  s << (lo_open || lo_inf ? "(" : "[");
+  if (lo_inf) {
+    s << "-inf";
+  } else {
+    s << lo;
+  }
+  s << ", ";
+  if (hi_inf) {
+    s << "inf";
+  } else {
+    s << hi;
+  }
+  s << (hi_open || hi_inf ? ")" : "]");
   return s.str();
 }
-
-}  // namespace
 
 SectionReader::SectionReader(const toml::table* tbl, std::string path, std::string file,
                              toml::table* resolved)
@@ -78,11 +92,10 @@ void SectionReader::check_range(const std::string& key, const toml::node* n, dou
   if (!std::isfinite(v)) {
     throw ScenarioError(where(n) + ": key '" + join(path_, key) + "': value must be finite");
   }
-  const bool low_ok = r.lo_open ? v > r.lo : v >= r.lo;
-  if (!low_ok || v > r.hi) {
+  if (!r.contains(v)) {
     std::ostringstream s;
     s << where(n) << ": key '" << join(path_, key) << "': value " << v << " is outside "
-      << format_range(r);
+      << r.text();
     throw ScenarioError(s.str());
   }
 }

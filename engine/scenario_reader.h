@@ -21,14 +21,27 @@ class ScenarioError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// Inclusive numeric range; open ends by default.
+// A numeric interval, the one rule a key's value must satisfy: the reader checks it
+// and its error message prints it ("[0, 90)", "(0, inf)"), so check and message cannot
+// disagree. Infinite ends are always open.
 struct Range {
   double lo = -std::numeric_limits<double>::infinity();
   double hi = std::numeric_limits<double>::infinity();
   bool lo_open = false;  // true: value must be > lo instead of >= lo
-  static Range positive() { return {0.0, std::numeric_limits<double>::infinity(), true}; }
-  static Range non_negative() { return {0.0, std::numeric_limits<double>::infinity(), false}; }
-  static Range closed(double a, double b) { return {a, b, false}; }
+  bool hi_open = false;  // true: value must be < hi instead of <= hi
+  static constexpr double inf = std::numeric_limits<double>::infinity();
+  static Range positive() { return {0.0, inf, true, true}; }
+  static Range non_negative() { return {0.0, inf, false, true}; }
+  static Range closed(double a, double b) { return {a, b, false, false}; }
+  // [a, b)
+  static Range closed_open(double a, double b) { return {a, b, false, true}; }
+  // (a, b)
+  static Range open(double a, double b) { return {a, b, true, true}; }
+  bool contains(double v) const {
+    return (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
+  }
+  // Interval notation, e.g. "[0, 90)", "(0, inf)".
+  std::string text() const;
 };
 
 class SectionReader {

@@ -22,16 +22,13 @@ SoilSetup make_soil(SectionReader& s, const std::string& scenario_dir) {
   if (!(p.k_c > 0.0 || p.k_phi > 0.0)) s.fail("k_phi", "and k_c cannot both be 0");
   p.n = s.number("n", p.n, Range::positive());
   p.cohesion_Pa = s.number("cohesion_Pa", p.cohesion_Pa, Range::non_negative());
-  const double phi_deg =
-      s.number("friction_angle_deg", p.friction_angle_deg, Range::closed(0.0, 90.0));
-  if (!(phi_deg < 90.0)) s.fail("friction_angle_deg", "must be below 90");
-  p.friction_angle_deg = phi_deg;
+  p.friction_angle_deg =
+      s.number("friction_angle_deg", p.friction_angle_deg, Range::closed_open(0.0, 90.0));
   p.janosi_k_m = s.number("janosi_k_m", p.janosi_k_m, Range::positive());
   p.elastic_k_Pa_per_m = s.number("elastic_k_Pa_per_m", p.elastic_k_Pa_per_m, Range::positive());
   p.damping_Pa_s_per_m =
       s.number("damping_Pa_s_per_m", p.damping_Pa_s_per_m, Range::non_negative());
-  p.cell_m = s.number("cell_m", p.cell_m, Range::positive());
-  if (!(p.cell_m >= 1e-4 && p.cell_m <= 1.0)) s.fail("cell_m", "must be in [1e-4, 1] m");
+  p.cell_m = s.number("cell_m", p.cell_m, Range::closed(1e-4, 1.0));
   try {
     terrain::validate(p);
   } catch (const std::invalid_argument& e) {

@@ -62,7 +62,7 @@ beamtire::BeamTyreParams read_beam_tyre(SectionReader& t) {
     if (!(p.k.r_lateral_Npm > 0.0)) t.fail("beam_radial", "I_m4 must be > 0 (k_r,lateral)");
   }
   p.damping_r_Nspm = t.number("damping_r_Nspm", p.damping_r_Nspm, Range::non_negative());
-  p.green_tol = t.number("green_tol", p.green_tol, {0.0, 1e-2, true});
+  p.green_tol = t.number("green_tol", p.green_tol, Range::open(0.0, 1e-2));
   p.solve_tol_m = t.number("solve_tol_m", p.solve_tol_m, Range::positive());
   try {
     beamtire::validate(p);

@@ -244,7 +244,7 @@ TEST(Run, BadInputExitsWithTwoAndWritesOnlyAFailedRunJson) {
   const fs::path out = temp_dir("badinput");
   const RunResult r = run_text("[rig]\nmass_kg = -3\n", out);
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_EQ(r.error, "run_test.toml:2: key 'rig.mass_kg': value -3 is outside (0, inf]");
+  EXPECT_EQ(r.error, "run_test.toml:2: key 'rig.mass_kg': value -3 is outside (0, inf)");
   EXPECT_FALSE(fs::exists(out / kHubCsv));
   const nlohmann::json j = nlohmann::json::parse(slurp(out / kRunJson));
   EXPECT_EQ(j.at("status"), "failed");

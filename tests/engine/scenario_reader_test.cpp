@@ -55,13 +55,38 @@ TEST(ScenarioReader, WrongType) {
   EXPECT_EQ(load_error("rig = 3\n"), "case.toml:1: 'rig' must be a section");
 }
 
+// A range is one interval: the check accepts exactly its members and the message
+// prints it, including which ends are open.
+TEST(ScenarioReader, RangeIsOneIntervalForCheckAndMessage) {
+  EXPECT_EQ(Range::positive().text(), "(0, inf)");
+  EXPECT_EQ(Range::non_negative().text(), "[0, inf)");
+  EXPECT_EQ(Range::closed(-90, 90).text(), "[-90, 90]");
+  EXPECT_EQ(Range::closed_open(0, 90).text(), "[0, 90)");
+  EXPECT_EQ(Range::open(0, 0.01).text(), "(0, 0.01)");
+  EXPECT_EQ(Range{}.text(), "(-inf, inf)");
+  EXPECT_FALSE(Range::positive().contains(0.0));
+  EXPECT_TRUE(Range::non_negative().contains(0.0));
+  EXPECT_TRUE(Range::closed_open(0, 90).contains(0.0));
+  EXPECT_FALSE(Range::closed_open(0, 90).contains(90.0));
+  EXPECT_TRUE(Range::closed(0, 90).contains(90.0));
+  EXPECT_FALSE(Range::open(0, 0.01).contains(0.01));
+  // Both sides of a boundary give the same message (the documented interval).
+  const std::string beam = "[tyre]\nmodel = \"beam\"\n";
+  EXPECT_EQ(load_error(beam + "green_tol = 0.01\n"),
+            "case.toml:3: key 'tyre.green_tol': value 0.01 is outside (0, 0.01)");
+  EXPECT_EQ(load_error(beam + "green_tol = 0.5\n"),
+            "case.toml:3: key 'tyre.green_tol': value 0.5 is outside (0, 0.01)");
+  EXPECT_EQ(load_error(beam + "green_tol = 0\n"),
+            "case.toml:3: key 'tyre.green_tol': value 0 is outside (0, 0.01)");
+}
+
 TEST(ScenarioReader, OutOfRangeAndBadChoices) {
   EXPECT_EQ(load_error("[integrator]\nbeta = 0.7\n"),
             "case.toml:2: key 'integrator.beta': value 0.7 is outside [0, 0.5]");
   EXPECT_EQ(load_error("[rig]\nmass_kg = 0\n"),
-            "case.toml:2: key 'rig.mass_kg': value 0 is outside (0, inf]");
+            "case.toml:2: key 'rig.mass_kg': value 0 is outside (0, inf)");
   EXPECT_EQ(load_error("[tyre]\nstiffness_Npm = -5\n"),
-            "case.toml:2: key 'tyre.stiffness_Npm': value -5 is outside (0, inf]");
+            "case.toml:2: key 'tyre.stiffness_Npm': value -5 is outside (0, inf)");
   EXPECT_EQ(load_error("[scenario]\nkind = \"roll\"\n"),
             "case.toml:2: key 'scenario.kind': \"roll\" is not one of \"drop\" | \"pull\" | "
             "\"spin_up\"");
@@ -116,7 +141,7 @@ TEST(ScenarioReader, OverridesFromTheCommandLine) {
   EXPECT_DOUBLE_EQ(sim.rig_params().q[2].initial, 0.4);
   // An overridden value carries no line: errors say it came from --set.
   EXPECT_EQ(load_error("[rig]\nmass_kg = 20\n", {"rig.mass_kg=-1"}),
-            "case.toml (--set): key 'rig.mass_kg': value -1 is outside (0, inf]");
+            "case.toml (--set): key 'rig.mass_kg': value -1 is outside (0, inf)");
   EXPECT_EQ(load_error("", {"rig.mas_kg=1"}), "case.toml (--set): unknown key 'rig.mas_kg'");
   EXPECT_EQ(load_error("", {"mass_kg=1"}), "--set 'mass_kg=1': key must be section.key");
   EXPECT_EQ(load_error("", {"rig.mass_kg"}), "--set 'rig.mass_kg': expected section.key=value");

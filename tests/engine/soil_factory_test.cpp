@@ -246,6 +246,36 @@ TEST(SoilScenario, WheelSinkingToTheRimStopsTheRunWithAMessage) {
   EXPECT_FALSE(std::filesystem::exists(dir + "/soil_final.asc"));
 }
 
+// Each soil key has one range; values on either side of its bounds get the same
+// message, which states the interval docs/soil.md documents.
+TEST(SoilScenario, RangeMessagesStateTheDocumentedInterval) {
+  const std::string base = "[tyre]\nmodel = \"beam\"\n[ground]\ntype = \"soil\"\n[soil]\n";
+  auto error_of = [&](const std::string& line) -> std::string {
+    try {
+      ScenarioDocument doc = ScenarioDocument::from_string(base + line + "\n", "r.toml");
+      Simulation sim(doc);
+    } catch (const ScenarioError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  EXPECT_EQ(error_of("friction_angle_deg = 95.0"),
+            "r.toml:6: key 'soil.friction_angle_deg': value 95 is outside [0, 90)");
+  EXPECT_EQ(error_of("friction_angle_deg = 90.0"),
+            "r.toml:6: key 'soil.friction_angle_deg': value 90 is outside [0, 90)");
+  EXPECT_EQ(error_of("friction_angle_deg = -1.0"),
+            "r.toml:6: key 'soil.friction_angle_deg': value -1 is outside [0, 90)");
+  EXPECT_EQ(error_of("cell_m = 0.0"),
+            "r.toml:6: key 'soil.cell_m': value 0 is outside [0.0001, 1]");
+  EXPECT_EQ(error_of("cell_m = 5.0"),
+            "r.toml:6: key 'soil.cell_m': value 5 is outside [0.0001, 1]");
+  EXPECT_EQ(error_of("cell_m = 0.00005"),
+            "r.toml:6: key 'soil.cell_m': value 5e-05 is outside [0.0001, 1]");
+  // The interval's ends: 0 and 1 are members where the brackets say so.
+  EXPECT_EQ(error_of("friction_angle_deg = 0.0\ncohesion_Pa = 100.0"), "");
+  EXPECT_EQ(error_of("cell_m = 1.0"), "");
+}
+
 TEST(SoilScenario, BadSoilInputNamesFileLineAndKey) {
   const std::string base = R"(
 [scenario]
