@@ -79,7 +79,8 @@ void add_common(CLI::App* cmd, MfCommonArgs& a, bool several = false) {
         ->required()
         ->check(CLI::ExistingFile);
   }
-  cmd->add_option("--output,-o", a.output, "Output CSV file")->required();
+  cmd->add_option("--out,--output,-o", a.output, "Output CSV file (--output: the same)")
+      ->required();
   cmd->add_flag("--turn-slip", a.turn_slip, "Evaluate the turn-slip (zeta) factors from phit");
   cmd->add_flag("--no-limits", a.no_limits,
                 "Do not clamp inputs to the file's [*_RANGE] limits, no E <= 1, no "
@@ -190,10 +191,59 @@ struct CurveArgs {
   double from = std::nan("");
   double to = std::nan("");
   int n = 101;
-  double kappa = 0.0, alpha = 0.0, gamma = 0.0, phit = 0.0, vx = 0.0;
+  // Fixed values of the slips that are not swept: one curve per combination.
+  std::vector<double> kappas = {0.0};
+  std::vector<double> alphas = {0.0};
+  double gamma = 0.0, phit = 0.0, vx = 0.0;
 };
 
-// One file's curves: for each pressure, each sweep and each load. Appends rows with
+struct FixedSlip {
+  double kappa = 0.0, alpha = 0.0;
+};
+
+// The (kappa, alpha) pairs a sweep runs at: the listed values of the slips it does not
+// sweep (a swept slip's fixed value plays no part).
+std::vector<FixedSlip> fixed_slips(const std::string& sweep, const CurveArgs& c) {
+  const std::vector<double> none = {0.0};
+  const std::vector<double>& ks = sweep == "kappa" ? none : c.kappas;
+  const std::vector<double>& as = sweep == "alpha" ? none : c.alphas;
+  std::vector<FixedSlip> out;
+  for (double k : ks) {
+    for (double a : as) out.push_back({k, a});
+  }
+  return out;
+}
+
+// One curve: `which` (the input column) from lo to hi in c.n points at the fixed slips,
+// load and pressure; rows with the mf-eval columns, then tyre and sweep.
+void append_curve(const mf::MfModel& model, const mf::MfPropertyFile& file,
+                  const mf::MfOptions& opt, const std::string& tyre, const std::string& sweep,
+                  int which, double lo, double hi, const FixedSlip& fixed, double fz, double pr,
+                  double vx, const CurveArgs& c, std::string& out) {
+  std::vector<double> rows(static_cast<std::size_t>(c.n) * kNumInputs);
+  std::vector<mf::MfInput> points(static_cast<std::size_t>(c.n));
+  for (int i = 0; i < c.n; ++i) {
+    double* v = &rows[static_cast<std::size_t>(i) * kNumInputs];
+    const double init[kNumInputs] = {fz, fixed.kappa, fixed.alpha, c.gamma, c.phit, vx, pr, 0.0};
+    std::copy(init, init + kNumInputs, v);
+    v[which] = lo + (hi - lo) * i / (c.n - 1);
+    points[static_cast<std::size_t>(i)] = mf::input_of_row(v);
+  }
+  const std::vector<mf::MfOutput> results = evaluate_points(model, file, points, opt);
+  for (int i = 0; i < c.n; ++i) {
+    const double* v = &rows[static_cast<std::size_t>(i) * kNumInputs];
+    check_finite(results[static_cast<std::size_t>(i)],
+                 "mf-curves: " + tyre + ": Fz " + fmt(fz) + ", kappa " + fmt(v[1]) + ", alpha " +
+                     fmt(v[2]) + ", " + sweep + " swept",
+                 model, points[static_cast<std::size_t>(i)], opt);
+    append_row(out, v, results[static_cast<std::size_t>(i)]);
+    out.back() = ',';
+    out += tyre + "," + sweep + "\n";
+  }
+}
+
+// One file's curves: for each pressure, each sweep, each fixed (kappa, alpha) and each
+// load. Appends rows with
 // the mf-eval columns and then tyre (file name without folder) and sweep.
 std::size_t append_curves(const std::string& path, const MfCommonArgs& a, const CurveArgs& c,
                           std::string& out) {
@@ -212,6 +262,15 @@ std::size_t append_curves(const std::string& path, const MfCommonArgs& a, const 
   for (double fz : loads) {
     if (!(fz >= 0.0) || !std::isfinite(fz)) {
       throw std::runtime_error("mf-curves: --fz: loads must be finite and >= 0");
+    }
+  }
+  for (const auto* list : {&c.kappas, &c.alphas}) {
+    for (double x : *list) {
+      if (!std::isfinite(x)) {
+        throw std::runtime_error(std::string("mf-curves: ") +
+                                 (list == &c.kappas ? "--kappa" : "--alpha") +
+                                 ": values must be finite");
+      }
     }
   }
   std::vector<double> pressures = c.pressures;
@@ -236,27 +295,10 @@ std::size_t append_curves(const std::string& path, const MfCommonArgs& a, const 
         hi = pick(c.to, p.CAMMAX, 0.1);
       }
       if (!(hi > lo)) throw std::runtime_error("mf-curves: --to must be greater than --from");
-      for (double fz : loads) {
-        ++curves;
-        std::vector<double> rows(static_cast<std::size_t>(c.n) * kNumInputs);
-        std::vector<mf::MfInput> points(static_cast<std::size_t>(c.n));
-        for (int i = 0; i < c.n; ++i) {
-          double* v = &rows[static_cast<std::size_t>(i) * kNumInputs];
-          const double init[kNumInputs] = {fz, c.kappa, c.alpha, c.gamma, c.phit, vx, pr, 0.0};
-          std::copy(init, init + kNumInputs, v);
-          v[which] = lo + (hi - lo) * i / (c.n - 1);
-          points[static_cast<std::size_t>(i)] = mf::input_of_row(v);
-        }
-        const std::vector<mf::MfOutput> results = evaluate_points(model, file, points, opt);
-        for (int i = 0; i < c.n; ++i) {
-          const double* v = &rows[static_cast<std::size_t>(i) * kNumInputs];
-          check_finite(
-              results[static_cast<std::size_t>(i)],
-              "mf-curves: " + tyre + ": Fz " + fmt(fz) + ", " + sweep + " " + fmt(v[which]), model,
-              points[static_cast<std::size_t>(i)], opt);
-          append_row(out, v, results[static_cast<std::size_t>(i)]);
-          out.back() = ',';
-          out += tyre + "," + sweep + "\n";
+      for (const FixedSlip& fixed : fixed_slips(sweep, c)) {
+        for (double fz : loads) {
+          ++curves;
+          append_curve(model, file, opt, tyre, sweep, which, lo, hi, fixed, fz, pr, vx, c, out);
         }
       }
     }
@@ -312,8 +354,9 @@ void register_mf_commands(CLI::App& app, int& exit_code) {
     CLI::App* cmd = app.add_subcommand(
         "mf-curves",
         "Force/moment-slip curves of the steady-state Magic Formula (plot data) of one or\n"
-        "more tyre files: for each file, pressure, swept input and load one curve; the\n"
-        "mf-eval columns, then tyre (file name) and sweep. Plots: scripts/plot_mf.py curves.");
+        "more tyre files: for each file, pressure, swept input, fixed (kappa, alpha) pair\n"
+        "and load one curve; the mf-eval columns, then tyre (file name) and sweep. Plots:\n"
+        "scripts/plot_mf.py curves.");
     add_common(cmd, *a, true);
     cmd->add_option("--sweep", c->sweeps,
                     "Swept input(s): kappa, alpha (rad), gamma (rad); e.g. alpha,kappa")
@@ -324,8 +367,12 @@ void register_mf_commands(CLI::App& app, int& exit_code) {
     cmd->add_option("--from", c->from, "Sweep start (default: the file's range)");
     cmd->add_option("--to", c->to, "Sweep end (default: the file's range)");
     cmd->add_option("--points,-n", c->n, "Points per curve")->check(CLI::Range(2, 1000000));
-    cmd->add_option("--kappa", c->kappa, "Fixed kappa when not swept");
-    cmd->add_option("--alpha", c->alpha, "Fixed alpha (rad) when not swept");
+    cmd->add_option("--kappa", c->kappas,
+                    "Fixed kappa(s) when not swept, e.g. -0.1,0,0.1: one curve each")
+        ->delimiter(',');
+    cmd->add_option("--alpha", c->alphas,
+                    "Fixed alpha(s) (rad) when not swept, e.g. 0,0.05,0.1: one curve each")
+        ->delimiter(',');
     cmd->add_option("--gamma", c->gamma, "Fixed gamma (rad) when not swept");
     cmd->add_option("--phit", c->phit, "Turn slip (1/m), with --turn-slip");
     cmd->add_option("--vx", c->vx, "Speed (m/s; default: the file's LONGVL)");

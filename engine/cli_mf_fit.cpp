@@ -2,6 +2,7 @@
 // [--report DIR] [--columns MAP.toml]`: Magic Formula coefficients from measured
 // steady-state forces (magicformula/mf_fit.h), written as a complete .tir.
 #include <toml++/toml.h>
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -152,15 +153,122 @@ std::vector<std::string> split_csv(const std::string& line) {
   return out;
 }
 
+// One skipped cell or row of the data file, for the list on stderr and in the report.
+struct Skip {
+  int line = 0;
+  int column = 0;    // 1-based field number; 0: the whole line (wrong number of fields)
+  std::string name;  // the column's header name in the data file
+  std::string reason;
+  std::string dropped;  // "row" or the channel whose sample was dropped
+};
+
 struct Data {
   std::vector<mf::MfMeasurement> rows;
   std::size_t skipped_nan = 0, skipped_fz = 0, skipped_malformed = 0;
+  std::size_t cells_dropped = 0;  // channel samples dropped from rows that were kept
+  std::vector<Skip> skips;
   bool has[kNumCols] = {};
   std::size_t skipped() const { return skipped_nan + skipped_fz + skipped_malformed; }
 };
 
+bool is_channel(int c) {
+  return c == kFx || c == kFy || c == kMz || c == kMx;
+}
+
+enum class Cell { ok, missing, malformed };
+
+// Empty, "nan"/"NaN"/"NA" and non-finite cells are missing values; other text that is
+// not a whole number is malformed.
+Cell parse_cell(const std::string& s, double& x) {
+  char* end = nullptr;
+  x = std::strtod(s.c_str(), &end);
+  if (s.empty() || end == s.c_str() || *end != '\0') {
+    return s.empty() || s == "nan" || s == "NaN" || s == "NA" ? Cell::missing : Cell::malformed;
+  }
+  return std::isfinite(x) ? Cell::ok : Cell::missing;
+}
+
+// Reads one data line into `d`: a bad input cell (load, slips, camber, pressure, speed)
+// drops the row, a bad measured cell only that channel's sample. With strict_rows a
+// malformed cell or line is an error naming file:line:column.
+void read_data_line(const std::string& path, int line_no, const std::vector<std::string>& cells,
+                    std::size_t n_header, const int* idx, const std::vector<ColumnSpec>& spec,
+                    bool strict_rows, Data& d) {
+  auto at = [&](int column) {
+    return path + ":" + std::to_string(line_no) + (column > 0 ? ":" + std::to_string(column) : "");
+  };
+  if (cells.size() != n_header) {
+    const std::string why =
+        std::to_string(cells.size()) + " fields, the header has " + std::to_string(n_header);
+    if (strict_rows) throw std::runtime_error(at(0) + ": " + why + " (--strict-rows)");
+    d.skips.push_back({line_no, 0, "", why, "row"});
+    ++d.skipped_malformed;
+    return;
+  }
+  double v[kNumCols];
+  bool input_missing = false, input_malformed = false, channel_malformed = false;
+  bool any_channel = false;  // a measured value is left
+  std::vector<Skip> channel_skips;
+  for (int c = 0; c < kNumCols; ++c) {
+    v[c] = std::nan("");
+    if (idx[c] < 0) continue;
+    const std::string& text = cells[static_cast<std::size_t>(idx[c])];
+    const Cell k = parse_cell(text, v[c]);
+    if (k == Cell::ok) {
+      v[c] *= spec[c].factor;
+      any_channel = any_channel || is_channel(c);
+      continue;
+    }
+    v[c] = std::nan("");
+    const std::string why =
+        k == Cell::missing ? "missing value \"" + text + "\"" : "\"" + text + "\" is not a number";
+    if (k == Cell::malformed && strict_rows) {
+      throw std::runtime_error(at(idx[c] + 1) + ": column '" + spec[c].name + "' (" + kColNames[c] +
+                               "): " + why + " (--strict-rows)");
+    }
+    const bool malformed = k == Cell::malformed;
+    if (is_channel(c)) {
+      channel_skips.push_back({line_no, idx[c] + 1, spec[c].name, why, kColNames[c]});
+      channel_malformed = channel_malformed || malformed;
+    } else {
+      d.skips.push_back({line_no, idx[c] + 1, spec[c].name, why, "row"});
+      (malformed ? input_malformed : input_missing) = true;
+    }
+  }
+  const bool inputs_bad = input_missing || input_malformed;
+  const bool fz_bad = !inputs_bad && !(v[kFz] > 0.0);
+  const bool row_dropped = inputs_bad || fz_bad || !any_channel;
+  if (row_dropped) {
+    for (Skip& sk : channel_skips) sk.dropped = "row";
+  }
+  d.skips.insert(d.skips.end(), channel_skips.begin(), channel_skips.end());
+  if (fz_bad) {
+    d.skips.push_back({line_no, idx[kFz] + 1, spec[kFz].name, "Fz <= 0", "row"});
+    ++d.skipped_fz;
+    return;
+  }
+  if (row_dropped) {
+    const bool malformed = input_malformed || (!input_missing && channel_malformed);
+    ++(malformed ? d.skipped_malformed : d.skipped_nan);
+    return;
+  }
+  d.cells_dropped += channel_skips.size();
+  mf::MfMeasurement m;
+  m.in.Fz_N = v[kFz];
+  m.in.kappa = v[kKappa];
+  m.in.alpha_rad = v[kAlpha];
+  m.in.gamma_rad = d.has[kGamma] ? v[kGamma] : 0.0;
+  m.in.p_Pa = d.has[kP] ? v[kP] : 0.0;
+  m.in.Vx_mps = d.has[kVx] ? v[kVx] : 0.0;
+  m.Fx_N = v[kFx];
+  m.Fy_N = v[kFy];
+  m.Mz_Nm = v[kMz];
+  m.Mx_Nm = v[kMx];
+  d.rows.push_back(m);
+}
+
 Data read_data(const std::string& path, const std::vector<ColumnSpec>& spec,
-               const std::string& map_path) {
+               const std::string& map_path, bool strict_rows) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error(path + ": cannot read");
   std::string line;
@@ -199,56 +307,11 @@ Data read_data(const std::string& path, const std::vector<ColumnSpec>& spec,
   while (std::getline(in, line)) {
     ++line_no;
     if (line.find_first_not_of(" \t\r") == std::string::npos || line[0] == '#') continue;
-    const auto cells = split_csv(line);
-    if (cells.size() != header.size()) {
-      ++d.skipped_malformed;
-      continue;
-    }
-    double v[kNumCols];
-    bool bad = false, nan = false;
-    for (int c = 0; c < kNumCols; ++c) {
-      v[c] = std::nan("");
-      if (idx[c] < 0) continue;
-      const std::string& s = cells[idx[c]];
-      char* end = nullptr;
-      const double x = std::strtod(s.c_str(), &end);
-      if (s.empty() || end == s.c_str() || *end != '\0') {
-        // Empty or "nan"/"NaN" cells are missing values; other text is malformed.
-        if (s.empty() || s == "nan" || s == "NaN" || s == "NA") {
-          nan = true;
-        } else {
-          bad = true;
-        }
-        continue;
-      }
-      if (!std::isfinite(x)) nan = true;
-      v[c] = x * spec[c].factor;
-    }
-    if (bad) {
-      ++d.skipped_malformed;
-      continue;
-    }
-    if (nan) {
-      ++d.skipped_nan;
-      continue;
-    }
-    if (!(v[kFz] > 0.0)) {
-      ++d.skipped_fz;
-      continue;
-    }
-    mf::MfMeasurement m;
-    m.in.Fz_N = v[kFz];
-    m.in.kappa = v[kKappa];
-    m.in.alpha_rad = v[kAlpha];
-    m.in.gamma_rad = d.has[kGamma] ? v[kGamma] : 0.0;
-    m.in.p_Pa = d.has[kP] ? v[kP] : 0.0;
-    m.in.Vx_mps = d.has[kVx] ? v[kVx] : 0.0;
-    m.Fx_N = v[kFx];
-    m.Fy_N = v[kFy];
-    m.Mz_Nm = v[kMz];
-    m.Mx_Nm = v[kMx];
-    d.rows.push_back(m);
+    read_data_line(path, line_no, split_csv(line), header.size(), idx, spec, strict_rows, d);
   }
+  std::stable_sort(d.skips.begin(), d.skips.end(), [](const Skip& a, const Skip& b) {
+    return a.line != b.line ? a.line < b.line : a.column < b.column;
+  });
   if (d.rows.empty()) {
     throw std::runtime_error(path + ": no usable data rows (" + std::to_string(d.skipped()) +
                              " skipped)");
@@ -274,14 +337,51 @@ struct FitArgs {
   std::string data, version, start, out, report, columns;
   int max_iterations = 100;
   bool no_plots = false;
+  bool strict_rows = false;
 };
+
+constexpr std::size_t kSkipsOnStderr = 20;
+
+std::string skip_where(const std::string& path, const Skip& sk) {
+  std::string w = path + ":" + std::to_string(sk.line);
+  if (sk.column > 0) w += ":" + std::to_string(sk.column) + " (" + sk.name + ")";
+  return w;
+}
+
+// The first kSkipsOnStderr skipped cells and rows; all of them go to the report.
+void print_skips(const std::string& path, const Data& d, const std::string& report) {
+  const std::size_t n = std::min(d.skips.size(), kSkipsOnStderr);
+  for (std::size_t k = 0; k < n; ++k) {
+    const Skip& sk = d.skips[k];
+    std::cerr << "  skipped " << skip_where(path, sk) << ": " << sk.reason << "; "
+              << (sk.dropped == "row" ? "row dropped" : sk.dropped + " sample dropped") << "\n";
+  }
+  if (d.skips.size() > n) {
+    std::cerr << "  ... " << d.skips.size() - n << " more"
+              << (report.empty() ? " (--report DIR lists them all in fit_skipped.csv)"
+                                 : " (all in " + report + "/fit_skipped.csv)")
+              << "\n";
+  }
+}
+
+std::string skips_csv(const Data& d) {
+  std::string s = "line,column,name,reason,dropped\n";
+  for (const Skip& sk : d.skips) {
+    std::string reason = sk.reason;
+    for (char& ch : reason)
+      if (ch == '"') ch = '\'';  // the cell text carries no comma (it was split on them)
+    s += std::to_string(sk.line) + "," + std::to_string(sk.column) + "," + sk.name + "," + reason +
+         "," + sk.dropped + "\n";
+  }
+  return s;
+}
 
 int run_fit(const FitArgs& a) {
   const mf::MfVersion version = a.version == "52"   ? mf::MfVersion::mf52
                                 : a.version == "61" ? mf::MfVersion::mf61
                                                     : mf::MfVersion::mf62;
   const auto spec = read_column_map(a.columns);
-  Data d = read_data(a.data, spec, a.columns);
+  Data d = read_data(a.data, spec, a.columns, a.strict_rows);
   mf::MfParams start;
   if (!a.start.empty()) {
     start = mf::load_tir(a.start);
@@ -326,7 +426,9 @@ int run_fit(const FitArgs& a) {
   // Summary to stderr; full report in --report.
   std::cerr << "mf-fit: " << d.rows.size() << " rows (" << d.skipped()
             << " skipped: " << d.skipped_nan << " NaN, " << d.skipped_fz << " Fz <= 0, "
-            << d.skipped_malformed << " malformed)\n";
+            << d.skipped_malformed << " malformed; " << d.cells_dropped
+            << " channel samples dropped from kept rows)\n";
+  print_skips(a.data, d, a.report);
   for (const auto& gr : r.groups) {
     std::cerr << "  " << gr.name << ": " << gr.points << " points, " << gr.coefficients.size()
               << " coefficients, RMS " << g(gr.initial_rms, 4) << " -> " << g(gr.final_rms, 4)
@@ -365,10 +467,12 @@ int run_fit(const FitArgs& a) {
            g(gr.final_rms) + "," + std::to_string(gr.iterations) + "," + term + "\n";
     }
     write_text(a.report + "/fit_groups.csv", s);
-    s = "skipped_nan,skipped_fz,skipped_malformed,rows\n" + std::to_string(d.skipped_nan) + "," +
-        std::to_string(d.skipped_fz) + "," + std::to_string(d.skipped_malformed) + "," +
+    s = "skipped_nan,skipped_fz,skipped_malformed,cells_dropped,rows\n" +
+        std::to_string(d.skipped_nan) + "," + std::to_string(d.skipped_fz) + "," +
+        std::to_string(d.skipped_malformed) + "," + std::to_string(d.cells_dropped) + "," +
         std::to_string(d.rows.size()) + "\n";
     write_text(a.report + "/fit_rows.csv", s);
+    write_text(a.report + "/fit_skipped.csv", skips_csv(d));
     // Every row with the measured and the fitted values (plots).
     const mf::MfModel model(mf::without_ranges(r.params));
     s = "Fz_N,kappa,alpha_rad,gamma_rad,p_Pa,Vx_mps,Fx_N,Fy_N,Mz_Nm,Mx_Nm,Fx_fit_N,Fy_fit_N,"
@@ -408,8 +512,10 @@ void register_mf_fit_command(CLI::App& app, int& exit_code) {
       "Fit Magic Formula coefficients to measured steady-state forces (Ceres, Huber loss,\n"
       "bounds) in the groups Fx0, Fy0, Mz0, Mx, Fx, Fy and Mz combined; writes a complete\n"
       ".tir. Data columns as mf-eval names them (Fz_N, kappa, alpha_rad, gamma_rad, p_Pa,\n"
-      "Vx_mps; measured Fx_N, Fy_N, Mz_Nm, Mx_Nm, any subset); rows with NaN or Fz <= 0 are\n"
-      "skipped and counted. Exit status: 0 done, 2 bad input.");
+      "Vx_mps; measured Fx_N, Fy_N, Mz_Nm, Mx_Nm, any subset). A bad input cell or Fz <= 0\n"
+      "skips the row, a bad measured cell only that channel's sample; each is listed\n"
+      "(line, column, reason: the first 20 on stderr, all in --report). Exit status: 0\n"
+      "done, 2 bad input.");
   cmd->add_option("data", a->data, "Measured data CSV")->required()->check(CLI::ExistingFile);
   cmd->add_option("--version", a->version, "Magic Formula version of the fit: 61, 62 or 52")
       ->required()
@@ -426,6 +532,9 @@ void register_mf_fit_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--max-iterations", a->max_iterations, "Solver iterations per group")
       ->check(CLI::Range(1, 100000));
   cmd->add_flag("--no-plots", a->no_plots, "Write the CSV report only");
+  cmd->add_flag("--strict-rows", a->strict_rows,
+                "Refuse the data (exit 2, naming file:line:column) at the first malformed "
+                "cell or line instead of skipping it; empty and NaN cells stay missing values");
   cmd->callback([a, &exit_code]() {
     try {
       exit_code = run_fit(*a);

@@ -98,7 +98,7 @@ def plot_fit(report_dir):
 
 def plot_curves(csv_path, out_dir):
     """F_y(alpha), F_x(kappa), M_z(alpha) from an mf-curves CSV: one line per (tyre,
-    pressure, load); columns tyre, p_Pa, Fz_N, sweep and the mf-eval columns."""
+    pressure, load, fixed other slip); columns tyre, p_Pa, Fz_N, sweep and the mf-eval columns."""
     rows = read_csv(csv_path)
     os.makedirs(out_dir, exist_ok=True)
     pngs = []
@@ -107,9 +107,13 @@ def plot_curves(csv_path, out_dir):
         sel = [r for r in rows if r.get("sweep", sweep) == sweep]
         if not sel:
             continue
+        # The other slip's fixed value (mf-curves --kappa / --alpha lists) is part of
+        # the curve's key too.
+        other = "kappa" if sweep == "alpha" else "alpha_rad"
         curves = defaultdict(list)
         for r in sel:
-            curves[(r.get("tyre", ""), r["p_Pa"], r["Fz_N"])].append(r)
+            curves[(r.get("tyre", ""), r["p_Pa"], r["Fz_N"], r[other])].append(r)
+        several = len({k[3] for k in curves}) > 1
         for y, ylabel in ys:
             fig, ax = plt.subplots(figsize=(7, 4.5))
             # Colour: tyre and load; line style: pressure.
@@ -117,11 +121,15 @@ def plot_curves(csv_path, out_dir):
             pressures = sorted({k[1] for k in curves})
             styles = ["-", "--", ":", "-."]
             for key, pts in sorted(curves.items()):
-                tyre, p, fz = key
+                tyre, p, fz, fixed = key
                 i = tyre_load.index((tyre, fz))
                 ls = styles[pressures.index(p) % len(styles)]
+                label = f"{tyre} {p / 1e3:.0f} kPa {fz:.0f} N"
+                if several:
+                    label += f" {other} {fixed:g}"
+                    i = i * 7 + sorted({k[3] for k in curves}).index(fixed)
                 ax.plot([r[x] for r in pts], [r[y] for r in pts], ls, color=f"C{i % 10}",
-                        label=f"{tyre} {p / 1e3:.0f} kPa {fz:.0f} N")
+                        label=label)
             ax.set_xlabel("alpha (rad)" if sweep == "alpha" else "kappa (-)")
             ax.set_ylabel(ylabel)
             ax.grid(True, alpha=0.3)

@@ -266,21 +266,37 @@ def plot_slip_sweep(out_dir, dest, written):
 
 
 def plot_mf_curves(path, dest, written):
-    c, _ = read_table(path)
+    c, text = read_table(path)
     need(c, path, "Fz_N", "kappa", "alpha_rad", "gamma_rad", "Fx_N", "Fy_N", "Mz_Nm")
-    swept = [k for k in ("kappa", "alpha_rad", "gamma_rad") if np.ptp(c[k]) > 0]
+    # The sweep column names the swept input (the other slips may vary between curves:
+    # lists of fixed --kappa / --alpha); without it, the first input that varies.
+    by_name = {"kappa": "kappa", "alpha": "alpha_rad", "gamma": "gamma_rad"}
+    sweeps = list(dict.fromkeys(text.get("sweep", [])))
+    swept = [by_name[sweeps[0]]] if sweeps and sweeps[0] in by_name else [
+        k for k in ("kappa", "alpha_rad", "gamma_rad") if np.ptp(c[k]) > 0]
     if not swept:
         raise InputError(f"{path}: no swept input (kappa, alpha_rad, gamma_rad are constant)")
     s = swept[0]
+    if sweeps:
+        first = np.array([v == sweeps[0] for v in text["sweep"]])
+        c = {k: v[first] for k, v in c.items()}
+    fixed = [k for k in ("kappa", "alpha_rad") if k != s]
     xs = c[s] if s == "kappa" else np.degrees(c[s])
     xl = {"kappa": r"longitudinal slip $\kappa$ (-)", "alpha_rad": r"slip angle $\alpha$ (deg)",
           "gamma_rad": r"inclination $\gamma$ (deg)"}[s]
     fig, axes = plt.subplots(1, 3, figsize=(15, 5))
     for ax, (col, yl) in zip(axes, [("Fx_N", "$F_x$ (N)"), ("Fy_N", "$F_y$ (N)"),
                                     ("Mz_Nm", "$M_z$ (N m)")]):
-        for fz in dict.fromkeys(c["Fz_N"]):
-            sel = c["Fz_N"] == fz
-            ax.plot(xs[sel], c[col][sel], lw=1.2, label=f"$F_z$ = {fz:.0f} N")
+        curves = dict.fromkeys(zip(c["Fz_N"], *(c[k] for k in fixed)))
+        for key in curves:
+            sel = c["Fz_N"] == key[0]
+            for k, v in zip(fixed, key[1:]):
+                sel = sel & (c[k] == v)
+            label = f"$F_z$ = {key[0]:.0f} N"
+            for k, v in zip(fixed, key[1:]):
+                if np.ptp(c[k]) > 0:  # name the fixed slip only where it differs
+                    label += f", {k} = {v:g}"
+            ax.plot(xs[sel], c[col][sel], lw=1.2, label=label)
         ax.set_xlabel(xl)
         ax.set_ylabel(yl)
         ax.grid(True, alpha=0.3)

@@ -1,4 +1,4 @@
-// The operating-point CSV of `beamtire mf-eval --tir FILE --input CSV --output OUT`,
+// The operating-point CSV of `beamtire mf-eval --tir FILE --input CSV --out OUT`,
 // run in process on the MF 6.1 example file.
 #include "tests/fuzz/fuzz_support.h"
 
@@ -9,6 +9,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string csv = bt::fuzz::write_scratch("points.csv", bt::fuzz::as_text(data, size));
   bt::fuzz::run_program({"mf-eval", "--tir",
                          bt::fuzz::examples_dir() + "/tir/MagicFormula61_Parameters.tir", "--input",
-                         csv, "--output", bt::fuzz::scratch_dir() + "/out.csv"});
+                         csv, "--out", bt::fuzz::scratch_dir() + "/out.csv"});
   return 0;
 }

@@ -10,6 +10,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -61,7 +63,7 @@ class MfCli : public ::testing::Test {
 TEST_F(MfCli, EvaluatesTheExampleGrid) {
   const fs::path out = dir_ / "out.csv";
   const CliResult r = run("mf-eval " + tir_ + " --input " + src_dir() +
-                          "/examples/mf_grid.csv --output " + out.string());
+                          "/examples/mf_grid.csv --out " + out.string());
   ASSERT_EQ(r.status, 0) << r.err;
   const auto rows = read_csv(out);
   ASSERT_EQ(rows.size(), 29u);  // header + 28 points
@@ -156,7 +158,7 @@ TEST_F(MfCli, EvaluatesTheThesisTireFile) {
   const std::string tire = src_dir() + "/examples/thesis_205_60R15.tire";
   const fs::path out = dir_ / "tire.csv";
   const CliResult r = run("mf-eval " + tire + " --input " + src_dir() +
-                          "/examples/mf_grid.csv --output " + out.string());
+                          "/examples/mf_grid.csv --out " + out.string());
   ASSERT_EQ(r.status, 0) << r.err;
   const auto rows = read_csv(out);
   ASSERT_EQ(rows.size(), 29u);
@@ -259,6 +261,56 @@ TEST_F(MfCli, CurvesCompareSeveralTyresAndPressures) {
   EXPECT_NE(rows[1][9], rows[1 + 2 * 2 * 5][9]);
   EXPECT_EQ(rows[1][6], "200000");
   EXPECT_EQ(rows[1 + 2 * 2 * 5][6], "240000");
+}
+
+// Combined slip in one call: lists of fixed kappa (for the alpha sweep) and alpha (for
+// the kappa sweep) give one curve per value, each point equal to the library's
+// evaluation at that (kappa, alpha); --out names the file (--output is the same).
+TEST_F(MfCli, CurvesTakeListsOfFixedSlips) {
+  const fs::path out = dir_ / "combined.csv";
+  const CliResult r = run("mf-curves " + tir_ +
+                          " --sweep alpha,kappa --kappa -0.1,0,0.1 --alpha 0,0.05 --fz 4000 "
+                          "--from -0.2 --to 0.2 -n 9 --out " +
+                          out.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("5 curves x 9 points"), std::string::npos) << r.err;
+  const auto rows = read_csv(out);
+  ASSERT_EQ(rows.size(), 1u + (3 + 2) * 9);
+  const MfModel m(load_tir(tir_));
+  std::map<std::string, std::set<std::string>> fixed;  // sweep -> fixed other slip values
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    const auto& c = rows[i];
+    const std::string sweep = c[31];
+    fixed[sweep].insert(sweep == "alpha" ? c[1] : c[2]);
+    // The curve's fixed value is constant over its 9 points.
+    const std::size_t first = 1 + (i - 1) / 9 * 9;
+    EXPECT_EQ(sweep == "alpha" ? c[1] : c[2], sweep == "alpha" ? rows[first][1] : rows[first][2]);
+    MfInput in;
+    in.Fz_N = std::stod(c[0]);
+    in.kappa = std::stod(c[1]);
+    in.alpha_rad = std::stod(c[2]);
+    in.Vx_mps = std::stod(c[5]);
+    in.p_Pa = std::stod(c[6]);
+    const MfOutput o = m.evaluate(in);
+    EXPECT_NEAR(std::stod(c[8]), o.Fx_N, 1e-6 * (1.0 + std::abs(o.Fx_N))) << i;
+    EXPECT_NEAR(std::stod(c[9]), o.Fy_N, 1e-6 * (1.0 + std::abs(o.Fy_N))) << i;
+  }
+  EXPECT_EQ(fixed["alpha"], (std::set<std::string>{"-0.1", "0", "0.1"}));
+  EXPECT_EQ(fixed["kappa"], (std::set<std::string>{"0", "0.05"}));
+  // Combined slip: at kappa = 0.1 the side force at alpha = 0.2 is smaller than at
+  // kappa = 0 (the friction ellipse), so the curves really differ.
+  auto fy_at = [&](const std::string& kappa) {
+    for (std::size_t i = 1; i < rows.size(); ++i) {
+      if (rows[i][31] == "alpha" && rows[i][1] == kappa && rows[i][2] == "0.2")
+        return std::stod(rows[i][9]);
+    }
+    return std::nan("");
+  };
+  EXPECT_LT(std::abs(fy_at("0.1")), std::abs(fy_at("0")));
+  // A non-finite fixed value is refused.
+  const CliResult bad = run("mf-curves " + tir_ + " --kappa 0,nan --out " + out.string());
+  EXPECT_NE(bad.status, 0) << bad.err;
+  EXPECT_NE(bad.err.find("--kappa"), std::string::npos) << bad.err;
 }
 
 }  // namespace

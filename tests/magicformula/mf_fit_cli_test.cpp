@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -89,9 +90,25 @@ TEST_F(MfFitCli, MappedColumnsBadRowsAndReport) {
                            (dir / "map.toml").string() + " --report " + (dir / "rep").string();
   const CliResult r = run("mf-fit " + args);
   ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_NE(r.err.find("4 skipped: 2 NaN, 1 Fz <= 0, 1 malformed"), std::string::npos) << r.err;
+  // The empty side-force cell drops that sample only: its row still gives M_z.
+  EXPECT_NE(r.err.find("3 skipped: 1 NaN, 1 Fz <= 0, 1 malformed; 1 channel samples dropped"),
+            std::string::npos)
+      << r.err;
   EXPECT_EQ(slurp(dir / "rep" / "fit_rows.csv"),
-            "skipped_nan,skipped_fz,skipped_malformed,rows\n2,1,1,75\n");
+            "skipped_nan,skipped_fz,skipped_malformed,cells_dropped,rows\n1,1,1,1,76\n");
+  // Each is located: line, column (number and the file's header name), reason.
+  for (const char* where : {"rig.csv:77:1 (FZ): missing value \"nan\"; row dropped",
+                            "rig.csv:78:7 (FY): missing value \"\"; Fy_N sample dropped",
+                            "rig.csv:79:1 (FZ): Fz <= 0; row dropped",
+                            "rig.csv:80:2 (SA): \"abc\" is not a number; row dropped"}) {
+    EXPECT_NE(r.err.find(where), std::string::npos) << where << "\n" << r.err;
+  }
+  EXPECT_EQ(slurp(dir / "rep" / "fit_skipped.csv"),
+            "line,column,name,reason,dropped\n"
+            "77,1,FZ,missing value 'nan',row\n"
+            "78,7,FY,missing value '',Fy_N\n"
+            "79,1,FZ,Fz <= 0,row\n"
+            "80,2,SA,'abc' is not a number,row\n");
   const std::string errs = slurp(dir / "rep" / "fit_errors.csv");
   EXPECT_NE(errs.find("Fy_N,3000,25,"), std::string::npos) << errs;
   EXPECT_NE(errs.find("Mz_Nm,9000,25,"), std::string::npos) << errs;
@@ -110,6 +127,58 @@ TEST_F(MfFitCli, MappedColumnsBadRowsAndReport) {
     EXPECT_NEAR(b.evaluate_forces(in).Fy_N, ref, 0.01 * 6000.0) << deg;
   }
   EXPECT_NEAR(fit.ALPMAX, 12.0 * std::numbers::pi / 180.0, 1e-12);  // data range
+}
+
+// --strict-rows: the first malformed cell is an error naming file:line:column, and
+// nothing is written.
+TEST_F(MfFitCli, StrictRowsRefusesAMalformedCell) {
+  const CliResult r = run("mf-fit " + (dir / "rig.csv").string() + " --version 61 --out " +
+                          (dir / "fit.tir").string() + " --columns " + (dir / "map.toml").string() +
+                          " --strict-rows");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("rig.csv:80:2: column 'SA' (alpha_rad): \"abc\" is not a number"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(dir / "fit.tir"));
+  // A line with the wrong number of fields is malformed too.
+  {
+    std::ofstream f(dir / "ragged.csv");
+    f << "Fz_N,kappa,alpha_rad,Fy_N\n4000,0,0.1,-2000\n4000,0\n";
+  }
+  const CliResult rr = run("mf-fit " + (dir / "ragged.csv").string() + " --version 61 --out " +
+                           (dir / "fit.tir").string() + " --strict-rows");
+  EXPECT_EQ(rr.status, 2);
+  EXPECT_NE(rr.err.find("ragged.csv:3: 2 fields, the header has 4 (--strict-rows)"),
+            std::string::npos)
+      << rr.err;
+}
+
+// Many bad rows: the first 20 on stderr, then how many more and where all of them are.
+TEST_F(MfFitCli, SkippedRowsBeyondTwentyAreCountedAndAllReported) {
+  {
+    std::ifstream in(dir / "rig.csv");
+    std::ofstream f(dir / "many.csv");
+    f << in.rdbuf();
+    for (int k = 0; k < 21; ++k) f << "5000,1,0,0,260000,16.7,x,y\n";  // both channels bad
+  }
+  const CliResult r =
+      run("mf-fit " + (dir / "many.csv").string() +
+          " --version 61 --max-iterations 5 --no-plots --out " + (dir / "fit.tir").string() +
+          " --columns " + (dir / "map.toml").string() + " --report " + (dir / "rep").string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::size_t listed = 0;
+  for (std::size_t p = r.err.find("  skipped "); p != std::string::npos;
+       p = r.err.find("  skipped ", p + 1)) {
+    ++listed;
+  }
+  EXPECT_EQ(listed, 20u) << r.err;
+  // 4 from rig.csv and 2 cells in each of the 21 rows.
+  EXPECT_NE(r.err.find("... 26 more (all in " + (dir / "rep").string() + "/fit_skipped.csv)"),
+            std::string::npos)
+      << r.err;
+  const std::string all = slurp(dir / "rep" / "fit_skipped.csv");
+  EXPECT_EQ(static_cast<std::size_t>(std::count(all.begin(), all.end(), '\n')), 1u + 4 + 42);
+  EXPECT_NE(all.find("101,8,MZ,'y' is not a number,row\n"), std::string::npos) << all;
 }
 
 TEST_F(MfFitCli, MissingColumnIsRefused) {

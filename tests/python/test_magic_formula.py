@@ -21,7 +21,7 @@ def printed(v):
 def test_vectorised_call_equals_mf_eval(tyre, source_dir, run_program, tmp_path):
     tir = source_dir / "examples" / tyre
     grid = source_dir / "examples" / "mf_grid.csv"
-    run_program("mf-eval", tir, "--input", grid, "--output", tmp_path / "mf.csv")
+    run_program("mf-eval", tir, "--input", grid, "--out", tmp_path / "mf.csv")
     header, rows = read_csv_text(tmp_path / "mf.csv")
     assert header == beamtire.MagicFormula.columns
     _, grid_rows = read_csv_text(grid)
