@@ -30,6 +30,7 @@ add_library(bt_engine
   sweep_case.cpp
   sweep_run.cpp
   cli_sweep.cpp
+  interrupt.cpp
 )
 target_link_libraries(bt_engine PUBLIC bt_options bt_integrators bt_contact bt_terrain
                       bt_beamtire bt_magicformula bt_mf_fit tomlplusplus::tomlplusplus CLI11::CLI11

@@ -6,6 +6,7 @@
 
 #include "engine/cli_commands.h"
 #include "engine/default_scenario.h"
+#include "engine/interrupt.h"
 #include "engine/run.h"
 #include "engine/scenario_reader.h"
 #include "engine/simulation.h"
@@ -48,6 +49,7 @@ int run_command(const RunArgs& a) {
       write_toml(std::cout, doc.resolved());
       return 0;
     }
+    install_interrupt_handler();
     return run_scenario(doc, opt, std::cout, std::cerr).exit_code;
   } catch (const std::exception& e) {
     // Syntax errors, a missing file, a malformed --set (and, with --print-scenario, any
@@ -68,7 +70,8 @@ CLI::App* register_run_command(CLI::App& app, int& exit_code) {
           "Writes OUT/hub.csv, OUT/run.json and OUT/scenario.toml (the resolved scenario);\n"
           "with [output] elements = true OUT/elements.csv, with vtk = true OUT/run.pvd and\n"
           "OUT/vtk/ (ParaView). Plots: beamtire plot OUT.\n"
-          "Exit status: 0 done, 1 the run failed (non-finite state, Newton failure), 2 bad input.");
+          "Exit status: 0 done, 1 the run failed (non-finite state, Newton failure), 2 bad input,\n"
+          "130 interrupted (Ctrl-C: outputs left as .partial, run.json status \"interrupted\").");
   run->add_option("scenario", args->scenario, "Scenario file (TOML)");
   run->add_option("--out,-o", args->out_dir, "Output directory (default: [output] dir)");
   run->add_option("--set,-s", args->sets,

@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "engine/cli_commands.h"
+#include "engine/interrupt.h"
 #include "engine/sweep_run.h"
 #ifdef BT_HAVE_MPI
 #include "engine/sweep_mpi.h"
@@ -34,7 +35,7 @@ void register_sweep_command(CLI::App& app, int& exit_code) {
       "Run every case of a sweep file (axes product or cases CSV) into DIR/case_NNNN/ and\n"
       "write DIR/sweep.csv, one row per case. Under `mpirun -n P` the cases are shared out\n"
       "over the ranks. Exit status: 0 all cases completed, 1 some failed, 2 bad input\n"
-      "(nothing run).");
+      "(nothing run), 130 interrupted (Ctrl-C; --resume continues).");
   cmd->add_option("sweep", opt->sweep_file, "Sweep file (TOML with a [sweep] section)")->required();
   cmd->add_option("--out,-o", opt->out_dir, "Output directory of the sweep")->required();
   cmd->add_option("--jobs,-j", opt->jobs, "Cases run at once on this machine (default 1)")
@@ -51,6 +52,7 @@ void register_sweep_command(CLI::App& app, int& exit_code) {
   cmd->add_flag("--no-progress", *no_progress, "No progress bar even on a terminal");
   cmd->callback([opt, no_progress, &exit_code]() {
     opt->progress = !*no_progress && isatty(fileno(stderr)) == 1;
+    install_interrupt_handler();
 #ifdef BT_HAVE_MPI
     if (sweep_mpi_launched()) {
       exit_code = run_sweep_mpi(*opt, std::cout, std::cerr);

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/interrupt.h"
 #include "engine/outputs.h"
 #include "engine/progress.h"
 #include "engine/simulation.h"
@@ -175,7 +176,9 @@ toml::table run_json(const RunRecord& r) {
   toml::table t;
   t.insert("program", "beamtire");
   t.insert("version", BT_VERSION);
-  t.insert("status", res.exit_code == 0 ? "ok" : "failed");
+  t.insert("status", res.exit_code == 0                      ? "ok"
+                     : res.exit_code == kInterruptedExitCode ? "interrupted"
+                                                             : "failed");
   t.insert("exit_code", res.exit_code);
   if (!res.error.empty()) t.insert("error", res.error);
   t.insert("scenario_file", r.opt->scenario_label);
@@ -292,7 +295,9 @@ OutputWriters open_outputs(const fs::path& dir, const Simulation& sim) {
 }
 
 // Step 3: step 0 written, then every step solved and written at its output rates.
-void run_steps(Simulation& sim, OutputWriters& w, ProgressBar& bar, RunRecord& rec) {
+// Returns false when interrupted (Ctrl-C): checked before each step, so the outputs hold
+// every step solved.
+bool run_steps(Simulation& sim, OutputWriters& w, ProgressBar& bar, RunRecord& rec) {
   const OutputParams& op = sim.output_params();
   const double eps_t = 1e-9 * sim.scenario().dt_s;
   auto element_step = [&](long n, double t) {
@@ -304,6 +309,7 @@ void run_steps(Simulation& sim, OutputWriters& w, ProgressBar& bar, RunRecord& r
   if (element_step(0, 0.0)) w.elements->rows(0, 0.0);
   if (w.vtk) w.vtk->write_step(sim);
   while (!sim.done()) {
+    if (interrupt_requested()) return false;
     sim.step();
     track_peaks(rec.res->peaks, sim.tyre_output());
     const long n = sim.step_index();
@@ -317,6 +323,29 @@ void run_steps(Simulation& sim, OutputWriters& w, ProgressBar& bar, RunRecord& r
     rec.output_s += std::chrono::duration<double>(Clock::now() - to).count();
     bar.update(n, sim.t());
   }
+  return true;
+}
+
+// An interrupted run keeps the .partial rule of a failed one: the streamed files stay
+// <name>.partial (closed with every row written so far), run.json says "interrupted".
+void record_interrupt(const fs::path& dir, const Simulation& sim, const OutputWriters& w,
+                      RunRecord& rec, std::ostream& err) {
+  RunResult& res = *rec.res;
+  res.exit_code = kInterruptedExitCode;
+  res.steps = sim.step_index();
+  res.simulated_s = sim.t();
+  std::ostringstream what;
+  what << "interrupted at t = " << sim.t() << " s (step " << sim.step_index() << " of "
+       << sim.total_steps() << ")";
+  res.error = what.str();
+  res.wall_s = rec.wall();
+  err << "beamtire: " << res.error << "; partial outputs left as " << (dir / kHubCsv).string()
+      << ".partial"
+      << (w.vtk ? std::string(" (VTK steps written: ") + kRunPvd + ".partial)" : std::string())
+      << "; status in " << (dir / kRunJson).string() << "\n";
+  rec.outputs = toml::array{};
+  rec.written.clear();
+  try_write_run_json(dir, rec);
 }
 
 // Step 4: the streamed files renamed into place, then the rut, the resolved scenario
@@ -387,7 +416,11 @@ RunResult run_scenario(ScenarioDocument& doc, const RunOptions& opt, std::ostrea
 
   ProgressBar bar(opt.progress, sim->total_steps(), sim->scenario().duration_s);
   try {
-    run_steps(*sim, writers, bar, rec);
+    if (!run_steps(*sim, writers, bar, rec)) {
+      bar.finish();
+      record_interrupt(dir, *sim, writers, rec, err);
+      return res;
+    }
     bar.finish();
     res.steps = sim->step_index();
     res.simulated_s = sim->t();

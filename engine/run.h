@@ -27,7 +27,7 @@ struct RunPeaks {
 };
 
 struct RunResult {
-  int exit_code = 0;  // 0 ok, 1 the run failed, 2 bad input
+  int exit_code = 0;  // 0 ok, 1 the run failed, 2 bad input, 130 interrupted (Ctrl-C)
   std::string error;  // empty when ok
   std::string out_dir;
   long steps = 0;

@@ -86,6 +86,47 @@ std::pair<std::optional<double>, std::optional<double>> sinkage(const fs::path& 
   return {sum / static_cast<double>(n), last};
 }
 
+// The dotted keys where two resolved scenarios differ, with both values as JSON text
+// ("(absent)" where a side lacks the key), in key order.
+struct KeyDifference {
+  std::string key, recorded, now;
+};
+void collect_differences(const json& recorded, const json& now, const std::string& path,
+                         std::vector<KeyDifference>& out) {
+  if (recorded == now) return;
+  if (recorded.is_object() && now.is_object()) {
+    std::vector<std::string> keys;
+    for (const auto& [k, v] : recorded.items()) keys.push_back(k);
+    for (const auto& [k, v] : now.items()) {
+      if (!recorded.contains(k)) keys.push_back(k);
+    }
+    for (const std::string& k : keys) {
+      const std::string sub = path.empty() ? k : path + "." + k;
+      if (!recorded.contains(k)) {
+        out.push_back({sub, "(absent)", now[k].dump()});
+      } else if (!now.contains(k)) {
+        out.push_back({sub, recorded[k].dump(), "(absent)"});
+      } else {
+        collect_differences(recorded[k], now[k], sub, out);
+      }
+    }
+    return;
+  }
+  out.push_back({path.empty() ? "scenario" : path, recorded.dump(), now.dump()});
+}
+
+// "key 'a' was 1, is now 2; key 'b' ..." for the first few differences.
+std::string describe_differences(const std::vector<KeyDifference>& diffs) {
+  constexpr std::size_t kShown = 5;
+  std::string s;
+  for (std::size_t k = 0; k < diffs.size() && k < kShown; ++k) {
+    s += (k == 0 ? "" : "; ") + std::string("key '") + diffs[k].key + "' was " + diffs[k].recorded +
+         ", is now " + diffs[k].now;
+  }
+  if (diffs.size() > kShown) s += "; and " + std::to_string(diffs.size() - kShown) + " more";
+  return s;
+}
+
 }  // namespace
 
 const std::vector<std::string>& sweep_result_columns() {
@@ -192,10 +233,14 @@ bool sweep_case_completed(const ScenarioDocument& base, const SweepSpec& spec, c
   std::ostringstream s;
   write_json(s, doc.resolved());
   const std::optional<json> j = read_json(fs::path(case_dir) / kRunJson);
-  if (!j->contains("scenario") || (*j)["scenario"] != json::parse(s.str())) {
+  const json now = json::parse(s.str());
+  const json recorded = j->contains("scenario") ? (*j)["scenario"] : json::object();
+  std::vector<KeyDifference> diffs;
+  collect_differences(recorded, now, "", diffs);
+  if (!diffs.empty()) {
     throw ScenarioError(case_dir + "/" + kRunJson + ": case " + std::to_string(c.index) +
-                        " was run with a different scenario than the sweep file gives now; "
-                        "sweep into a new --out directory");
+                        " was run with a different scenario than the sweep file gives now: " +
+                        describe_differences(diffs) + "; sweep into a new --out directory");
   }
   return true;
 }

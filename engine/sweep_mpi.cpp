@@ -11,6 +11,8 @@
 #include <ostream>
 #include <thread>
 
+#include "engine/interrupt.h"
+
 namespace bt::engine {
 namespace {
 
@@ -87,6 +89,8 @@ void dispatcher_loop(SweepPlan& plan, int ranks, bool own_worker, int threads,
   std::size_t next = 0;
   auto take = [&]() {
     const std::lock_guard<std::mutex> lock(m);
+    // After Ctrl-C (rank 0's SIGINT handler) every request gets "stop".
+    if (interrupt_requested()) return -1;
     return next < plan.todo.size() ? plan.todo[next++] : -1;
   };
   auto store = [&](SweepRow row) {

@@ -10,6 +10,7 @@
 #include <ostream>
 #include <thread>
 
+#include "engine/interrupt.h"
 #include "engine/outputs.h"
 
 namespace bt::engine {
@@ -135,8 +136,36 @@ void SweepProgress::finish() {
   }
 }
 
+int finish_interrupted_sweep(const SweepPlan& plan, std::ostream& err) {
+  const int n = static_cast<int>(plan.spec.cases.size());
+  // The rows so far as sweep.csv.partial (an incomplete sweep has no sweep.csv).
+  PartialFile f((fs::path(plan.out_dir) / "sweep.csv").string());
+  f.write(sweep_csv_header(plan.spec) + "\n");
+  int completed = 0;
+  for (int i = 0; i < n; ++i) {
+    const std::optional<SweepRow>& row = plan.rows[static_cast<std::size_t>(i)];
+    SweepRow r;
+    if (row) {
+      r = *row;
+    } else {
+      r.index = i;
+      r.message = "not run (interrupted)";
+      r.results.assign(sweep_result_columns().size(), std::nullopt);
+    }
+    completed += r.completed ? 1 : 0;
+    f.write(sweep_csv_line(plan.spec, r) + "\n");
+  }
+  err << "beamtire sweep: interrupted: " << completed << " of " << n << " cases complete";
+  if (plan.resumed > 0) err << " (" << plan.resumed << " of them from earlier)";
+  err << "; rows so far in " << f.path() << ".partial\n"
+      << "beamtire sweep: continue with: beamtire sweep " << plan.spec.file << " --out "
+      << plan.out_dir << " --resume\n";
+  return kInterruptedExitCode;
+}
+
 int finish_sweep(const SweepPlan& plan, double wall_s, int workers, int threads, std::ostream& out,
                  std::ostream& err) {
+  if (interrupt_requested()) return finish_interrupted_sweep(plan, err);
   const int n = static_cast<int>(plan.spec.cases.size());
   PartialFile f((fs::path(plan.out_dir) / "sweep.csv").string());
   f.write(sweep_csv_header(plan.spec) + "\n");
@@ -187,7 +216,8 @@ int run_sweep_local(const SweepOptions& opt, std::ostream& out, std::ostream& er
   std::atomic<int> next{0};
   std::mutex m;
   auto work = [&](int job) {
-    for (int k = next++; k < todo; k = next++) {
+    // No new case after Ctrl-C; the running ones stop at their next step.
+    for (int k = next++; k < todo && !interrupt_requested(); k = next++) {
       const int i = plan.todo[static_cast<std::size_t>(k)];
       SweepRow row = run_planned_case_or_fail(plan, i, threads, "job " + std::to_string(job));
       const std::lock_guard<std::mutex> lock(m);

@@ -59,9 +59,13 @@ class SweepProgress {
 };
 
 // Writes DIR/sweep.csv (via .partial), prints the summary; returns the exit status:
-// 0 all cases completed, 1 some failed.
+// 0 all cases completed, 1 some failed. After Ctrl-C: finish_interrupted_sweep.
 int finish_sweep(const SweepPlan& plan, double wall_s, int workers, int threads, std::ostream& out,
                  std::ostream& err);
+
+// After Ctrl-C: the rows so far left as DIR/sweep.csv.partial, the count of complete
+// cases and the --resume command on `err`; returns 130.
+int finish_interrupted_sweep(const SweepPlan& plan, std::ostream& err);
 
 // The local form: opt.jobs workers in this process. Returns the exit status (2 bad
 // input).

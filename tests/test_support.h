@@ -3,14 +3,17 @@
 // the test executables that run it (bt_add_test(... RUNS_PROGRAM) in tests/CMakeLists.txt).
 #pragma once
 
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace bt::test {
 
@@ -78,6 +81,55 @@ inline CliResult run_beamtire(const std::string& args, const std::filesystem::pa
   r.status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
   r.out = slurp(out);
   r.err = slurp(err);
+  return r;
+}
+
+// Ctrl-C tests: the program started as a child (stdout and stderr into `log`), then
+// interrupted once `ready` holds. Polls a bounded number of times (no clock read).
+struct Interrupted {
+  bool ready = false;  // `ready` held before the polls ran out (SIGINT was sent)
+  bool ended = false;  // the child ended after SIGINT (else it was killed)
+  int status = -1;     // exit status, -1 when not exited normally
+  std::string log;     // its stdout and stderr
+};
+
+template <class Ready>
+Interrupted interrupt_beamtire(const std::vector<std::string>& args,
+                               const std::filesystem::path& log, Ready ready) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    std::freopen(log.c_str(), "w", stdout);
+    std::freopen(log.c_str(), "a", stderr);
+    std::vector<char*> argv;
+    const std::string exe = beamtire_exe();
+    argv.push_back(const_cast<char*>(exe.c_str()));
+    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    execv(exe.c_str(), argv.data());
+    _exit(127);
+  }
+  Interrupted r;
+  int status = 0;
+  bool reaped = false;
+  for (int k = 0; k < 12000 && !r.ready && !reaped; ++k) {
+    reaped = waitpid(pid, &status, WNOHANG) == pid;  // ended on its own: not ready
+    r.ready = !reaped && ready();
+    if (!r.ready && !reaped) usleep(5000);
+  }
+  if (r.ready) {
+    kill(pid, SIGINT);
+    for (int k = 0; k < 12000 && !reaped; ++k) {
+      reaped = waitpid(pid, &status, WNOHANG) == pid;
+      if (!reaped) usleep(5000);
+    }
+    r.ended = reaped;
+  }
+  if (!reaped) {
+    kill(pid, SIGKILL);
+    waitpid(pid, &status, 0);
+  }
+  r.status = r.ended && WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.log = slurp(log);
   return r;
 }
 #endif

@@ -79,6 +79,42 @@ TEST(Cli, BadScenarioExitsNonZeroAndWritesNoHubCsv) {
   fs::remove_all(d);
 }
 
+bool non_empty(const fs::path& p) {
+  std::error_code ec;
+  return fs::file_size(p, ec) > 0 && !ec;
+}
+
+// Ctrl-C of a long run: a message on stderr, exit status 130, run.json with status
+// "interrupted", and the streamed hub.csv left as hub.csv.partial (never renamed to
+// look complete), holding the rows written up to the interrupt.
+TEST(Cli, InterruptedRunSaysSoAndRecordsIt) {
+  const fs::path d = temp_dir("sigint");
+  const fs::path out = d / "out";
+  // 1e8 steps of the spring drop: far longer than the polls below would wait.
+  const bt::test::Interrupted r = bt::test::interrupt_beamtire(
+      {"run", source_path("examples/spring_drop.toml"), "--out", out.string(), "--threads", "1",
+       "--set", "scenario.duration_s=100000", "--set", "output.every_n_steps=10"},
+      d / "log.txt", [&]() { return non_empty(out / "hub.csv.partial"); });
+  ASSERT_TRUE(r.ready) << r.log;
+  ASSERT_TRUE(r.ended) << "did not end after SIGINT\n" << r.log;
+  EXPECT_EQ(r.status, 130) << r.log;
+  EXPECT_NE(r.log.find("beamtire: interrupted at t = "), std::string::npos) << r.log;
+  EXPECT_NE(r.log.find("hub.csv.partial"), std::string::npos) << r.log;
+  const std::string json = slurp(out / "run.json");
+  EXPECT_NE(json.find("\"status\": \"interrupted\""), std::string::npos) << json;
+  EXPECT_NE(json.find("\"exit_code\": 130"), std::string::npos) << json;
+  EXPECT_FALSE(fs::exists(out / "hub.csv"));
+  EXPECT_FALSE(fs::exists(out / "scenario.toml"));
+  // The partial file is whole rows of the header's columns, from t = 0 on.
+  std::ifstream hub(out / "hub.csv.partial");
+  std::string header, first;
+  ASSERT_TRUE(std::getline(hub, header));
+  ASSERT_TRUE(std::getline(hub, first));
+  EXPECT_EQ(header.rfind("step,t_s,", 0), 0u) << header;
+  EXPECT_EQ(first.rfind("0,0,", 0), 0u) << first;
+  fs::remove_all(d);
+}
+
 TEST(Cli, BuiltInDefaultIsTheExampleFile) {
   const fs::path d = temp_dir("default");
   const std::string fast = " --set scenario.duration_s=0.01";

@@ -108,8 +108,7 @@ Table read_table(const fs::path& p) {
 }
 
 // A 3 x 3 sweep of the beam tyre pull (examples/pull.toml), shortened to 0.1 s.
-fs::path pull_sweep(const fs::path& d,
-                    const std::string& mu_values = "[0.3, 0.4, 0.5]") {
+fs::path pull_sweep(const fs::path& d, const std::string& mu_values = "[0.3, 0.4, 0.5]") {
   write(d / "sweep.toml", "[sweep]\nbase = \"" + source_path("examples/pull.toml") +
                               "\"\n"
                               "[[sweep.axis]]\nkey = \"rig.x.velocity_mps\"\n"
@@ -269,6 +268,51 @@ TEST(Sweep, ResumeRerunsExactlyTheDeletedCases) {
                 d, &err),
             2);
   EXPECT_NE(err.find("different scenario"), std::string::npos) << err;
+  // The refusal names the key that differs and both values.
+  EXPECT_NE(err.find("key 'scenario.duration_s' was 0.1, is now 0.2"), std::string::npos) << err;
+}
+
+// Ctrl-C of a sweep: the case running stops (its run.json says "interrupted"), no new
+// case starts, stderr counts the complete cases and names --resume, exit status 130,
+// and the rows so far are left as sweep.csv.partial (no sweep.csv posing as complete).
+TEST(Sweep, InterruptedSweepCountsCompleteCasesAndNamesResume) {
+  const fs::path d = temp_dir("sigint");
+  // Case 0 is short, case 1 far longer than the polls below would wait, case 2 short.
+  write(d / "sweep.toml", "[sweep]\nbase = \"" + source_path("examples/spring_drop.toml") +
+                              "\"\n[[sweep.axis]]\nkey = \"scenario.duration_s\"\n"
+                              "values = [0.1, 100000.0, 0.1]\n");
+  const fs::path out = d / "out";
+  const bt::test::Interrupted r = bt::test::interrupt_beamtire(
+      {"sweep", (d / "sweep.toml").string(), "--out", out.string(), "--jobs", "1", "--threads", "1",
+       "--set", "output.every_n_steps=10"},
+      d / "log.txt", [&]() {
+        std::error_code ec;
+        return fs::file_size(out / "case_0001" / "hub.csv.partial", ec) > 0 && !ec;
+      });
+  ASSERT_TRUE(r.ready) << r.log;
+  ASSERT_TRUE(r.ended) << "did not end after SIGINT\n" << r.log;
+  EXPECT_EQ(r.status, 130) << r.log;
+  EXPECT_NE(r.log.find("interrupted: 1 of 3 cases complete"), std::string::npos) << r.log;
+  EXPECT_NE(r.log.find("--resume"), std::string::npos) << r.log;
+  EXPECT_NE(slurp(out / "case_0000" / "run.json").find("\"status\": \"ok\""), std::string::npos);
+  EXPECT_NE(slurp(out / "case_0001" / "run.json").find("\"status\": \"interrupted\""),
+            std::string::npos);
+  EXPECT_FALSE(fs::exists(out / "case_0002"));
+  EXPECT_FALSE(fs::exists(out / "sweep.csv"));
+  const Table t = read_table(out / "sweep.csv.partial");
+  ASSERT_EQ(t.rows.size(), 3u);
+  EXPECT_EQ(t.at(0, "status"), "completed");
+  EXPECT_NE(t.at(1, "message").find("interrupted at t = "), std::string::npos);
+  EXPECT_EQ(t.at(2, "message"), "not run (interrupted)");
+  // --resume keeps the complete case and would run the other two; a changed base is
+  // refused naming the key (here the interrupted case is not complete, so case 0 is
+  // the one compared).
+  std::string err;
+  EXPECT_EQ(run("sweep " + (d / "sweep.toml").string() + " --out " + out.string() +
+                    " --resume --set output.every_n_steps=20",
+                d, &err),
+            2);
+  EXPECT_NE(err.find("key 'output.every_n_steps' was 10, is now 20"), std::string::npos) << err;
 }
 
 struct BadCase {

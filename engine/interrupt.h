@@ -1,0 +1,21 @@
+// Ctrl-C (SIGINT) of `beamtire run` and `beamtire sweep`: the handler only sets a flag;
+// the run loop checks it between steps and the sweep between cases, so outputs are
+// closed and run.json records "status": "interrupted" instead of the process dying
+// mid-write. A second Ctrl-C ends the process at once (the default action is restored).
+#pragma once
+
+namespace bt::engine {
+
+// Exit status of an interrupted command, as shells report a process ended by SIGINT.
+inline constexpr int kInterruptedExitCode = 130;
+
+// Installs the SIGINT handler (the program's run and sweep commands; not the Python
+// module, whose interpreter has its own).
+void install_interrupt_handler();
+// True once SIGINT arrived (or request_interrupt() was called).
+bool interrupt_requested();
+// Sets and clears the flag without a signal (tests, and the MPI dispatcher).
+void request_interrupt();
+void clear_interrupt();
+
+}  // namespace bt::engine
