@@ -499,6 +499,58 @@ TEST(Sweep, MpiRankThatDiesLosesNoFinishedCase) {
   }
 }
 
+// Ctrl-C reaching every rank (as a launcher that forwards SIGINT delivers it): rank 0
+// hands out no further case, the running case stops, and rank 0 reports the complete
+// cases and --resume with exit status 130.
+TEST(Sweep, MpiSweepInterruptedOnEveryRank) {
+  const fs::path d = temp_dir("mpi_sigint");
+  // Four short cases and one far longer than the polls below would wait.
+  write(d / "sweep.toml", "[sweep]\nbase = \"" + source_path("examples/spring_drop.toml") +
+                              "\"\n[[sweep.axis]]\nkey = \"scenario.duration_s\"\n"
+                              "values = [0.1, 100000.0, 0.1, 0.1, 0.1]\n");
+  const fs::path out = d / "out";
+  const fs::path log = d / "mpirun.log";
+  const pid_t mpirun = fork();
+  ASSERT_GE(mpirun, 0);
+  if (mpirun == 0) {
+    std::freopen(log.c_str(), "w", stdout);
+    std::freopen(log.c_str(), "a", stderr);
+    execl(BT_MPIEXEC, BT_MPIEXEC, "-n", "2", "--oversubscribe", "--allow-run-as-root",
+          bt::test::beamtire_exe().c_str(), "sweep", (d / "sweep.toml").c_str(), "--out",
+          out.c_str(), "--threads", "1", "--set", "output.every_n_steps=10",
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  auto running = [&]() {
+    std::error_code ec;
+    return fs::file_size(out / "case_0001" / "hub.csv.partial", ec) > 0 && !ec;
+  };
+  for (int k = 0; k < 12000 && !running(); ++k) usleep(5000);
+  const std::vector<pid_t> ranks = beamtire_descendants(mpirun);
+  const bool ready = running() && ranks.size() == 2;
+  for (const pid_t r : ranks) kill(r, SIGINT);
+  int status = 0;
+  bool ended = false;
+  for (int k = 0; k < 12000 && !ended; ++k) {
+    ended = waitpid(mpirun, &status, WNOHANG) == mpirun;
+    if (!ended) usleep(5000);
+  }
+  if (!ended) {
+    kill(mpirun, SIGKILL);
+    waitpid(mpirun, &status, 0);
+  }
+  const std::string text = slurp(log);
+  ASSERT_TRUE(ready) << text;
+  ASSERT_TRUE(ended) << "mpirun did not end after SIGINT\n" << text;
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 130) << text;
+  EXPECT_NE(text.find("beamtire sweep: interrupted: "), std::string::npos) << text;
+  EXPECT_NE(text.find("--resume"), std::string::npos) << text;
+  EXPECT_NE(slurp(out / "case_0001" / "run.json").find("\"status\": \"interrupted\""),
+            std::string::npos);
+  EXPECT_FALSE(fs::exists(out / "sweep.csv"));
+  EXPECT_TRUE(fs::exists(out / "sweep.csv.partial"));
+}
+
 }  // namespace
 #endif
 
