@@ -29,12 +29,4 @@ bool interrupt_requested() {
   return g_interrupted.load(std::memory_order_relaxed);
 }
 
-void request_interrupt() {
-  g_interrupted.store(true, std::memory_order_relaxed);
-}
-
-void clear_interrupt() {
-  g_interrupted.store(false, std::memory_order_relaxed);
-}
-
 }  // namespace bt::engine

@@ -12,10 +12,7 @@ inline constexpr int kInterruptedExitCode = 130;
 // Installs the SIGINT handler (the program's run and sweep commands; not the Python
 // module, whose interpreter has its own).
 void install_interrupt_handler();
-// True once SIGINT arrived (or request_interrupt() was called).
+// True once SIGINT arrived.
 bool interrupt_requested();
-// Sets and clears the flag without a signal (tests, and the MPI dispatcher).
-void request_interrupt();
-void clear_interrupt();
 
 }  // namespace bt::engine
