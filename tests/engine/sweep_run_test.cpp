@@ -268,6 +268,51 @@ TEST(Sweep, ResumeRerunsExactlyTheDeletedCases) {
                 d, &err),
             2);
   EXPECT_NE(err.find("different scenario"), std::string::npos) << err;
+  // The refusal names the key that differs and both values.
+  EXPECT_NE(err.find("key 'scenario.duration_s' was 0.1, is now 0.2"), std::string::npos) << err;
+}
+
+// Ctrl-C of a sweep: the case running stops (its run.json says "interrupted"), no new
+// case starts, stderr counts the complete cases and names --resume, exit status 130,
+// and the rows so far are left as sweep.csv.partial (no sweep.csv posing as complete).
+TEST(Sweep, InterruptedSweepCountsCompleteCasesAndNamesResume) {
+  const fs::path d = temp_dir("sigint");
+  // Case 0 is short, case 1 far longer than the polls below would wait, case 2 short.
+  write(d / "sweep.toml", "[sweep]\nbase = \"" + source_path("examples/spring_drop.toml") +
+                              "\"\n[[sweep.axis]]\nkey = \"scenario.duration_s\"\n"
+                              "values = [0.1, 100000.0, 0.1]\n");
+  const fs::path out = d / "out";
+  const bt::test::Interrupted r = bt::test::interrupt_beamtire(
+      {"sweep", (d / "sweep.toml").string(), "--out", out.string(), "--jobs", "1", "--threads", "1",
+       "--set", "output.every_n_steps=10"},
+      d / "log.txt", [&]() {
+        std::error_code ec;
+        return fs::file_size(out / "case_0001" / "hub.csv.partial", ec) > 0 && !ec;
+      });
+  ASSERT_TRUE(r.ready) << r.log;
+  ASSERT_TRUE(r.ended) << "did not end after SIGINT\n" << r.log;
+  EXPECT_EQ(r.status, 130) << r.log;
+  EXPECT_NE(r.log.find("interrupted: 1 of 3 cases complete"), std::string::npos) << r.log;
+  EXPECT_NE(r.log.find("--resume"), std::string::npos) << r.log;
+  EXPECT_NE(slurp(out / "case_0000" / "run.json").find("\"status\": \"ok\""), std::string::npos);
+  EXPECT_NE(slurp(out / "case_0001" / "run.json").find("\"status\": \"interrupted\""),
+            std::string::npos);
+  EXPECT_FALSE(fs::exists(out / "case_0002"));
+  EXPECT_FALSE(fs::exists(out / "sweep.csv"));
+  const Table t = read_table(out / "sweep.csv.partial");
+  ASSERT_EQ(t.rows.size(), 3u);
+  EXPECT_EQ(t.at(0, "status"), "completed");
+  EXPECT_NE(t.at(1, "message").find("interrupted at t = "), std::string::npos);
+  EXPECT_EQ(t.at(2, "message"), "not run (interrupted)");
+  // --resume keeps the complete case and would run the other two; a changed base is
+  // refused naming the key (here the interrupted case is not complete, so case 0 is
+  // the one compared).
+  std::string err;
+  EXPECT_EQ(run("sweep " + (d / "sweep.toml").string() + " --out " + out.string() +
+                    " --resume --set output.every_n_steps=20",
+                d, &err),
+            2);
+  EXPECT_NE(err.find("key 'output.every_n_steps' was 10, is now 20"), std::string::npos) << err;
 }
 
 struct BadCase {
@@ -452,6 +497,58 @@ TEST(Sweep, MpiRankThatDiesLosesNoFinishedCase) {
     const bool kept = finished.count(name) != 0;
     EXPECT_EQ(t.at(r, "worker") == "earlier", kept) << r;
   }
+}
+
+// Ctrl-C reaching every rank (as a launcher that forwards SIGINT delivers it): rank 0
+// hands out no further case, the running case stops, and rank 0 reports the complete
+// cases and --resume with exit status 130.
+TEST(Sweep, MpiSweepInterruptedOnEveryRank) {
+  const fs::path d = temp_dir("mpi_sigint");
+  // Four short cases and one far longer than the polls below would wait.
+  write(d / "sweep.toml", "[sweep]\nbase = \"" + source_path("examples/spring_drop.toml") +
+                              "\"\n[[sweep.axis]]\nkey = \"scenario.duration_s\"\n"
+                              "values = [0.1, 100000.0, 0.1, 0.1, 0.1]\n");
+  const fs::path out = d / "out";
+  const fs::path log = d / "mpirun.log";
+  const pid_t mpirun = fork();
+  ASSERT_GE(mpirun, 0);
+  if (mpirun == 0) {
+    std::freopen(log.c_str(), "w", stdout);
+    std::freopen(log.c_str(), "a", stderr);
+    execl(BT_MPIEXEC, BT_MPIEXEC, "-n", "2", "--oversubscribe", "--allow-run-as-root",
+          bt::test::beamtire_exe().c_str(), "sweep", (d / "sweep.toml").c_str(), "--out",
+          out.c_str(), "--threads", "1", "--set", "output.every_n_steps=10",
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  auto running = [&]() {
+    std::error_code ec;
+    return fs::file_size(out / "case_0001" / "hub.csv.partial", ec) > 0 && !ec;
+  };
+  for (int k = 0; k < 12000 && !running(); ++k) usleep(5000);
+  const std::vector<pid_t> ranks = beamtire_descendants(mpirun);
+  const bool ready = running() && ranks.size() == 2;
+  for (const pid_t r : ranks) kill(r, SIGINT);
+  int status = 0;
+  bool ended = false;
+  for (int k = 0; k < 12000 && !ended; ++k) {
+    ended = waitpid(mpirun, &status, WNOHANG) == mpirun;
+    if (!ended) usleep(5000);
+  }
+  if (!ended) {
+    kill(mpirun, SIGKILL);
+    waitpid(mpirun, &status, 0);
+  }
+  const std::string text = slurp(log);
+  ASSERT_TRUE(ready) << text;
+  ASSERT_TRUE(ended) << "mpirun did not end after SIGINT\n" << text;
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 130) << text;
+  EXPECT_NE(text.find("beamtire sweep: interrupted: "), std::string::npos) << text;
+  EXPECT_NE(text.find("--resume"), std::string::npos) << text;
+  EXPECT_NE(slurp(out / "case_0001" / "run.json").find("\"status\": \"interrupted\""),
+            std::string::npos);
+  EXPECT_FALSE(fs::exists(out / "sweep.csv"));
+  EXPECT_TRUE(fs::exists(out / "sweep.csv.partial"));
 }
 
 }  // namespace
