@@ -29,6 +29,7 @@ if(BEAMTIRE_MPI AND NOT MPI_CXX_FOUND)
   message(FATAL_ERROR "BEAMTIRE_MPI=ON but no MPI C++ found: install libopenmpi-dev openmpi-bin")
 endif()
 find_package(Ceres REQUIRED)         # Ceres::ceres: least squares for `beamtire mf-fit`
+find_package(GDAL CONFIG REQUIRED)   # GDAL::GDAL: GeoTIFF and other rasters as terrain (terrain/)
 
 # Common compile options for every target of the project.
 add_library(bt_options INTERFACE)

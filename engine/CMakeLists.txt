@@ -10,6 +10,7 @@ add_library(bt_engine
   cli_mf_fit.cpp
   ground_factory.cpp
   soil_factory.cpp
+  raster_keys.cpp
   tyre_factory.cpp
   friction_factory.cpp
   slip_sweep.cpp

@@ -14,6 +14,7 @@
 #include "contact/heightfield_mesh.h"
 #include "contact/mesh_io.h"
 #include "contact/scene_ground.h"
+#include "engine/raster_keys.h"
 #include "engine/soil_factory.h"
 #include "terrain/grid_io.h"
 
@@ -72,16 +73,22 @@ std::shared_ptr<const contact::TriangleMesh> read_mesh_file(SectionReader& r,
   return mesh;
 }
 
-// file, format, origin_m / cell_size_m (CSV only), offset_m.
+// file, format, origin_m (CSV: first node; GDAL raster: lower-left corner), cell_size_m
+// (CSV only), band (GDAL only), offset_m. An ESRI grid is placed by its own header.
 std::shared_ptr<const terrain::HeightGrid> read_grid(SectionReader& r, const std::string& dir) {
   const std::string file = r.optional_string("file").value_or("");
-  if (file.empty()) r.fail("file", "is required (an .asc or .csv grid)");
+  if (file.empty()) r.fail("file", "is required (an .asc, .csv or GDAL raster such as .tif)");
   const std::string path = resolve(dir, file);
-  const std::string ext = std::filesystem::path(file).extension().string();
-  const std::string def = ext == ".csv" || ext == ".CSV" ? "csv" : "asc";
-  const std::string format = r.string("format", def, {"asc", "csv"});
+  const std::string format = r.string("format", grid_format_of(file), {"asc", "csv", "gdal"});
   const std::vector<double> off = r.numbers("offset_m", {0.0, 0.0, 0.0}, 3);
   terrain::HeightGrid g = [&] {
+    if (format == "gdal") {
+      for (const char* k : {"cell_size_m", "cell_size_y_m"}) {
+        if (r.has(k)) r.fail(k, "a raster read through GDAL takes its cell size from its file");
+      }
+      return load_raster(r, "file", path).grid;
+    }
+    refuse_band(r, format);
     if (format == "csv") {
       if (!r.has("origin_m")) r.fail("origin_m", "is required for a CSV grid: [x0, y0] in m");
       if (!r.has("cell_size_m")) r.fail("cell_size_m", "is required for a CSV grid (m)");
@@ -91,7 +98,11 @@ std::shared_ptr<const terrain::HeightGrid> read_grid(SectionReader& r, const std
       return load(r, "file", [&] { return terrain::load_csv_grid(path, o[0], o[1], dx, dy); });
     }
     for (const char* k : {"origin_m", "cell_size_m", "cell_size_y_m"}) {
-      if (r.has(k)) r.fail(k, "an ESRI .asc grid takes its origin and cell size from its header");
+      if (r.has(k)) {
+        r.fail(k,
+               "an ESRI .asc grid takes its position and cell size from its header (xllcorner "
+               "or xllcenter are world coordinates); offset_m shifts it");
+      }
     }
     return load(r, "file", [&] { return terrain::load_esri_ascii(path); });
   }();

@@ -18,6 +18,7 @@
 #include "engine/progress.h"
 #include "engine/simulation.h"
 #include "engine/vtk_series.h"
+#include "terrain/raster_io.h"
 
 namespace bt::engine {
 namespace {
@@ -37,7 +38,8 @@ std::string utc_now() {
 // Removes the outputs of an earlier run in the same directory, so no stale file can be
 // mistaken for this run's result.
 void remove_stale(const fs::path& dir) {
-  for (const char* name : {kHubCsv, kElementsCsv, kRunJson, kResolvedToml, kSoilFinalAsc}) {
+  for (const char* name :
+       {kHubCsv, kElementsCsv, kRunJson, kResolvedToml, kSoilFinalAsc, kSoilFinalTif}) {
     std::error_code ec;
     fs::remove(dir / name, ec);
     fs::remove(dir / (std::string(name) + ".partial"), ec);
@@ -346,6 +348,10 @@ void commit_outputs(const fs::path& dir, const Simulation& sim, const ScenarioDo
       f.write(asc);
       f.commit();
       rec.add(dir, kSoilFinalAsc);
+      // The same surface as a GeoTIFF, in the CRS of a GDAL surface where there was one.
+      terrain::write_geotiff((dir / kSoilFinalTif).string(), soil->surface_cells(2),
+                             soil->georef());
+      rec.add(dir, kSoilFinalTif);
     }
   }
   write_toml_file((dir / kResolvedToml).string(), doc.resolved());

@@ -47,5 +47,6 @@ inline constexpr const char* kElementsCsv = "elements.csv";
 inline constexpr const char* kRunJson = "run.json";
 inline constexpr const char* kResolvedToml = "scenario.toml";
 inline constexpr const char* kSoilFinalAsc = "soil_final.asc";  // on soil only
+inline constexpr const char* kSoilFinalTif = "soil_final.tif";  // on soil only
 
 }  // namespace bt::engine

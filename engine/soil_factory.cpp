@@ -2,9 +2,11 @@
 
 #include <filesystem>
 #include <numbers>
+#include <optional>
 #include <stdexcept>
 
 #include "contact/heightfield_ground.h"
+#include "engine/raster_keys.h"
 #include "terrain/grid_io.h"
 #include "terrain/soil_presets.h"
 
@@ -41,6 +43,9 @@ SoilSetup make_soil(SectionReader& s, const std::string& scenario_dir) {
   SoilSetup out;
   const std::string surface = s.string("surface", "plane");
   if (surface == "plane") {
+    for (const char* k : {"origin_m", "band"}) {
+      if (s.has(k)) s.fail(k, "applies to a raster surface read through GDAL, not to a plane");
+    }
     const double h = s.number("height_m", 0.0);
     out.surface = std::make_unique<contact::PlaneGround>(Eigen::Vector3d::UnitZ(), h);
     out.grid = std::make_unique<terrain::SoilGrid>(p, h);
@@ -50,20 +55,36 @@ SoilSetup make_soil(SectionReader& s, const std::string& scenario_dir) {
   std::filesystem::path path(surface);
   if (!path.is_absolute() && !scenario_dir.empty())
     path = std::filesystem::path(scenario_dir) / path;
-  const std::string ext = path.extension().string();
-  if (ext != ".asc" && ext != ".ASC") {
-    s.fail("surface", "must be \"plane\" or an ESRI ASCII grid (.asc), e.g. a soil_final.asc");
+  const std::string format = grid_format_of(surface);
+  if (format == "csv") {
+    s.fail("surface",
+           "must be \"plane\", an ESRI ASCII grid (.asc, e.g. a soil_final.asc) or a raster "
+           "GDAL reads (.tif, e.g. a soil_final.tif); a CSV grid carries no position");
   }
   std::shared_ptr<const terrain::HeightGrid> grid;
-  try {
-    grid = std::make_shared<terrain::HeightGrid>(terrain::load_esri_ascii(path.string()));
-  } catch (const terrain::GridFormatError& e) {
-    s.fail("surface", e.what());
-  } catch (const std::invalid_argument& e) {
-    s.fail("surface", e.what());
+  std::optional<terrain::RasterGeoref> georef;
+  if (format == "gdal") {
+    terrain::RasterGrid r = load_raster(s, "surface", path.string());
+    grid = std::make_shared<terrain::HeightGrid>(std::move(r.grid));
+    georef = std::move(r.georef);
+  } else {
+    refuse_band(s, format);
+    if (s.has("origin_m")) {
+      s.fail("origin_m",
+             "applies to rasters read through GDAL; an ESRI .asc surface is placed by its header "
+             "(xllcorner or xllcenter are world coordinates)");
+    }
+    try {
+      grid = std::make_shared<terrain::HeightGrid>(terrain::load_esri_ascii(path.string()));
+    } catch (const terrain::GridFormatError& e) {
+      s.fail("surface", e.what());
+    } catch (const std::invalid_argument& e) {
+      s.fail("surface", e.what());
+    }
   }
   out.surface = std::make_unique<contact::HeightfieldGround>(grid, 1.0);
   out.grid = std::make_unique<terrain::SoilGrid>(p, grid);
+  if (georef) out.grid->set_georef(*georef);
   return out;
 }
 

@@ -1,8 +1,8 @@
 // Builds the deformable soil of [ground] type = "soil" from the [soil] section (keys in
 // docs/soil.md and docs/scenario-reference.md): a named preset overridden by explicit
-// keys, the grid of soil columns and the undisturbed surface it lies on (a level plane
-// or an ESRI ASCII heightfield), which is also the ground the tyre's rays are cast
-// against to find the candidate elements.
+// keys, the grid of soil columns and the undisturbed surface it lies on (a level plane,
+// or a heightfield: an ESRI ASCII grid or a raster read through GDAL), which is also the
+// ground the tyre's rays are cast against to find the candidate elements.
 #pragma once
 
 #include <memory>

@@ -78,32 +78,51 @@ bool SoilGrid::touched_bounds(long& ix0, long& iy0, long& ix1, long& iy1) const 
   return true;
 }
 
-std::string SoilGrid::esri_ascii(int margin) const {
+CellRaster SoilGrid::surface_cells(int margin) const {
+  CellRaster r;
   long ix0, iy0, ix1, iy1;
-  if (!touched_bounds(ix0, iy0, ix1, iy1)) return {};
+  if (!touched_bounds(ix0, iy0, ix1, iy1)) return r;
   ix0 -= margin;
   iy0 -= margin;
   ix1 += margin;
   iy1 += margin;
-  const long nc = ix1 - ix0 + 1, nr = iy1 - iy0 + 1;
-  std::string out;
-  out.reserve(static_cast<std::size_t>(nc * nr) * 12 + 256);
-  char buf[64];
-  auto num = [&](double v) {
-    const auto r = std::to_chars(buf, buf + sizeof buf, v);
-    out.append(buf, r.ptr);
-  };
-  out += "ncols " + std::to_string(nc) + "\nnrows " + std::to_string(nr) + "\nxllcorner ";
-  num(static_cast<double>(ix0) * p_.cell_m);
-  out += "\nyllcorner ";
-  num(static_cast<double>(iy0) * p_.cell_m);
-  out += "\ncellsize ";
-  num(p_.cell_m);
-  out += "\nNODATA_value -9999\n";
+  r.ncols = ix1 - ix0 + 1;
+  r.nrows = iy1 - iy0 + 1;
+  r.x_ll_m = static_cast<double>(ix0) * p_.cell_m;
+  r.y_ll_m = static_cast<double>(iy0) * p_.cell_m;
+  r.dx_m = r.dy_m = p_.cell_m;
+  r.values_north_first.reserve(static_cast<std::size_t>(r.ncols * r.nrows));
   for (long iy = iy1; iy >= iy0; --iy) {  // first row northmost
     for (long ix = ix0; ix <= ix1; ++ix) {
-      if (ix != ix0) out += ' ';
-      num(surface0_m(cell_center_x(ix), cell_center_y(iy)) - plastic_sinkage_m(ix, iy));
+      r.values_north_first.push_back(surface0_m(cell_center_x(ix), cell_center_y(iy)) -
+                                     plastic_sinkage_m(ix, iy));
+    }
+  }
+  return r;
+}
+
+std::string SoilGrid::esri_ascii(int margin) const {
+  const CellRaster r = surface_cells(margin);
+  if (r.values_north_first.empty()) return {};
+  std::string out;
+  out.reserve(r.values_north_first.size() * 12 + 256);
+  char buf[64];
+  auto num = [&](double v) {
+    const auto res = std::to_chars(buf, buf + sizeof buf, v);
+    out.append(buf, res.ptr);
+  };
+  out += "ncols " + std::to_string(r.ncols) + "\nnrows " + std::to_string(r.nrows) + "\nxllcorner ";
+  num(r.x_ll_m);
+  out += "\nyllcorner ";
+  num(r.y_ll_m);
+  out += "\ncellsize ";
+  num(r.dx_m);
+  out += "\nNODATA_value -9999\n";
+  std::size_t k = 0;
+  for (long row = 0; row < r.nrows; ++row) {
+    for (long col = 0; col < r.ncols; ++col) {
+      if (col != 0) out += ' ';
+      num(r.values_north_first[k++]);
     }
     out += '\n';
   }

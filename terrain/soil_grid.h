@@ -11,11 +11,13 @@
 #include <cstdint>
 #include <deque>
 #include <memory>
+#include <optional>
 #include <string>
 #include <unordered_map>
 #include <vector>
 
 #include "terrain/height_grid.h"
+#include "terrain/raster_io.h"
 #include "terrain/soil_params.h"
 
 namespace bt::terrain {
@@ -69,6 +71,13 @@ class SoilGrid {
   // readable back as the undisturbed surface of another soil run, and by GIS tools.
   // Empty string when nothing was touched.
   std::string esri_ascii(int margin) const;
+  // The same surface as cells (empty when nothing was touched), for soil_final.tif.
+  CellRaster surface_cells(int margin) const;
+
+  // The georeferencing of a surface read through GDAL, so the final surface is written
+  // in the same CRS; null for a plane or an ESRI ASCII surface (world coordinates).
+  void set_georef(const RasterGeoref& g) { georef_ = g; }
+  const RasterGeoref* georef() const { return georef_ ? &*georef_ : nullptr; }
 
   // Normal-force weighted statistics kept by the tyre (for outputs).
   static constexpr int kTile = 8;
@@ -86,6 +95,7 @@ class SoilGrid {
   SoilParams p_;
   double height_m_ = 0.0;
   std::shared_ptr<const HeightGrid> grid_;
+  std::optional<RasterGeoref> georef_;
   double inv_cell_ = 1.0;
   std::unordered_map<std::uint64_t, std::uint32_t> index_;
   std::deque<Tile> tiles_;  // stable, no capacity doubling

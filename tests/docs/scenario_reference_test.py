@@ -62,8 +62,11 @@ SCENARIOS = {
     f'[[ground.shape]]\ntype = "mesh"\nfile = "{EX}/geometry/ramp.stl"\n'
     f'[[ground.shape]]\ntype = "heightfield"\nfile = "{EX}/rough_track.asc"\n'
     '[[ground.shape]]\ntype = "heightfield"\nfile = "GRID"\norigin_m = [-1.0, -1.0]\n'
-    "cell_size_m = 0.5\n",
+    "cell_size_m = 0.5\n"
+    f'[[ground.shape]]\ntype = "heightfield"\nfile = "{EX}/rough_track.tif"\n',
     "soil": '[tyre]\nmodel = "beam"\n[ground]\ntype = "soil"\n',
+    "soil_geotiff": '[tyre]\nmodel = "beam"\n[ground]\ntype = "soil"\n'
+    f'[soil]\nsurface = "{EX}/rough_track.tif"\n',
 }
 
 # Unit a key's name promises, by suffix (longest first), as the unit column writes it.

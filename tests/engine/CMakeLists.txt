@@ -8,6 +8,12 @@ bt_add_test(engine_cli_test RUNS_PROGRAM
   SOURCES cli_run_test.cpp
   LIBS bt_engine)
 
+# GeoTIFF terrain through the program, against the same grids as ESRI ASCII (the test
+# writes and reads the rasters with GDAL itself).
+bt_add_test(engine_geotiff_test RUNS_PROGRAM
+  SOURCES geotiff_scenario_test.cpp
+  LIBS bt_engine GDAL::GDAL)
+
 # Deformable soil scenarios through the engine.
 bt_add_test(engine_soil_test
   SOURCES soil_factory_test.cpp
