@@ -244,6 +244,7 @@ TEST(SoilScenario, WheelSinkingToTheRimStopsTheRunWithAMessage) {
   EXPECT_NE(r.error.find("t = "), std::string::npos) << r.error;
   EXPECT_FALSE(std::filesystem::exists(dir + "/hub.csv"));  // only the .partial
   EXPECT_FALSE(std::filesystem::exists(dir + "/soil_final.asc"));
+  EXPECT_FALSE(std::filesystem::exists(dir + "/soil_final.tif"));
 }
 
 TEST(SoilScenario, BadSoilInputNamesFileLineAndKey) {
