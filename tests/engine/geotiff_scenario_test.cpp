@@ -163,25 +163,29 @@ TEST_F(GeoTiffScenario, BadRastersAndKeysExitWithTwoNamingKeyFileAndReason) {
   test::write_tiff((dir_ / "wgs.tif").string(), wgs);
   write_asc(dir_ / "soil.asc", t);
   const std::string hf = example_text("spring_pull.toml") + "\n[ground]\ntype = \"heightfield\"\n";
+  const std::string soil = example_text("soil_drop.toml");
+  const std::string wgs_surface = " --set soil.surface=\\\"" + (dir_ / "wgs.tif").string() + "\\\"";
+  const std::string asc_surface =
+      " --set soil.surface=\\\"" + (dir_ / "soil.asc").string() + "\\\"";
   struct Case {
-    std::string name, text, want1, want2;
+    std::string name, text, extra, want1, want2;
   };
   const std::vector<Case> cases = {
-      {"geo_ground", hf + "file = \"wgs.tif\"\n", "ground.file", "wgs.tif: the raster's CRS"},
-      {"geo_soil", example_text("soil_drop.toml") + "", "soil.surface", "geographic (degrees)"},
-      {"asc_origin", hf + "file = \"soil.asc\"\norigin_m = [1, 2]\n", "ground.origin_m",
+      {"geo_ground", hf + "file = \"wgs.tif\"\n", "", "ground.file", "wgs.tif: the raster's CRS"},
+      {"geo_soil", soil, wgs_surface, "soil.surface", "geographic (degrees)"},
+      {"asc_origin", hf + "file = \"soil.asc\"\norigin_m = [1, 2]\n", "", "ground.origin_m",
        "xllcorner"},
-      {"asc_band", hf + "file = \"soil.asc\"\nband = 2\n", "ground.band", "GDAL"},
-      {"tif_cell", hf + "file = \"wgs.tif\"\ncell_size_m = 0.1\n", "ground.cell_size_m",
+      {"asc_band", hf + "file = \"soil.asc\"\nband = 2\n", "", "ground.band", "GDAL"},
+      {"tif_cell", hf + "file = \"wgs.tif\"\ncell_size_m = 0.1\n", "", "ground.cell_size_m",
        "cell size from its file"},
-      {"no_band", hf + "file = \"missing.tif\"\n", "ground.file", "cannot open as a raster"},
+      {"missing", hf + "file = \"missing.tif\"\n", "", "ground.file", "cannot open as a raster"},
+      {"soil_asc_origin", soil, asc_surface + " --set 'soil.origin_m=[1,2]'", "soil.origin_m",
+       "placed by its header"},
+      {"soil_plane_band", soil, " --set soil.band=2", "soil.band", "not to a plane"},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.name);
-    const std::string extra =
-        c.name == "geo_soil" ? " --set soil.surface=\\\"" + (dir_ / "wgs.tif").string() + "\\\""
-                             : "";
-    const test::CliResult r = run(c.name, c.text, extra);
+    const test::CliResult r = run(c.name, c.text, c.extra);
     EXPECT_EQ(r.status, 2) << r.err;
     EXPECT_NE(r.err.find(c.want1), std::string::npos) << r.err;
     EXPECT_NE(r.err.find(c.want2), std::string::npos) << r.err;
