@@ -198,6 +198,13 @@ RasterGrid load_gdal_raster(const std::string& path, const RasterOptions& opt) {
   const QuietGdal quiet;
   GDALDatasetUniquePtr ds(GDALDataset::Open(path.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY));
   if (!ds) fail(path, "cannot open as a raster" + gdal_message());
+  // One reader per format: ESRI ASCII grids go through grid_io (file:line errors, header
+  // placement), never through GDAL's own ASCII driver.
+  if (std::string(ds->GetDriver()->GetDescription()) == "AAIGrid") {
+    fail(path,
+         "is an ESRI ASCII grid: name it .asc (or set format = \"asc\") so the project's own "
+         "reader places it by its header");
+  }
   const Placement p = read_placement(*ds, path);
   RasterGeoref geo;
   geo.metres_per_unit = crs_metres_per_unit(*ds, path, geo.crs_wkt);

@@ -11,7 +11,8 @@
 // Refused (GridFormatError naming the file and the reason): no geotransform, a rotated
 // or sheared one, a geographic (degrees) or geocentric CRS, more than kMaxRasterCells
 // cells (checked before reading), a missing band, complex values, no-data cells (the
-// count and the first one; a rigid surface must be complete), an unknown vertical unit.
+// count and the first one; a rigid surface must be complete), an unknown vertical unit,
+// an ESRI ASCII grid (grid_io reads those).
 #pragma once
 
 #include <cstdint>

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <iomanip>
 #include <sstream>
 #include <string>
@@ -230,6 +231,11 @@ TEST_F(RasterIo, RefusalsNameTheFileAndTheReason) {
   std::ofstream(p) << "hello\n";
   e = error_of(p);
   EXPECT_NE(e.find(p + ": cannot open as a raster"), std::string::npos) << e;
+  // An ESRI grid under another name is not read by GDAL's ASCII driver.
+  p = (dir_ / "grid.txt").string();
+  std::ofstream(p) << ascii_text(0.0, 0.0);
+  e = error_of(p);
+  EXPECT_NE(e.find(p + ": is an ESRI ASCII grid: name it .asc"), std::string::npos) << e;
   e = error_of((dir_ / "missing.tif").string());
   EXPECT_NE(e.find("missing.tif: cannot open as a raster"), std::string::npos) << e;
 }
