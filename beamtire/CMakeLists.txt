@@ -9,6 +9,7 @@ add_library(bt_beamtire STATIC
   beam_tyre_candidates.cpp
   beam_tyre_tangential.cpp
   beam_tyre_jacobian.cpp
+  beam_tyre_memory.cpp
   soil_contact.cpp
   element_csv.cpp
   # friction laws

@@ -61,6 +61,9 @@ bool finite_nonneg(double v) {
 void validate(const BeamTyreParams& p) {
   require(p.n_circ >= 3, "n_circ must be >= 3");
   require(p.n_lat >= 1, "n_lat must be >= 1");
+  require(p.element_count() <= kMaxBeamElements,
+          "n_circ x n_lat = " + std::to_string(p.element_count()) +
+              " elements is more than the 2147483647 the net indexes");
   require(std::isfinite(p.r_ref_m) && p.r_ref_m > 0.0, "r_ref_m must be > 0");
   require(std::isfinite(p.r_rim_m) && p.r_rim_m > 0.0 && p.r_rim_m < p.r_ref_m,
           "r_rim_m must be in (0, r_ref_m)");

@@ -4,6 +4,8 @@
 // that one physical tyre runs at any resolution).
 #pragma once
 
+#include <climits>
+#include <cstdint>
 #include <string>
 
 namespace bt::beamtire {
@@ -72,6 +74,9 @@ struct BeamTyreParams {
   // 49k elements per run there; a dedicated machine pays off earlier.
   long parallel_min_elements = 16384;
 
+  // N_c N_l in 64 bits (the int product overflows for sizes a user can type).
+  std::int64_t element_count() const { return static_cast<std::int64_t>(n_circ) * n_lat; }
+
   double h_circ_m() const;  // (m) element spacing around, 2 pi r_ref / N_c
   double h_lat_m() const;   // (m) element spacing across, b / N_l
 };
@@ -82,6 +87,9 @@ DistributedStiffness to_distributed(const ElementStiffness& k, const BeamTyrePar
 // radial beams.
 ElementStiffness from_beams(const BeamSection& circ, const BeamSection& lat,
                             const BeamSection& radial);
+
+// Elements are indexed with int: at most this many (validate() refuses more).
+inline constexpr std::int64_t kMaxBeamElements = INT_MAX;
 
 // Throws std::invalid_argument naming the offending field.
 void validate(const BeamTyreParams& p);

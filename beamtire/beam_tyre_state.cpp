@@ -10,7 +10,7 @@ namespace {
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 }  // namespace
 
-TyreLayout::TyreLayout(const BeamTyreParams& p) : n(p.n_circ * p.n_lat) {
+TyreLayout::TyreLayout(const BeamTyreParams& p) : n(static_cast<int>(p.element_count())) {
   const auto nc = static_cast<std::size_t>(p.n_circ);
   for (int d = 0; d < 3; ++d) {
     s[d] = direction(p.k, static_cast<Dir>(d));

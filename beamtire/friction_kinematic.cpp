@@ -13,7 +13,7 @@ KinematicLaw::KinematicLaw(const FrictionParams& p, const BeamTyreParams& tyre, 
       s_tol_m_(tyre.solve_tol_m),
       cap_(coulomb_cap),
       response_(tyre),
-      w_(static_cast<std::size_t>(tyre.n_circ * tyre.n_lat)) {
+      w_(static_cast<std::size_t>(tyre.element_count())) {
   validate(p);
 }
 

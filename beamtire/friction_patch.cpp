@@ -63,7 +63,7 @@ UniformResponse::UniformResponse(const BeamTyreParams& p) : nc_(p.n_circ), nl_(p
     edge_c_[d] = edge(k_[d].k_c);
     edge_l_[d] = edge(k_[d].k_l);
   }
-  flag_.assign(static_cast<std::size_t>(nc_ * nl_), 0);
+  flag_.assign(static_cast<std::size_t>(nc_) * static_cast<std::size_t>(nl_), 0);
 }
 
 void UniformResponse::compute(const TangentialSolve& s, Dir dir, const std::uint8_t* in_set,

@@ -13,9 +13,9 @@ StickSlipLaw::StickSlipLaw(const FrictionParams& p, const BeamTyreParams& tyre)
     : p_(p),
       k_r_axial_(tyre.k.r_axial_Npm),
       response_(tyre),
-      w_(static_cast<std::size_t>(tyre.n_circ * tyre.n_lat)) {
+      w_(static_cast<std::size_t>(tyre.element_count())) {
   validate(p);
-  const auto n = static_cast<std::size_t>(tyre.n_circ * tyre.n_lat);
+  const auto n = static_cast<std::size_t>(tyre.element_count());
   for (auto& x : X_) x.assign(n, 0.0);
   has_stick_.assign(n, 0);
   was_sliding_.assign(n, 0);

@@ -22,7 +22,7 @@ SoilContact::SoilContact(const BeamTyreParams& p, terrain::SoilGrid& grid)
   tan_phi_ = std::tan(grid_.params().friction_angle_deg * std::numbers::pi / 180.0);
   b_m_ = p.width_m;
   k_ = grid_.params().bekker_k(b_m_);
-  const auto n = static_cast<std::size_t>(p.n_circ * p.n_lat);
+  const auto n = static_cast<std::size_t>(p.element_count());
   oz_.assign(n, 0.0);
   erz_.assign(n, 0.0);
   pd_.assign(n, 0.0);

@@ -82,7 +82,7 @@ TreadNet::TreadNet(int n_circ, int n_lat) : nc_(n_circ), nl_(n_lat) {
   fixed_.resize(n);
   // Lateral modes for the free-strip solver; beyond 1024 layers the N_l^2 table is too
   // big and free runs fall back to over-relaxed line Gauss-Seidel.
-  modes_ = n_lat <= 1024;
+  modes_ = n_lat <= kMaxModeLayers;
   if (modes_) {
     phi_.resize(n * n);
     lambda_.resize(n);

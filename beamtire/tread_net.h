@@ -36,6 +36,9 @@
 
 namespace bt::beamtire {
 
+// Layers up to which the free-strip solver keeps its dense N_l x N_l mode table.
+inline constexpr int kMaxModeLayers = 1024;
+
 enum class NodeType : std::uint8_t { free = 0, fixed = 1, obstacle = 2, soil = 3 };
 
 // The reaction of a soil node: g(u) >= 0 (N) pushing the node toward smaller u, with its

@@ -16,6 +16,7 @@ add_library(bt_engine
   tyre_spring.cpp
   tyre_mf.cpp
   tyre_beam.cpp
+  size_checks.cpp
   rig.cpp
   scenario.cpp
   simulation.cpp

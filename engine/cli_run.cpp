@@ -21,12 +21,14 @@ struct RunArgs {
   int threads = 0;
   bool no_progress = false;
   bool print_scenario = false;
+  double max_memory_gb = 0.0;
 };
 
 int run_command(const RunArgs& a) {
   RunOptions opt;
   opt.out_dir = a.out_dir;
   opt.threads = a.threads;
+  opt.max_memory_gb = a.max_memory_gb;
   opt.progress = !a.no_progress && isatty(fileno(stderr)) == 1;
   try {
     ScenarioDocument doc = [&]() {
@@ -42,8 +44,10 @@ int run_command(const RunArgs& a) {
     for (const std::string& s : a.sets) doc.apply_override(s);
     if (a.print_scenario) {
       // Validate everything as a run would, then show what it would use.
+      // Sizes are checked against the memory budget before any model is built.
       SimulationOptions so;
       so.scenario_dir = opt.scenario_dir;
+      so.max_memory_gb = opt.max_memory_gb;
       const Simulation sim(doc, so);
       write_toml(std::cout, doc.resolved());
       return 0;
@@ -77,6 +81,10 @@ CLI::App* register_run_command(CLI::App& app, int& exit_code) {
       ->take_all();
   run->add_option("--threads,-j", args->threads, "OpenMP worker threads (default: all cores)")
       ->check(CLI::Range(1, 1024));
+  run->add_option("--max-memory-gb", args->max_memory_gb,
+                  "Memory limit (GiB) for the sizes the scenario asks for (default: [scenario] "
+                  "max_memory_gb, else the machine's physical memory)")
+      ->check(CLI::PositiveNumber);
   run->add_flag("--no-progress", args->no_progress, "No progress bar even on a terminal");
   run->add_flag("--print-scenario", args->print_scenario,
                 "Print the resolved scenario (every key, defaults included) as TOML and exit "

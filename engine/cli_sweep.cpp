@@ -48,6 +48,10 @@ void register_sweep_command(CLI::App& app, int& exit_code) {
                   "Override a key of the base scenario for every case (repeatable)")
       ->allow_extra_args(false)
       ->take_all();
+  cmd->add_option("--max-memory-gb", opt->max_memory_gb,
+                  "Memory limit (GiB) of the cases running at once, shared by the --jobs "
+                  "(default: the machine's physical memory)")
+      ->check(CLI::PositiveNumber);
   cmd->add_flag("--no-progress", *no_progress, "No progress bar even on a terminal");
   cmd->callback([opt, no_progress, &exit_code]() {
     opt->progress = !*no_progress && isatty(fileno(stderr)) == 1;

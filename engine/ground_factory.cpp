@@ -40,6 +40,27 @@ auto load(SectionReader& r, const std::string& key, F&& f) {
     r.fail(key, e.what());
   } catch (const std::invalid_argument& e) {
     r.fail(key, e.what());
+  } catch (const terrain::MemoryBudgetError& e) {
+    r.fail(key, e.what());
+  }
+}
+
+// A mesh's FCL object (vertices, triangles and the BVH, mesh_object_bytes) against the
+// budget, before the scene builds it.
+void check_mesh_size(SectionReader& r, const contact::TriangleMesh& m,
+                     const terrain::MemoryBudget& budget) {
+  terrain::SizeRequest q;
+  q.context = r.file();
+  q.count = m.triangles.size();
+  q.count_text = r.key_label("file") + ": " + std::to_string(m.vertices_m.size()) +
+                 " vertices and " + std::to_string(m.triangles.size()) + " triangles";
+  q.unit = "triangles";
+  q.unit_one = "triangle";
+  q.total_bytes = contact::mesh_object_bytes(m.vertices_m.size(), m.triangles.size());
+  try {
+    terrain::check_size(budget, q);
+  } catch (const terrain::MemoryBudgetError& e) {
+    throw ScenarioError(e.what());
   }
 }
 
@@ -57,13 +78,15 @@ Eigen::Isometry3d read_pose(SectionReader& r) {
 }
 
 std::shared_ptr<const contact::TriangleMesh> read_mesh_file(SectionReader& r,
-                                                            const std::string& dir) {
+                                                            const std::string& dir,
+                                                            const terrain::MemoryBudget& budget) {
   const std::string file = r.optional_string("file").value_or("");
   if (file.empty()) r.fail("file", "is required (an .obj or .stl file)");
   const double scale = r.number("scale", 1.0, Range::positive());
   const std::string path = resolve(dir, file);
   auto mesh = std::make_shared<contact::TriangleMesh>(
       load(r, "file", [&] { return contact::scaled(contact::load_mesh(path), scale); }));
+  check_mesh_size(r, *mesh, budget);
   if (mesh->degenerate_dropped + mesh->duplicate_dropped > 0) {
     std::cerr << "beamtire: note: " << path << ": dropped " << mesh->degenerate_dropped
               << " degenerate and " << mesh->duplicate_dropped << " duplicate triangles, "
@@ -73,7 +96,8 @@ std::shared_ptr<const contact::TriangleMesh> read_mesh_file(SectionReader& r,
 }
 
 // file, format, origin_m / cell_size_m (CSV only), offset_m.
-std::shared_ptr<const terrain::HeightGrid> read_grid(SectionReader& r, const std::string& dir) {
+std::shared_ptr<const terrain::HeightGrid> read_grid(SectionReader& r, const std::string& dir,
+                                                     const terrain::MemoryBudget& budget) {
   const std::string file = r.optional_string("file").value_or("");
   if (file.empty()) r.fail("file", "is required (an .asc or .csv grid)");
   const std::string path = resolve(dir, file);
@@ -88,12 +112,13 @@ std::shared_ptr<const terrain::HeightGrid> read_grid(SectionReader& r, const std
       const std::vector<double> o = r.numbers("origin_m", {0.0, 0.0}, 2);
       const double dx = r.required_number("cell_size_m", Range::positive());
       const double dy = r.number("cell_size_y_m", dx, Range::positive());
-      return load(r, "file", [&] { return terrain::load_csv_grid(path, o[0], o[1], dx, dy); });
+      return load(r, "file",
+                  [&] { return terrain::load_csv_grid(path, o[0], o[1], dx, dy, budget); });
     }
     for (const char* k : {"origin_m", "cell_size_m", "cell_size_y_m"}) {
       if (r.has(k)) r.fail(k, "an ESRI .asc grid takes its origin and cell size from its header");
     }
-    return load(r, "file", [&] { return terrain::load_esri_ascii(path); });
+    return load(r, "file", [&] { return terrain::load_esri_ascii(path, budget); });
   }();
   if (off[0] == 0.0 && off[1] == 0.0 && off[2] == 0.0) {
     return std::make_shared<terrain::HeightGrid>(std::move(g));
@@ -105,25 +130,41 @@ std::shared_ptr<const terrain::HeightGrid> read_grid(SectionReader& r, const std
 }
 
 // The FCL back-end holds ~1.1 kB per heightfield cell (docs/contact.md), the grid
-// back-end 8 bytes per node for the same gaps and normals: past 256 MB a warning, past
-// 4 GB an error, both with the numbers.
-void check_fcl_heightfield_size(SectionReader& r, const terrain::HeightGrid& g) {
-  constexpr double kWarnBytes = 256e6, kMaxBytes = 4e9;
+// back-end 8 bytes per node for the same gaps and normals: past the memory budget an
+// error (the one rule of size_checks.h), past 256 MB a warning, both with the numbers.
+void check_fcl_heightfield_size(SectionReader& r, const terrain::HeightGrid& g,
+                                const terrain::MemoryBudget& budget) {
+  constexpr double kWarnBytes = 256e6;
   const double bytes = contact::fcl_heightfield_bytes(g.nx(), g.ny());
-  if (bytes <= kWarnBytes) return;
   const double cells = static_cast<double>(g.nx() - 1) * static_cast<double>(g.ny() - 1);
+  terrain::SizeRequest q;
+  q.context = r.file();
+  q.count_text = r.key_label("contact_backend") + " = \"fcl\" on the " + std::to_string(g.nx()) +
+                 " x " + std::to_string(g.ny()) + "-node grid of " + r.key_label("file") +
+                 ": (nx - 1) × (ny - 1)";
+  q.count = static_cast<std::uint64_t>(cells);
+  q.unit = "cells";
+  q.unit_one = "cell";
+  q.total_bytes = bytes;
+  try {
+    terrain::check_size(budget, q);
+  } catch (const terrain::MemoryBudgetError& e) {
+    throw ScenarioError(std::string(e.what()) +
+                        "; contact_backend = \"grid\" (the default) needs 8 B per node");
+  }
+  if (bytes <= kWarnBytes) return;
   std::ostringstream what;
   what << std::setprecision(3) << "the FCL back-end needs about " << bytes / 1e6 << " MB for this "
        << g.nx() << " x " << g.ny() << "-node grid (" << std::lround(bytes / cells)
        << " bytes per cell); contact_backend = \"grid\" (the default) answers the same rays "
           "with "
        << 8.0 * g.nx() * g.ny() / 1e6 << " MB";
-  if (bytes > kMaxBytes) r.fail("contact_backend", what.str() + ", and 4 GB is the limit here");
   std::cerr << "beamtire: warning: [" << r.path() << "] contact_backend = \"fcl\": " << what.str()
             << "\n";
 }
 
-contact::SceneShape read_shape(SectionReader& s, const std::string& dir) {
+contact::SceneShape read_shape(SectionReader& s, const std::string& dir,
+                               const terrain::MemoryBudget& budget) {
   using T = contact::SceneShape::Type;
   contact::SceneShape shape;
   const std::string type = s.string(
@@ -131,8 +172,9 @@ contact::SceneShape read_shape(SectionReader& s, const std::string& dir) {
   const std::string name = s.string("name", "");
   shape.label = name.empty() ? s.path() : name + " (" + s.path() + ")";
   if (type == "heightfield") {
-    const auto grid = read_grid(s, dir);
+    const auto grid = read_grid(s, dir, budget);
     const double depth = s.number("base_depth_m", 1.0, Range::positive());
+    check_fcl_heightfield_size(s, *grid, budget);
     shape.type = T::mesh;
     shape.mesh = std::make_shared<contact::TriangleMesh>(contact::heightfield_mesh(*grid, depth));
     s.finish();
@@ -156,7 +198,7 @@ contact::SceneShape read_shape(SectionReader& s, const std::string& dir) {
     shape.radius_m = s.required_number("radius_m", Range::positive());
   } else if (type == "convex" || type == "mesh") {
     shape.type = type == "convex" ? T::convex : T::mesh;
-    shape.mesh = read_mesh_file(s, dir);
+    shape.mesh = read_mesh_file(s, dir, budget);
   } else {  // halfspace through (0, 0, height_m) of its frame, solid below
     shape.type = T::halfspace;
     const std::vector<double> n = s.numbers("normal", {0.0, 0.0, 1.0}, 3);
@@ -182,14 +224,15 @@ std::unique_ptr<contact::Ground> make_scene(SectionReader& ground,
 
 std::unique_ptr<contact::Ground> make_ground(SectionReader& ground, const std::string& scenario_dir,
                                              ScenarioDocument* doc,
-                                             std::unique_ptr<terrain::SoilGrid>* soil) {
+                                             std::unique_ptr<terrain::SoilGrid>* soil,
+                                             const terrain::MemoryBudget& budget) {
   const std::string type =
       ground.string("type", "plane", {"plane", "heightfield", "mesh", "scene", "soil"});
   std::unique_ptr<contact::Ground> g;
   if (type == "soil") {
     if (!doc || !soil) ground.fail("type", "deformable soil is not available here");
     SectionReader s = doc->section("soil");
-    SoilSetup setup = make_soil(s, scenario_dir);
+    SoilSetup setup = make_soil(s, scenario_dir, budget);
     s.finish();
     *soil = std::move(setup.grid);
     g = std::move(setup.surface);
@@ -213,12 +256,12 @@ std::unique_ptr<contact::Ground> make_ground(SectionReader& ground, const std::s
     }
   } else if (type == "heightfield") {
     const std::string backend = ground.string("contact_backend", "grid", {"grid", "fcl"});
-    const auto grid = read_grid(ground, scenario_dir);
+    const auto grid = read_grid(ground, scenario_dir, budget);
     const double depth = ground.number("base_depth_m", 1.0, Range::positive());
     if (backend == "grid") {
       g = std::make_unique<contact::HeightfieldGround>(grid, depth);
     } else {
-      check_fcl_heightfield_size(ground, *grid);
+      check_fcl_heightfield_size(ground, *grid, budget);
       contact::SceneShape m;
       m.type = contact::SceneShape::Type::mesh;
       m.label = "heightfield";
@@ -231,13 +274,13 @@ std::unique_ptr<contact::Ground> make_ground(SectionReader& ground, const std::s
     m.type = contact::SceneShape::Type::mesh;
     m.label = "mesh";
     m.X_WS = read_pose(ground);
-    m.mesh = read_mesh_file(ground, scenario_dir);
+    m.mesh = read_mesh_file(ground, scenario_dir, budget);
     g = make_scene(ground, {m});
   } else {  // scene
     ground.string("contact_backend", "fcl", {"fcl"});
     std::vector<contact::SceneShape> shapes;
     for (SectionReader& s : ground.table_array("shape"))
-      shapes.push_back(read_shape(s, scenario_dir));
+      shapes.push_back(read_shape(s, scenario_dir, budget));
     if (shapes.empty()) ground.fail("shape", "a scene needs at least one [[ground.shape]]");
     g = make_scene(ground, shapes);
   }

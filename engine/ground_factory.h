@@ -9,6 +9,7 @@
 
 #include "contact/ground.h"
 #include "engine/scenario_reader.h"
+#include "terrain/memory_budget.h"
 #include "terrain/soil_grid.h"
 
 namespace bt::engine {
@@ -19,8 +20,11 @@ namespace bt::engine {
 // type = "soil" reads the top-level [soil] section of `doc` (engine/soil_factory.h),
 // returns its undisturbed surface and hands the soil state to *soil; without doc and
 // soil that type is refused.
-std::unique_ptr<contact::Ground> make_ground(SectionReader& ground, const std::string& scenario_dir,
-                                             ScenarioDocument* doc = nullptr,
-                                             std::unique_ptr<terrain::SoilGrid>* soil = nullptr);
+// Grid files (ncols x nrows), meshes (their FCL objects) and FCL heightfields are checked
+// against `budget` before they are built (ScenarioError naming the key and the estimate).
+std::unique_ptr<contact::Ground> make_ground(
+    SectionReader& ground, const std::string& scenario_dir, ScenarioDocument* doc = nullptr,
+    std::unique_ptr<terrain::SoilGrid>* soil = nullptr,
+    const terrain::MemoryBudget& budget = terrain::MemoryBudget::physical());
 
 }  // namespace bt::engine

@@ -245,6 +245,8 @@ std::unique_ptr<Simulation> build_simulation(ScenarioDocument& doc, const RunOpt
     SimulationOptions so;
     so.threads = opt.threads;
     so.scenario_dir = opt.scenario_dir;
+    so.max_memory_gb = opt.max_memory_gb;
+    so.memory_share = opt.memory_share;
     sim = std::make_unique<Simulation>(doc, so);
   } catch (const ScenarioError& e) {
     res.exit_code = 2;

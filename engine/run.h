@@ -16,6 +16,8 @@ struct RunOptions {
   std::string scenario_dir;    // for relative paths inside the scenario
   int threads = 0;             // 0: the OpenMP default
   bool progress = false;       // progress bar on stderr
+  double max_memory_gb = 0.0;  // (GiB) --max-memory-gb; 0: [scenario] max_memory_gb or physical
+  int memory_share = 1;        // the limit divided among this many runs at once
 };
 
 struct RunPeaks {

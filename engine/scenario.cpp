@@ -13,6 +13,8 @@ ScenarioParams read_scenario_section(SectionReader& s) {
   if (p.dt_s > p.duration_s) s.fail("dt_s", "is longer than duration_s");
   if (p.duration_s / p.dt_s > 1e10) s.fail("dt_s", "gives more than 1e10 steps");
   p.description = s.string("description", "");
+  p.max_memory_gb = s.number("max_memory_gb", 0.0, Range::non_negative());
+  p.max_memory_where = s.key_label("max_memory_gb");
   s.finish();
   return p;
 }

@@ -15,6 +15,9 @@ struct ScenarioParams {
   double duration_s = 1.0;  // (s) simulated time
   double dt_s = 1e-3;       // (s) Newmark step (thesis drop test: 0.001 s)
   std::string description;  // free text, copied to run.json
+  // (GiB) memory limit of the run's sizes (engine/size_checks.h); 0: physical memory.
+  double max_memory_gb = 0.0;
+  std::string max_memory_where;  // "file:line" of the key, for the refusal message
 };
 
 struct IntegratorSettings {

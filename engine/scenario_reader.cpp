@@ -55,6 +55,15 @@ std::string SectionReader::where(const toml::node* n) const {
   return s.str();
 }
 
+std::string SectionReader::key_label(const std::string& key) const {
+  const toml::node* n = tbl_ != nullptr ? tbl_->get(key) : nullptr;
+  std::string s = join(path_, key) + " (";
+  if (n == nullptr) return s + "default)";
+  if (n->source().begin.line > 0)
+    return s + file_ + ":" + std::to_string(n->source().begin.line) + ")";
+  return s + "--set)";
+}
+
 void SectionReader::fail(const std::string& key, const std::string& what) const {
   const toml::node* n = tbl_ != nullptr ? tbl_->get(key) : nullptr;
   throw ScenarioError(where(n) + ": key '" + join(path_, key) + "': " + what);
@@ -365,6 +374,11 @@ SectionReader ScenarioDocument::section(const std::string& name) {
   }
   resolved_.insert_or_assign(name, toml::table{});
   return SectionReader(tbl, name, file_, resolved_.get(name)->as_table());
+}
+
+std::string ScenarioDocument::key_label(const std::string& section, const std::string& key) const {
+  const toml::node* n = doc_.get(section);
+  return SectionReader(n ? n->as_table() : nullptr, section, file_, nullptr).key_label(key);
 }
 
 void ScenarioDocument::finish(const std::set<std::string>& known_sections) const {

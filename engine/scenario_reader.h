@@ -57,6 +57,9 @@ class SectionReader {
   std::vector<SectionReader> table_array(const std::string& key);
 
   bool has(const std::string& key) const;
+  // The dotted key and where its value came from, for messages naming several keys:
+  // "tyre.n_circ (pull.toml:12)", "tyre.n_lat (--set)" or "tyre.n_lat (default)".
+  std::string key_label(const std::string& key) const;
   // Throws for every key present in the file that no getter asked for.
   void finish() const;
 
@@ -92,6 +95,9 @@ class ScenarioDocument {
   void apply_override(const std::string& assignment);
 
   SectionReader section(const std::string& name);
+  // SectionReader::key_label of a key in a top-level section, without reading it (the
+  // section's resolved values stay as they are).
+  std::string key_label(const std::string& section, const std::string& key) const;
   // Throws for unknown top-level sections: those neither in known_sections nor read
   // through section().
   void finish(const std::set<std::string>& known_sections) const;

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "engine/ground_factory.h"
+#include "engine/size_checks.h"
 #include "engine/tyre_factory.h"
 
 namespace bt::engine {
@@ -43,10 +44,22 @@ Simulation::Simulation(ScenarioDocument& doc, const SimulationOptions& opt) {
   RigParams rig_params = read_rig(rg, scenario_.kind);
   rig_params.finite_difference_jacobian = integrator_.finite_difference_jacobian;
 
+  const terrain::MemoryBudget budget =
+      run_memory_budget(opt.max_memory_gb, scenario_.max_memory_gb, scenario_.max_memory_where)
+          .divided(opt.memory_share);
   SectionReader gr = doc.section("ground");
-  ground_ = make_ground(gr, opt.scenario_dir, &doc, &soil_);
+  ground_ = make_ground(gr, opt.scenario_dir, &doc, &soil_, budget);
   gr.finish();
+  // Before the tyre: its size check counts one step of element outputs.
+  SectionReader out = doc.section("output");
+  output_ = read_output(out, scenario_.duration_s);
   TyreBuildContext ctx;
+  ctx.budget = budget;
+  ctx.output_bytes_per_element = element_output_bytes(output_);
+  const HubTravel travel = hub_travel(rig_params, scenario_.duration_s);
+  ctx.travel_m = travel.distance_m;
+  ctx.travel_spin_rad = travel.spin_rad;
+  ctx.travel_label = "the hub's travel over " + sc.key_label("duration_s");
   ctx.scenario_dir = opt.scenario_dir;
   ctx.dt_s = scenario_.dt_s;
   ctx.threads = opt.threads > 0 ? opt.threads : omp_get_max_threads();
@@ -56,8 +69,6 @@ Simulation::Simulation(ScenarioDocument& doc, const SimulationOptions& opt) {
   tyre_ = make_tyre(ty, ctx);
   ty.finish();
 
-  SectionReader out = doc.section("output");
-  output_ = read_output(out, scenario_.duration_s);
   if (output_.elements && tyre_->element_rows() == nullptr) {
     out.fail("elements", "the \"" + tyre_->name() + "\" tyre has no per-element results");
   }

@@ -38,6 +38,11 @@ struct SimulationOptions {
   // initial evaluation, so step() must not be called. `beamtire sweep` checks every case
   // this way before any runs.
   bool check_only = false;
+  // (GiB) --max-memory-gb: the memory limit of the sizes (engine/size_checks.h); 0: the
+  // scenario's [scenario] max_memory_gb, else the machine's physical memory.
+  double max_memory_gb = 0.0;
+  // Divides the limit among this many runs at once (a sweep's --jobs).
+  int memory_share = 1;
 };
 
 struct StageTimes {

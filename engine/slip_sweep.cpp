@@ -11,12 +11,15 @@
 
 #include "engine/ground_factory.h"
 #include "engine/outputs.h"
+#include "engine/size_checks.h"
 #include "engine/tyre_factory.h"
 
 namespace bt::engine {
 namespace {
 
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
+// A slip_sweep.csv row: 9 values of up to 14 characters, twice for the text's growth.
+constexpr double kCsvBytesPerPoint = 2.0 * 9.0 * 14.0;
 
 // The [slip_sweep] section (keys and meaning in slip_sweep.h).
 struct SweepParams {
@@ -193,6 +196,13 @@ struct SweepSetup {
   std::string dir;  // output folder
 };
 
+// A slip-sweep file has no [scenario] section: only the option sets the limit.
+terrain::MemoryBudget slip_sweep_budget(const SlipSweepOptions& opt) {
+  terrain::MemoryBudget b = run_memory_budget(opt.max_memory_gb, 0.0, "");
+  b.hint = "raise with --max-memory-gb";
+  return b;
+}
+
 TyreBuildContext tyre_context(ScenarioDocument& d, const SlipSweepOptions& opt,
                               const SweepParams& P, terrain::SoilGrid* soil) {
   TyreBuildContext ctx;
@@ -200,7 +210,30 @@ TyreBuildContext tyre_context(ScenarioDocument& d, const SlipSweepOptions& opt,
   ctx.dt_s = P.dt_s;
   ctx.document = &d;
   ctx.soil = soil;
+  ctx.budget = slip_sweep_budget(opt);
+  // Every point rolls settle_m onto the soil.
+  ctx.travel_m = P.settle_m * static_cast<double>(P.kappa_points + P.alpha_points);
+  ctx.travel_label = "settle_m × (kappa_points + alpha_points)";
   return ctx;
+}
+
+// The rows of slip_sweep.csv, held as text until the file is written.
+void check_point_count(const SectionReader& s, const SweepParams& P, const SlipSweepOptions& opt) {
+  terrain::SizeRequest r;
+  r.context = s.file();
+  r.count_text = s.key_label("laws") + " × (" + s.key_label("kappa_points") + " + " +
+                 s.key_label("alpha_points") + ") = " + std::to_string(P.laws.size()) + " × (" +
+                 std::to_string(P.kappa_points) + " + " + std::to_string(P.alpha_points) + ")";
+  r.count = P.laws.size() * (static_cast<std::uint64_t>(P.kappa_points) +
+                             static_cast<std::uint64_t>(P.alpha_points));
+  r.unit = "points";
+  r.unit_one = "point";
+  r.total_bytes = kCsvBytesPerPoint * static_cast<double>(r.count);
+  try {
+    terrain::check_size(slip_sweep_budget(opt), r);
+  } catch (const terrain::MemoryBudgetError& e) {
+    rethrow_as_scenario_error(e);
+  }
 }
 
 // Every section read and checked on the document itself (errors name the file).
@@ -208,8 +241,9 @@ SweepSetup read_setup(ScenarioDocument& doc, const SlipSweepOptions& opt) {
   SweepSetup su;
   SectionReader sw = doc.section("slip_sweep");
   su.P = read_sweep(sw);
+  check_point_count(sw, su.P, opt);
   SectionReader gr = doc.section("ground");
-  su.ground = make_ground(gr, opt.scenario_dir, &doc, &su.soil);
+  su.ground = make_ground(gr, opt.scenario_dir, &doc, &su.soil, slip_sweep_budget(opt));
   gr.finish();
   SectionReader o = doc.section("output");
   su.dir = o.string("dir", "out");
@@ -233,7 +267,7 @@ long sweep_law(const ScenarioDocument& doc, const SlipSweepOptions& opt, SweepSe
   std::unique_ptr<terrain::SoilGrid> soil;
   if (su.soil) {
     SectionReader g2 = d.section("ground");
-    su.ground = make_ground(g2, opt.scenario_dir, &d, &soil);
+    su.ground = make_ground(g2, opt.scenario_dir, &d, &soil, slip_sweep_budget(opt));
   }
   SectionReader ty = d.section("tyre");
   std::unique_ptr<TyreModel> tyre = make_tyre(ty, tyre_context(d, opt, P, soil.get()));
@@ -286,6 +320,7 @@ void register_slip_sweep_command(CLI::App& app, int& exit_code) {
   struct Args {
     std::string scenario, out_dir;
     std::vector<std::string> sets;
+    double max_memory_gb = 0.0;
   };
   auto a = std::make_shared<Args>();
   CLI::App* c = app.add_subcommand(
@@ -295,12 +330,17 @@ void register_slip_sweep_command(CLI::App& app, int& exit_code) {
   c->add_option("scenario", a->scenario, "Scenario file (TOML)")->required();
   c->add_option("--out,-o", a->out_dir, "Output directory (default: [output] dir)");
   c->add_option("--set,-s", a->sets, "Override a scenario key (repeatable)")->take_all();
+  c->add_option("--max-memory-gb", a->max_memory_gb,
+                "Memory limit (GiB) for the sizes the file asks for (default: the machine's "
+                "physical memory)")
+      ->check(CLI::PositiveNumber);
   c->callback([a, &exit_code]() {
     try {
       ScenarioDocument doc = ScenarioDocument::from_file(a->scenario);
       for (const std::string& s : a->sets) doc.apply_override(s);
       SlipSweepOptions opt;
       opt.out_dir = a->out_dir;
+      opt.max_memory_gb = a->max_memory_gb;
       opt.scenario_dir = std::filesystem::path(a->scenario).parent_path().string();
       exit_code = run_slip_sweep(doc, opt, std::cout, std::cerr);
     } catch (const ScenarioError& e) {

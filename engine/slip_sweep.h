@@ -38,8 +38,9 @@
 namespace bt::engine {
 
 struct SlipSweepOptions {
-  std::string out_dir;       // "" -> [output] dir
-  std::string scenario_dir;  // for relative paths in [tyre] / [ground]
+  std::string out_dir;         // "" -> [output] dir
+  std::string scenario_dir;    // for relative paths in [tyre] / [ground]
+  double max_memory_gb = 0.0;  // (GiB) --max-memory-gb; 0: the machine's physical memory
 };
 
 // Runs the sweep; returns the exit code (0 ok, 1 failed run, 2 bad input) and prints a

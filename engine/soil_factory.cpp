@@ -10,7 +10,8 @@
 
 namespace bt::engine {
 
-SoilSetup make_soil(SectionReader& s, const std::string& scenario_dir) {
+SoilSetup make_soil(SectionReader& s, const std::string& scenario_dir,
+                    const terrain::MemoryBudget& budget) {
   const std::string preset = s.string("preset", "chrono_default");
   const std::optional<terrain::SoilParams> base = terrain::find_soil_preset(preset);
   if (!base) {
@@ -56,7 +57,7 @@ SoilSetup make_soil(SectionReader& s, const std::string& scenario_dir) {
   }
   std::shared_ptr<const terrain::HeightGrid> grid;
   try {
-    grid = std::make_shared<terrain::HeightGrid>(terrain::load_esri_ascii(path.string()));
+    grid = std::make_shared<terrain::HeightGrid>(terrain::load_esri_ascii(path.string(), budget));
   } catch (const terrain::GridFormatError& e) {
     s.fail("surface", e.what());
   } catch (const std::invalid_argument& e) {

@@ -10,6 +10,7 @@
 
 #include "contact/ground.h"
 #include "engine/scenario_reader.h"
+#include "terrain/memory_budget.h"
 #include "terrain/soil_grid.h"
 
 namespace bt::engine {
@@ -20,6 +21,8 @@ struct SoilSetup {
 };
 
 // Reads [soil] (the caller calls finish()). scenario_dir resolves a surface file.
-SoilSetup make_soil(SectionReader& soil, const std::string& scenario_dir);
+// A surface grid file is checked against `budget` (terrain/grid_io.h).
+SoilSetup make_soil(SectionReader& soil, const std::string& scenario_dir,
+                    const terrain::MemoryBudget& budget = terrain::MemoryBudget::physical());
 
 }  // namespace bt::engine

@@ -150,11 +150,18 @@ std::optional<SweepRow> read_sweep_row(int index, const std::string& case_dir) {
   return row;
 }
 
+double sweep_row_bytes() {
+  return sizeof(std::optional<SweepRow>) +
+         static_cast<double>(sweep_result_columns().size()) * sizeof(std::optional<double>);
+}
+
 SweepRow run_sweep_case(const ScenarioDocument& base, const SweepSpec& spec, const SweepCase& c,
                         const std::string& case_dir, int threads) {
   RunOptions opt;
   opt.out_dir = case_dir;
   opt.threads = threads;
+  opt.max_memory_gb = spec.max_memory_gb;
+  opt.memory_share = spec.memory_share;
   opt.scenario_label =
       spec.base_path + " (case " + std::to_string(c.index) + " of " + spec.file + ")";
   opt.scenario_dir = fs::path(spec.base_path).parent_path().string();
@@ -188,6 +195,8 @@ bool sweep_case_completed(const ScenarioDocument& base, const SweepSpec& spec, c
   SimulationOptions so;
   so.check_only = true;
   so.scenario_dir = fs::path(spec.base_path).parent_path().string();
+  so.max_memory_gb = spec.max_memory_gb;
+  so.memory_share = spec.memory_share;
   const Simulation sim(doc, so);
   std::ostringstream s;
   write_json(s, doc.resolved());

@@ -28,6 +28,9 @@ struct SweepRow {
   std::vector<std::optional<double>> results;
 };
 
+// Bytes a case's row holds in a sweep plan (its results; the message is short or absent).
+double sweep_row_bytes();
+
 // Runs case c (its document built from base) into case_dir with `threads` OpenMP
 // threads; never throws for a failing case, whose row says what went wrong.
 SweepRow run_sweep_case(const ScenarioDocument& base, const SweepSpec& spec, const SweepCase& c,

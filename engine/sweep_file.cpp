@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "engine/simulation.h"
+#include "engine/sweep_case.h"
 #include "engine/tree_format.h"
 
 namespace bt::engine {
@@ -90,10 +91,31 @@ std::vector<std::string> split_csv(const std::string& line, bool* ok) {
   return out;
 }
 
-void read_axes(const toml::array& axes, const std::string& file, SweepSpec& spec) {
+// Refuses more than kMaxSweepCases cases, or cases whose list (each swept value as the
+// --set text, the shown value and where it was written) exceeds the budget.
+void check_case_count(terrain::SizeRequest& r, std::uint64_t n, std::size_t keys,
+                      const terrain::MemoryBudget& budget) {
+  if (r.factors.empty()) r.count = n;
+  r.unit = "cases";
+  r.unit_one = "case";
+  r.max_count = kMaxSweepCases;
+  r.max_count_reason = "cases a sweep may have; split it into several sweep files";
+  const double per_case = sizeof(SweepCase) + sweep_row_bytes() +
+                          static_cast<double>(keys) * 3.0 * (sizeof(std::string) + 32.0);
+  r.total_bytes = per_case * static_cast<double>(n);
+  try {
+    terrain::check_size(budget, r);
+  } catch (const terrain::MemoryBudgetError& e) {
+    throw ScenarioError(e.what());
+  }
+}
+
+void read_axes(const toml::array& axes, const std::string& file, SweepSpec& spec,
+               const terrain::MemoryBudget& budget) {
   struct Axis {
     std::string key;
     std::vector<std::string> text, shown, where;
+    std::string at;  // "file:line" of the axis table
   };
   std::vector<Axis> list;
   std::set<std::string> seen;
@@ -108,6 +130,7 @@ void read_axes(const toml::array& axes, const std::string& file, SweepSpec& spec
       }
     }
     Axis a;
+    a.at = where;
     const toml::node* kn = t->get("key");
     if (kn == nullptr) fail(where, owner + ".key", "is required");
     const auto key = kn->value_exact<std::string>();
@@ -135,15 +158,15 @@ void read_axes(const toml::array& axes, const std::string& file, SweepSpec& spec
     }
     list.push_back(std::move(a));
   }
-  std::size_t n = 1;
+  terrain::SizeRequest r;
+  r.context = file;
   for (const Axis& a : list) {
-    n *= a.text.size();
+    r.factors.push_back({a.key + " (" + a.at + ")", a.text.size()});
     spec.keys.push_back(a.key);
   }
-  if (n > 1000000) {
-    throw ScenarioError(file + ": key 'sweep.axis': the product of the axes has " +
-                        std::to_string(n) + " cases (more than 1000000)");
-  }
+  // 64 bits, saturating: many long axes cannot wrap around to a small count.
+  const std::uint64_t n = terrain::request_count(r);
+  check_case_count(r, n, spec.keys.size(), budget);
   for (std::size_t i = 0; i < n; ++i) {
     SweepCase c;
     c.index = static_cast<int>(i);
@@ -163,7 +186,8 @@ void read_axes(const toml::array& axes, const std::string& file, SweepSpec& spec
   }
 }
 
-void read_cases_csv(const std::string& path, const std::string& where_key, SweepSpec& spec) {
+void read_cases_csv(const std::string& path, const std::string& where_key, SweepSpec& spec,
+                    const terrain::MemoryBudget& budget) {
   std::ifstream in(path);
   if (!in) fail(where_key, "sweep.cases", "cannot open cases file " + path);
   std::string line;
@@ -194,6 +218,13 @@ void read_cases_csv(const std::string& path, const std::string& where_key, Sweep
     if (cells.size() != spec.keys.size()) {
       throw ScenarioError(where + ": " + std::to_string(cells.size()) + " values for " +
                           std::to_string(spec.keys.size()) + " columns");
+    }
+    if (spec.cases.size() % 1024 == 0 || spec.cases.size() + 1 > kMaxSweepCases) {
+      // Checked as the table grows (its length is unknown until the end).
+      terrain::SizeRequest r;
+      r.context = where;
+      r.count_text = "rows of the cases table " + path;
+      check_case_count(r, spec.cases.size() + 1, spec.keys.size(), budget);
     }
     SweepCase c;
     c.index = static_cast<int>(spec.cases.size());
@@ -227,7 +258,7 @@ std::pair<std::string, std::string> blame(const SweepSpec& spec, const SweepCase
 
 }  // namespace
 
-SweepSpec read_sweep_file(const std::string& path) {
+SweepSpec read_sweep_file(const std::string& path, const terrain::MemoryBudget& budget) {
   SweepSpec spec;
   spec.file = path;
   toml::table doc;
@@ -282,11 +313,11 @@ SweepSpec read_sweep_file(const std::string& path) {
     if (a == nullptr || a->empty() || !a->is_array_of_tables()) {
       fail(at(path, axis), "sweep.axis", "expected [[sweep.axis]] tables with key and values");
     }
-    read_axes(*a, path, spec);
+    read_axes(*a, path, spec, budget);
   } else {
     const auto file = cases->value_exact<std::string>();
     if (!file || file->empty()) fail(at(path, cases), "sweep.cases", "expected a file name");
-    read_cases_csv(relative(*file), at(path, cases), spec);
+    read_cases_csv(relative(*file), at(path, cases), spec, budget);
   }
   return spec;
 }
@@ -307,6 +338,8 @@ void check_sweep_cases(const ScenarioDocument& base, const SweepSpec& spec) {
   SimulationOptions so;
   so.check_only = true;
   so.scenario_dir = fs::path(spec.base_path).parent_path().string();
+  so.max_memory_gb = spec.max_memory_gb;
+  so.memory_share = spec.memory_share;
   for (const SweepCase& c : spec.cases) {
     try {
       ScenarioDocument doc = sweep_case_document(base, c);

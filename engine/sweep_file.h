@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "engine/scenario_reader.h"
+#include "terrain/memory_budget.h"
 
 namespace bt::engine {
 
@@ -40,11 +41,19 @@ struct SweepSpec {
   std::string base_where;         // "file:line" of [sweep] base
   std::vector<std::string> keys;  // swept keys, the columns of sweep.csv
   std::vector<SweepCase> cases;
+  // The memory limit of each case's run (SimulationOptions::max_memory_gb, memory_share).
+  double max_memory_gb = 0.0;
+  int memory_share = 1;
 };
 
+// Most cases a sweep may have (the product of the axes or the rows of a cases table).
+inline constexpr std::uint64_t kMaxSweepCases = 1'000'000;
+
 // Reads and checks the sweep file itself (not yet the cases against the base: see
-// check_sweep_cases). Throws ScenarioError naming file, line and key.
-SweepSpec read_sweep_file(const std::string& path);
+// check_sweep_cases). Throws ScenarioError naming file, line and key; the case count is
+// checked (in 64 bits) against kMaxSweepCases and `budget` before any case is made.
+SweepSpec read_sweep_file(const std::string& path,
+                          const terrain::MemoryBudget& budget = terrain::MemoryBudget::physical());
 
 // The base document of every case: the base file with the command line's --set values
 // applied. Throws ScenarioError (syntax error, missing file, bad --set).

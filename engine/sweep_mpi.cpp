@@ -191,6 +191,7 @@ int run_sweep_mpi(const SweepOptions& opt, std::ostream& out, std::ostream& err)
     // The same sweep file and base as rank 0 (which checked them): read, not re-checked.
     try {
       plan.spec = read_sweep_file(opt.sweep_file);
+      plan.spec.max_memory_gb = opt.max_memory_gb;
       plan.base = std::make_unique<ScenarioDocument>(sweep_base_document(plan.spec, opt.sets));
       plan.out_dir = opt.out_dir;
     } catch (const std::exception& e) {

@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "engine/outputs.h"
+#include "engine/size_checks.h"
 
 namespace bt::engine {
 namespace {
@@ -34,7 +35,12 @@ int sweep_threads_per_case(int workers, int requested) {
 SweepPlan plan_sweep(const SweepOptions& opt) {
   SweepPlan plan;
   plan.out_dir = opt.out_dir;
-  plan.spec = read_sweep_file(opt.sweep_file);
+  // The --jobs cases that run at once share the limit.
+  terrain::MemoryBudget budget = run_memory_budget(opt.max_memory_gb, 0.0, "").divided(opt.jobs);
+  budget.hint = "raise with --max-memory-gb";  // the base's [scenario] applies to each run
+  plan.spec = read_sweep_file(opt.sweep_file, budget);
+  plan.spec.max_memory_gb = opt.max_memory_gb;
+  plan.spec.memory_share = std::max(1, opt.jobs);
   plan.base = std::make_unique<ScenarioDocument>(sweep_base_document(plan.spec, opt.sets));
   check_sweep_cases(*plan.base, plan.spec);
 

@@ -21,6 +21,7 @@ struct SweepOptions {
   bool resume = false;
   bool progress = false;          // a bar on stderr (a terminal); else one line per case
   std::vector<std::string> sets;  // --set overrides applied to the base of every case
+  double max_memory_gb = 0.0;     // (GiB) --max-memory-gb: the limit of all jobs together
 };
 
 // A checked sweep, ready to run.

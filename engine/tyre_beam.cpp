@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "beamtire/element_csv.h"
+#include "engine/size_checks.h"
 
 namespace bt::engine {
 
@@ -21,14 +22,18 @@ beamtire::BeamSection read_section(SectionReader s) {
 }
 }  // namespace
 
-beamtire::BeamTyreParams read_beam_tyre(SectionReader& t) {
+beamtire::BeamTyreParams read_beam_tyre(SectionReader& t, const TyreBuildContext* ctx) {
   beamtire::BeamTyreParams p;
-  p.n_circ = static_cast<int>(t.integer("n_circ", p.n_circ, 3, 100'000'000));
-  p.n_lat = static_cast<int>(t.integer("n_lat", p.n_lat, 1, 100'000));
+  // 64-bit: their product is checked before it is ever formed in int.
+  const long long n_circ = t.integer("n_circ", p.n_circ, 3, 100'000'000);
+  const long long n_lat = t.integer("n_lat", p.n_lat, 1, 100'000);
   p.r_ref_m = t.number("unloaded_radius_m", p.r_ref_m, Range::positive());
   p.r_rim_m = t.number("rim_radius_m", p.r_rim_m, Range::positive());
   if (!(p.r_rim_m < p.r_ref_m)) t.fail("rim_radius_m", "must be smaller than unloaded_radius_m");
   p.width_m = t.number("width_m", p.width_m, Range::positive());
+  if (ctx) check_beam_tyre_size(t, n_circ, n_lat, p.width_m, p.r_ref_m, *ctx);
+  p.n_circ = static_cast<int>(n_circ);
+  p.n_lat = static_cast<int>(n_lat);
   const std::string mode = t.string("stiffness", "element", {"element", "distributed", "beam"});
   const Range k_range = Range::non_negative();
   if (mode == "element") {

@@ -26,7 +26,9 @@
 namespace bt::engine {
 
 // Reads the beam keys of [tyre] (model already read by the factory).
-beamtire::BeamTyreParams read_beam_tyre(SectionReader& tyre);
+// With ctx, the size is checked against ctx->budget (engine/size_checks.h) right after
+// n_circ and n_lat are read, before the rest of the section or any allocation.
+beamtire::BeamTyreParams read_beam_tyre(SectionReader& tyre, const TyreBuildContext* ctx = nullptr);
 
 class BeamTyreModel final : public TyreModel, public ElementRows {
  public:

@@ -22,7 +22,7 @@ std::unique_ptr<TyreModel> make_tyre(SectionReader& tyre, const TyreBuildContext
   } else if (model == "magic_formula") {
     return make_mf_tyre(tyre, ctx);
   } else if (model == "beam") {
-    auto beam = std::make_unique<BeamTyreModel>(read_beam_tyre(tyre));
+    auto beam = std::make_unique<BeamTyreModel>(read_beam_tyre(tyre, &ctx));
     if (ctx.document) {
       // [friction]: the tangential law of the tread (engine/friction_factory.h).
       SectionReader fr = ctx.document->section("friction");

@@ -6,6 +6,7 @@
 
 #include "engine/scenario_reader.h"
 #include "engine/tyre_model.h"
+#include "terrain/memory_budget.h"
 #include "terrain/soil_grid.h"
 
 namespace bt::engine {
@@ -23,6 +24,14 @@ struct TyreBuildContext {
   ScenarioDocument* document = nullptr;
   // The deformable soil when [ground] type = "soil" (only the beam tyre runs on it).
   terrain::SoilGrid* soil = nullptr;
+  // The memory budget (engine/size_checks.h): the beam tyre checks its size against it
+  // before allocating, counting `output_bytes_per_element` of per-step outputs, and on
+  // soil the rut of a hub travel of `travel_m` (described by `travel_label`).
+  terrain::MemoryBudget budget = terrain::MemoryBudget::physical();
+  double output_bytes_per_element = 0.0;
+  double travel_m = 0.0;
+  double travel_spin_rad = 0.0;  // rolls r_ref |Δφ| when that is longer
+  std::string travel_label = "hub travel";
 };
 
 // Reads [tyre] (including `model`) and builds the model. Throws ScenarioError.

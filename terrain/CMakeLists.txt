@@ -6,5 +6,6 @@ add_library(bt_terrain
   soil_params.cpp
   soil_presets.cpp
   soil_grid.cpp
+  memory_budget.cpp
 )
 target_link_libraries(bt_terrain PUBLIC bt_options Eigen3::Eigen)

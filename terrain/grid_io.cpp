@@ -1,7 +1,9 @@
 #include "terrain/grid_io.h"
 
 #include <algorithm>
+#include <climits>
 #include <cmath>
+#include <cstdint>
 #include <iomanip>
 #include <map>
 #include <sstream>
@@ -59,8 +61,27 @@ struct AscHeader {
   }
 };
 
-constexpr double kMaxGridSide = 1e8;   // columns or rows
-constexpr double kMaxGridNodes = 2e8;  // 1.6 GB of heights
+constexpr double kMaxGridSide = 1e8;  // columns or rows
+
+// Refuses nx x ny nodes beyond the budget or the int node index (HeightGrid indexes
+// i + nx j); `names` are the two factors as the file names them.
+void check_nodes(const std::string& path, long line, const MemoryBudget& budget, const char* name_x,
+                 const char* name_y, std::uint64_t nx, std::uint64_t ny,
+                 double extra_per_column_B) {
+  SizeRequest r;
+  r.factors = {{name_x, nx}, {name_y, ny}};
+  r.unit = "nodes";
+  r.unit_one = "node";
+  r.total_bytes = kGridBytesPerNode * static_cast<double>(nx) * static_cast<double>(ny) +
+                  extra_per_column_B * static_cast<double>(nx);
+  r.max_count = INT_MAX;
+  r.max_count_reason = "nodes a grid can index; crop or resample it";
+  try {
+    check_size(budget, r);
+  } catch (const MemoryBudgetError& e) {
+    fail(path, line, e.what());
+  }
+}
 
 std::string number_text(double v) {
   std::ostringstream s;
@@ -85,11 +106,12 @@ int grid_count(const AscHeader& h, const char* key) {
 
 }  // namespace
 
-HeightGrid load_esri_ascii(const std::string& path) {
-  return parse_esri_ascii(read_grid_file(path), path);
+HeightGrid load_esri_ascii(const std::string& path, const MemoryBudget& budget) {
+  return parse_esri_ascii(read_grid_file(path), path, budget);
 }
 
-HeightGrid parse_esri_ascii(const std::string& file_text, const std::string& path) {
+HeightGrid parse_esri_ascii(const std::string& file_text, const std::string& path,
+                            const MemoryBudget& budget) {
   text::LineCursor lines(file_text);
   AscHeader header;
   header.path = &path;
@@ -118,11 +140,10 @@ HeightGrid parse_esri_ascii(const std::string& file_text, const std::string& pat
   }
   const int ncols = grid_count(header, "ncols");
   const int nrows = grid_count(header, "nrows");
-  if (static_cast<double>(ncols) * nrows > kMaxGridNodes) {
-    fail(path, header.line("ncols"),
-         "grid of " + std::to_string(ncols) + " x " + std::to_string(nrows) +
-             " cells is larger than 2e8 nodes; crop or resample it");
-  }
+  // A row's tokens are held as strings while it is parsed.
+  check_nodes(path, header.line("ncols"), budget, "ncols", "nrows",
+              static_cast<std::uint64_t>(ncols), static_cast<std::uint64_t>(nrows),
+              sizeof(std::string));
   double dx = 0.0, dy = 0.0;
   if (header.has("cellsize")) {
     if (header.has("dx") || header.has("dy"))
@@ -191,12 +212,15 @@ HeightGrid parse_esri_ascii(const std::string& file_text, const std::string& pat
 }
 
 HeightGrid load_csv_grid(const std::string& path, double x0_m, double y0_m, double dx_m,
-                         double dy_m) {
-  return parse_csv_grid(read_grid_file(path), path, x0_m, y0_m, dx_m, dy_m);
+                         double dy_m, const MemoryBudget& budget) {
+  return parse_csv_grid(read_grid_file(path), path, x0_m, y0_m, dx_m, dy_m, budget);
 }
 
 HeightGrid parse_csv_grid(const std::string& file_text, const std::string& path, double x0_m,
-                          double y0_m, double dx_m, double dy_m) {
+                          double y0_m, double dx_m, double dy_m, const MemoryBudget& budget) {
+  // At most one row per line: the first row's length times the line count bounds the grid.
+  const auto lines_in_file =
+      static_cast<std::uint64_t>(std::count(file_text.begin(), file_text.end(), '\n')) + 1;
   text::LineCursor lines(file_text);
   std::vector<double> h;
   std::string_view line;
@@ -206,7 +230,11 @@ HeightGrid parse_csv_grid(const std::string& file_text, const std::string& path,
     if (t.empty() || t[0] == '#') continue;
     const long lineno = lines.number();
     const std::vector<std::string> cells = text::split_csv(t);
-    if (nx < 0) nx = static_cast<int>(cells.size());
+    if (nx < 0) {
+      check_nodes(path, lineno, budget, "columns of the first row", "lines of the file",
+                  cells.size(), lines_in_file, sizeof(std::string));
+      nx = static_cast<int>(cells.size());
+    }
     if (static_cast<int>(cells.size()) != nx) {
       fail(path, lineno,
            "row has " + std::to_string(cells.size()) + " values, the first row has " +

@@ -255,25 +255,36 @@ TEST(ObstacleScenarios, StepRaisesTheHubBy50mm) {
 namespace bt::engine {
 namespace {
 
-// A grid the FCL back-end would need more than 4 GB for (3.8 M cells at ~1.1 kB) is
-// refused before anything is built, with the numbers and the way out.
+// A grid the FCL back-end would need more than the memory limit for (160 k cells at
+// ~1.3 kB: about 210 MB, against 0.1 GiB) is refused before anything is built, with the
+// numbers and the way out; the same grid on the grid back-end (8 B per node) is built.
 TEST(GroundFactory, FclHeightfieldPastTheMemoryLimitIsRefusedWithTheNumbers) {
   std::string row;
-  for (int i = 0; i < 2000; ++i) row += i == 0 ? "0" : ",0";
+  for (int i = 0; i < 401; ++i) row += i == 0 ? "0" : ",0";
   std::string csv;
-  for (int j = 0; j < 1900; ++j) csv += row + "\n";
+  for (int j = 0; j < 401; ++j) csv += row + "\n";
   const std::string path = contact::testing_util::write_file("huge.csv", csv);
-  const std::string e = error_of(
-      "[ground]\ntype = \"heightfield\"\ncontact_backend = \"fcl\"\n"
-      "file = \"" +
-      path +
-      "\"\norigin_m = [0.0, 0.0]\n"
-      "cell_size_m = 0.01\n");
-  EXPECT_HAS(e, "contact_backend");
-  EXPECT_HAS(e, "2000 x 1900-node grid");
-  EXPECT_HAS(e, "bytes per cell");
+  const terrain::MemoryBudget limit = terrain::MemoryBudget::gib(0.1, "test limit");
+  auto ground_of = [&](const std::string& backend) {
+    ScenarioDocument doc = ScenarioDocument::from_string(
+        "[ground]\ntype = \"heightfield\"\ncontact_backend = \"" + backend + "\"\nfile = \"" +
+            path + "\"\norigin_m = [0.0, 0.0]\ncell_size_m = 0.01\n",
+        "test.toml");
+    SectionReader g = doc.section("ground");
+    return make_ground(g, kExamples, nullptr, nullptr, limit);
+  };
+  std::string e = "(no error)";
+  try {
+    ground_of("fcl");
+  } catch (const ScenarioError& x) {
+    e = x.what();
+  }
+  EXPECT_HAS(e,
+             "test.toml: ground.contact_backend (test.toml:3) = \"fcl\" on the 401 x 401-node "
+             "grid of ground.file (test.toml:4): (nx - 1) × (ny - 1) = 160000 cells need about");
+  EXPECT_HAS(e, " B per cell) — more than the 0.1 GiB limit (test limit;");
   EXPECT_HAS(e, "contact_backend = \"grid\"");
-  EXPECT_HAS(e, "4 GB");
+  EXPECT_NE(ground_of("grid"), nullptr);
 }
 
 }  // namespace

@@ -8,6 +8,11 @@ bt_add_test(engine_cli_test RUNS_PROGRAM
   SOURCES cli_run_test.cpp
   LIBS bt_engine)
 
+# Sizes refused before anything is allocated (children under ulimit -v).
+bt_add_test(engine_memory_budget_test RUNS_PROGRAM
+  SOURCES memory_budget_test.cpp
+  LIBS bt_engine)
+
 # Deformable soil scenarios through the engine.
 bt_add_test(engine_soil_test
   SOURCES soil_factory_test.cpp

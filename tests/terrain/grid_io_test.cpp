@@ -73,7 +73,9 @@ TEST(EsriAscii, ErrorsNameFileAndLine) {
   const std::string big = write("big.asc",
                                 "ncols 100000\nnrows 100000\nxllcorner 0\n"
                                 "yllcorner 0\ncellsize 1\n1 2\n");
-  expect_error([&] { load_esri_ascii(big); }, {big + ":1", "larger than 2e8"});
+  // 1e10 nodes: beyond what an int node index reaches and any machine's memory.
+  expect_error([&] { load_esri_ascii(big); },
+               {big + ":1", "ncols × nrows = 100000 × 100000 = 1e10 nodes"});
 }
 
 TEST(EsriAscii, GridSizesOutOfRangeSayWhichKeyAndWhy) {
