@@ -3,6 +3,8 @@
 
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "beamtire/beam_tyre.h"
@@ -29,6 +31,26 @@ RimPose hub_at(double height_m) {
 }
 
 const contact::PlaneGround kLevel(Eigen::Vector3d::UnitZ(), 0.0);
+
+// N_c N_l is formed in 64 bits: 1e8 x 1e5 (1e13, which wraps in int) is refused by
+// validate() before any array is sized, not turned into a small or negative count.
+TEST(BeamTyre, ElementCountIn64BitsAndCappedAtTheIntIndex) {
+  BeamTyreParams p;
+  p.n_circ = 100'000'000;
+  p.n_lat = 100'000;
+  EXPECT_EQ(p.element_count(), 10'000'000'000'000LL);
+  try {
+    validate(p);
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("n_circ x n_lat = 10000000000000 elements is more than "
+                                         "the 2147483647"),
+              std::string::npos)
+        << e.what();
+  }
+  p.n_lat = 21;  // 2.1e9: still within int
+  EXPECT_NO_THROW(validate(p));
+}
 
 TEST(BeamTyre, UniformRadialCompressionGivesNkDelta) {
   const BeamTyreParams p = thesis(60, 4);
