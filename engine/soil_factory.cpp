@@ -27,7 +27,8 @@ std::string describe_soil(const std::string& preset, const terrain::SoilParams& 
   return s.str();
 }
 
-SoilSetup make_soil(SectionReader& s, const std::string& scenario_dir) {
+SoilSetup make_soil(SectionReader& s, const std::string& scenario_dir,
+                    const terrain::MemoryBudget& budget) {
   const std::string preset = s.string("preset", "chrono_default");
   const std::optional<terrain::SoilParams> base = terrain::find_soil_preset(preset);
   if (!base) {
@@ -88,7 +89,7 @@ SoilSetup make_soil(SectionReader& s, const std::string& scenario_dir) {
              "(xllcorner or xllcenter are world coordinates)");
     }
     try {
-      grid = std::make_shared<terrain::HeightGrid>(terrain::load_esri_ascii(path.string()));
+      grid = std::make_shared<terrain::HeightGrid>(terrain::load_esri_ascii(path.string(), budget));
     } catch (const terrain::GridFormatError& e) {
       s.fail("surface", e.what());
     } catch (const std::invalid_argument& e) {

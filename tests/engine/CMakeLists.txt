@@ -14,6 +14,11 @@ bt_add_test(engine_geotiff_test RUNS_PROGRAM
   SOURCES geotiff_scenario_test.cpp
   LIBS bt_engine GDAL::GDAL)
 
+# Sizes refused before anything is allocated (children under ulimit -v).
+bt_add_test(engine_memory_budget_test RUNS_PROGRAM
+  SOURCES memory_budget_test.cpp
+  LIBS bt_engine)
+
 # Deformable soil scenarios through the engine.
 bt_add_test(engine_soil_test
   SOURCES soil_factory_test.cpp
