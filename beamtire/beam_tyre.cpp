@@ -101,7 +101,8 @@ void BeamTyre::element_out(int e, ElementOut& o) const {
   o.F[0] = o.F_W.dot(et);
   o.F[1] = o.F_W.dot(ez);
   o.F[2] = o.F_W.dot(er);
-  o.pressure_Pa = N / (p_.h_circ_m() * p_.h_lat_m());
+  // On soil: the area-weighted mean over the element's columns.
+  o.pressure_Pa = soil_ ? soil_state_[k].pressure_Pa : N / (p_.h_circ_m() * p_.h_lat_m());
 }
 
 Eigen::Vector3d BeamTyre::tip_W(int e) const {
@@ -448,6 +449,8 @@ void BeamTyre::commit(const RimPose& pose, const contact::Ground& ground, double
     StageClock clock(stages_);
     const ContactPatch& pc = last_.res.patch;
     soil_->commit(last_.contact_list, el_.u[2].data(), std::min(pc.length_m, pc.width_m));
+    soil_pose_ = pose;
+    soil_pose_valid_ = true;
     clock.lap(Stage::soil);
   }
 }

@@ -226,6 +226,8 @@ class BeamTyre {
                  double wsum);
   void jacobian(const RimPose& pose, BeamJacobian& jac);
   void jacobian_soil(const RimPose& pose, BeamJacobian& jac);
+  Eigen::Vector4d soil_ds_dq(std::size_t k) const;
+  double soil_dNv_dphi(const RimPose& pose, std::size_t k) const;
   // Adds the change of the tangential forces' spin-torque lever (du_dq: du_r/dq per
   // element, the first 4 of every `stride`, times sign).
   void add_tangential_lever_jacobian(const double* du_dq, int stride, double sign,
@@ -257,6 +259,10 @@ class BeamTyre {
   std::unique_ptr<Tangential> tangential_;
   std::unique_ptr<SoilContact> soil_;
   std::vector<SoilContact::ElementState> soil_state_;  // per element, contact ones valid
+  // The rim pose of the last commit on soil: the soil footprints of a step are built on it
+  // (so they depend on committed state only, whatever poses Newton tries).
+  RimPose soil_pose_;
+  bool soil_pose_valid_ = false;
   // Mutable state of the evaluations.
   ElementFields el_;
   CandidateSet cand_;

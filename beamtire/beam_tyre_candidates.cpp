@@ -129,11 +129,30 @@ void BeamTyre::flush_rays(const contact::Ground& ground) {
       Eigen::Vector3d er, et, ez;
       frame_W(e, er, et, ez);
       g.e_theta_W = et;
+      g.e_lat_W = ez;
+      g.edge_neg = e % nl == 0;
+      g.edge_pos = e % nl == nl - 1;
+      g.has_ref = soil_pose_valid_;
+      if (g.has_ref) {
+        // The element's frame at the committed pose: the footprint's owners and slope.
+        const RimPose& rp = soil_pose_;
+        const auto i = static_cast<std::size_t>(e / nl);
+        const double cr = std::cos(rp.phi_rad), sr = std::sin(rp.phi_rad);
+        const double c = lay_.cos0[i] * cr - lay_.sin0[i] * sr;
+        const double s = lay_.sin0[i] * cr + lay_.cos0[i] * sr;
+        g.ref_e_r_W = c * rp.R_WC.col(0) - s * rp.R_WC.col(2);
+        g.ref_e_theta_W = -s * rp.R_WC.col(0) - c * rp.R_WC.col(2);
+        g.ref_e_lat_W = rp.R_WC.col(1);
+        g.ref_origin_W = rp.p_W + lay_.zlat[static_cast<std::size_t>(e % nl)] * g.ref_e_lat_W;
+      }
       g.t_hit_m = h.t_m;
-      const Eigen::Vector3d arm = g.origin_W - last_.pose.p_W + h.t_m * er;
+      // The tread point in contact (the committed tip, or the unloaded tip for an element
+      // entering contact): its sinking speed drives the damping, its slip on the soil
+      // (the velocity in the tread plane) the Janosi displacement.
+      const Eigen::Vector3d arm = g.origin_W - last_.pose.p_W + soil_->tread_point_m(e) * er;
       const Eigen::Vector3d v = last_.pose.v_W + last_.pose.omega_radps * ez.cross(arm);
       g.v_z_mps = v.z();
-      g.v_t_mps = std::hypot(v.x(), v.y());
+      g.v_t_mps = (v - v.dot(er) * er).norm();
       if (!soil_->add(g)) continue;
       cand_.of[ee] = static_cast<int>(cand_.elem.size());
       cand_.elem.push_back(e);

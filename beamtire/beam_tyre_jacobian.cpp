@@ -79,12 +79,32 @@ void BeamTyre::add_tangential_lever_jacobian(const double* du_dq, int stride, do
 }
 
 // On soil (soil_contact.h) a contact element settles where the net balances the
-// columns' reaction g(u, q, v) = -e_r,z (N(s) + N_v), s = z0 - (p_z + (r_ref + u) e_r,z),
+// columns' reaction g(u, q, v) = -e_r,z (N(s) + N_v), s = Z - H(u, q) (soil_ds_dq),
 // N_v = A_loaded R max(0, -v_z) the viscous part, v_z = v_hub,z + omega (y_C x arm)_z the
 // sinking speed of the rim-fixed point. With the contact set fixed,
-// (A'_CC + diag kappa) du/dq = -dg/dq|_u, kappa = e_r,z^2 dN/ds (neighbours outside the
+// (A'_CC + diag kappa) du/dq = -dg/dq|_u, kappa = e_r,z dH/du dN/ds (neighbours outside the
 // set held, as in jacobian()), for q = (x, y, z, phi) and the rates (v_z, omega); then
 // dN/dq = dN/ds ds/dq (+ dN_v/dq for the rates).
+// ds/dq of contact element k's columns at fixed u: s = Z - H, H = z_tip - sigma . xy_tip
+// (soil_contact.h): the hub's x, y move the plane sideways along its slope, z lifts it,
+// and the spin angle moves the tip by (r_ref + u) e_theta.
+Eigen::Vector4d BeamTyre::soil_ds_dq(std::size_t k) const {
+  const int e = last_.contact_list[k];
+  const Eigen::Vector2d sig = soil_->plane_slope(e);
+  const Eigen::Vector3d& et = cf_.e_theta[k];
+  const double rt = p_.r_ref_m + el_.u[2][static_cast<std::size_t>(e)];
+  return Eigen::Vector4d(sig.x(), sig.y(), -1.0, -rt * (et.z() - sig.dot(et.head<2>())));
+}
+
+// The viscous part's direct dependence on the spin angle: the tread point where v_z is
+// taken turns with the wheel, d v_z / d phi = omega (y_C x r_tp e_theta)_z.
+double BeamTyre::soil_dNv_dphi(const RimPose& pose, std::size_t k) const {
+  const int e = last_.contact_list[k];
+  const Eigen::Vector3d y_C = pose.R_WC.col(1);
+  const double rt = soil_->tread_point_m(e);
+  return jac_.soil_dNv[2 * k] * pose.omega_radps * y_C.cross(rt * cf_.e_theta[k]).z();
+}
+
 void BeamTyre::jacobian_soil(const RimPose& pose, BeamJacobian& jac) {
   using Vec6 = Eigen::Matrix<double, kSoilJacobianColumns, 1>;
   constexpr std::size_t m = kSoilJacobianColumns;
@@ -104,7 +124,7 @@ void BeamTyre::jacobian_soil(const RimPose& pose, BeamJacobian& jac) {
     double dvz = 0.0, dw = 0.0;
     if (R > 0.0 && st.loaded_area_m2 > 0.0 && soil_->viscous_pressure_Pa(e) > 0.0) {
       const Eigen::Vector3d& er = cf_.e_r[k];
-      const double rt = p_.r_ref_m + el_.u[2][ee];
+      const double rt = soil_->tread_point_m(e);  // where v_z is taken
       const Eigen::Vector3d arm = lay_.zlat[static_cast<std::size_t>(e % nl)] * y_C + rt * er;
       dvz = -R * st.loaded_area_m2;
       dw = dvz * y_C.cross(arm).z();
@@ -122,13 +142,15 @@ void BeamTyre::jacobian_soil(const RimPose& pose, BeamJacobian& jac) {
       const auto ee = static_cast<std::size_t>(e);
       const int i = e / nl, j = e % nl;
       const SoilContact::ElementState& st = soil_state_[ee];
-      const double erz = cf_.e_r[k].z(), etz = cf_.e_theta[k].z(), rt = p_.r_ref_m + el_.u[2][ee];
+      const double erz = cf_.e_r[k].z(), etz = cf_.e_theta[k].z();
       const double dNds = st.dN_ds;
+      const Eigen::Vector4d dsdq = soil_ds_dq(k);
       Vec6 rhs;
-      rhs << 0.0, 0.0, -erz * dNds, -(erz * dNds * rt * etz - etz * st.normal_N),
+      rhs << erz * dNds * dsdq[0], erz * dNds * dsdq[1], erz * dNds * dsdq[2],
+          erz * (dNds * dsdq[3] + soil_dNv_dphi(pose, k)) + etz * st.normal_N,
           erz * jac_.soil_dNv[2 * k], erz * jac_.soil_dNv[2 * k + 1];
       const int deg = (j > 0) + (j < nl - 1);
-      const double diag = win_.k0_eff + 2.0 * kc + kl * deg + erz * erz * dNds;
+      const double diag = win_.k0_eff + 2.0 * kc + kl * deg + erz * soil_->dH_du(e) * dNds;
       const auto ep = static_cast<std::size_t>(((i + 1) % nc) * nl + j);
       const auto em = static_cast<std::size_t>(((i + nc - 1) % nc) * nl + j);
       if (member(ep)) rhs += kc * Eigen::Map<const Vec6>(X + m * ep);
@@ -151,13 +173,12 @@ void BeamTyre::jacobian_soil(const RimPose& pose, BeamJacobian& jac) {
     const SoilContact::ElementState& st = soil_state_[ee];
     const Eigen::Vector3d& er = cf_.e_r[k];
     const Eigen::Vector3d& et = cf_.e_theta[k];
-    const double erz = er.z(), etz = et.z(), rt = p_.r_ref_m + el_.u[2][ee];
+    const double hu = soil_->dH_du(e), rt = p_.r_ref_m + el_.u[2][ee];
     const Eigen::Map<const Vec6> x6(X + m * ee);
     const Eigen::Vector4d xe = x6.head<4>();
-    Eigen::Vector4d ds = -erz * xe;
-    ds[2] -= 1.0;
-    ds[3] -= rt * etz;
-    const Eigen::Vector4d dN = st.dN_ds * ds;
+    const Eigen::Vector4d ds = -hu * xe + soil_ds_dq(k);
+    Eigen::Vector4d dN = st.dN_ds * ds;
+    dN[3] += soil_dNv_dphi(pose, k);
 
     const double yen = y_C.dot(er.cross(up)), yet = y_C.dot(et.cross(up));
     J.row(2) += dN.transpose();
@@ -167,7 +188,7 @@ void BeamTyre::jacobian_soil(const RimPose& pose, BeamJacobian& jac) {
     // with du/dv.
     const Eigen::Vector2d xv = x6.tail<2>();
     const Eigen::Vector2d dNv =
-        st.dN_ds * (-erz * xv) + Eigen::Vector2d(jac_.soil_dNv[2 * k], jac_.soil_dNv[2 * k + 1]);
+        st.dN_ds * (-hu * xv) + Eigen::Vector2d(jac_.soil_dNv[2 * k], jac_.soil_dNv[2 * k + 1]);
     if (law_) tangential_->set_soil_gradients(static_cast<int>(k), dN, xe, dNv);
     Jv(2, 2) += dNv[0];
     Jv(2, 3) += dNv[1];

@@ -1,32 +1,40 @@
 // The beam tyre on deformable soil (docs/soil.md): each contact element is held by the
-// soil columns under its footprint instead of a rigid obstacle.
+// soil columns it owns instead of a rigid obstacle.
 //
-// Footprint. Element e covers h_c x h_l of tread (h_c = 2 pi r_ref / N_c, h_l = b / N_l),
-// laid horizontally at its tip: a rectangle centred where the element's ray is at the
-// element's tip was at the last commit (or where the ray meets the undisturbed surface
-// for an element entering contact), long sides along the horizontal projections of
-// e_theta and the spin axis. It is sampled at m_c x m_l points (m = ceil(h / cell_m),
-// at most 16), each carrying area h_c h_l / (m_c m_l) and reading the column under it,
-// so elements smaller and larger than the soil cells are both covered. Samples with the
-// same undisturbed height and plastic sinkage are merged (one pressure evaluation).
+// Columns and owners. The columns under the wheel are partitioned among the tread
+// elements, as SCM's soil nodes each find the one mesh face above them: column c (centre
+// x_c, y_c, at the undisturbed height z0_c) belongs to element e when that point lies in
+// e's angular sector (within pi / N_c of e's ray, seen from the axis) and lateral strip
+// (within h_l / 2 of the layer's mid-plane). The sectors and strips of one rim pose tile
+// space, so every column has at most one owner, whether the cells are smaller or larger
+// than the elements. At the tread's two edges a column straddling the edge counts with
+// the fraction of its width under the tread (the width is then exact at any cell size). The rule is
+// evaluated at a step's first evaluation of a continuing element (and every evaluation of an
+// entering one) and kept for the step.
 //
-// Reaction. With the tip at height z(u) = o_z + (r_ref + u) e_r,z, sample g has sinkage
-// s_g = z0_g - z(u) and pressure p_g (terrain/soil_law.h) plus the viscous term
-// min(R max(0, -v_z), K_e (s_g - s_p)) while it is loaded (v_z the vertical velocity of
-// the element's rim-fixed point: the term resists sinking and builds up over the
-// column's elastic compression, so it never jumps); the vertical normal force is N(u) = sum_g A_g
-// p_g. The net sees its radial component: the soil node's reaction g(u) = -e_r,z N(u)
-// (NodeReaction). Elements whose ray is flatter than 78 degrees from the vertical (|e_r,z| < 0.2)
-// do not bear on the vertical columns.
+// Tread surface over a column. Element e's tread is the plane through its tip with normal
+// e_r: over (x, y) it lies at z_tip + sigma . ((x, y) - xy_tip), sigma = -e_r,xy / e_r,z its
+// slope. The slope and the owners are those of the rim pose of the last commit (before
+// the first commit: of the evaluated pose), so they are fixed for the step whatever poses
+// Newton tries; the tip moves with u and the rim pose, so the column's sinkage
+//     s_c = z0_c - sigma . xy_c - H(u, q),   H = z_tip - sigma . xy_tip,
+// has ds/du = -(e_r,z - sigma . e_r,xy) (= -1 / e_r,z: the plane moves along its normal).
+// The pressure p_c (terrain/soil_law.h) plus the viscous term min(R max(0, -v_z),
+// K_e (s_c - s_p)) while loaded (v_z the vertical velocity of the element's tip point: the
+// term resists sinking and builds up over the column's elastic compression, so it never
+// jumps) acts on the column's area (the bearing area is the horizontal projection) and
+// on its owner: N(u) = sum_c p_c A_c, vertical; the net sees the radial component, the
+// soil node's reaction g(u) = -e_r,z N(u) (NodeReaction). Elements whose ray is flatter
+// than 78 degrees from the vertical (|e_r,z| < 0.2) do not bear on the vertical columns.
 //
-// Shear. Element e's tangential force is limited to the Janosi-Hanamoto strength
-// (c A + N tan phi)(1 - exp(-j / K)), j the slip distance accumulated since it entered
-// contact (|tangential velocity of its rim-fixed point| dt per step, as SCM does).
+// Shear. The Janosi-Hanamoto displacement j belongs to the column: each accepted step
+// adds the slip speed of the owner's tread point (its velocity relative to the soil, in
+// the tread plane) times dt to every loaded column; a column that is not loaded at an
+// accepted step has j reset to 0. Element e's tangential force is limited to
+// sum_c cell^2 (c + p_c tan phi)(1 - exp(-j_c / K)).
 //
-// State. The soil changes only in commit(): every loaded sample on the yield branch
-// moves its column's plastic sinkage to s - p / K_e (a column under several samples
-// takes their mean: choose cell_m no larger than the element spacing for sharp ruts);
-// j and the footprint centres are committed per element.
+// State. The soil changes only in commit(): every loaded column on the yield branch
+// moves its plastic sinkage to s - p / K_e (one owner per column: no averaging).
 #pragma once
 
 #include <Eigen/Core>
@@ -45,9 +53,15 @@ struct SoilElementGeom {
   Eigen::Vector3d origin_W;   // ray origin (axis point of the element's layer)
   Eigen::Vector3d e_r_W;      // ray direction (outward radial)
   Eigen::Vector3d e_theta_W;  // circumferential direction
-  double t_hit_m = 0.0;       // where the ray meets the undisturbed surface
-  double v_z_mps = 0.0;       // vertical velocity of the element's rim-fixed point
-  double v_t_mps = 0.0;       // its speed along the ground (horizontal)
+  Eigen::Vector3d e_lat_W;    // spin axis: the layer's strip is +- h_l / 2 along it from origin_W
+  bool edge_neg = false;      // the strip's side at -h_l / 2 is the tread's edge
+  bool edge_pos = false;      // the strip's side at +h_l / 2 is the tread's edge
+  // The same frame at the last committed pose (has_ref): footprints are built on it.
+  bool has_ref = false;
+  Eigen::Vector3d ref_origin_W, ref_e_r_W, ref_e_theta_W, ref_e_lat_W;
+  double t_hit_m = 0.0;  // where the ray meets the undisturbed surface
+  double v_z_mps = 0.0;  // vertical velocity of the element's tip point
+  double v_t_mps = 0.0;  // slip speed of the tip point on the soil (in the tread plane)
 };
 
 class SoilContact final : public NodeReaction {
@@ -62,33 +76,49 @@ class SoilContact final : public NodeReaction {
   // Adds a candidate (must have e_r,z <= -0.2); returns false if it cannot bear on the
   // columns (then it is not a soil node).
   bool add(const SoilElementGeom& g);
+  // Distance along element e's ray to its tread point: the committed tip for an element
+  // that stays in contact, else the unloaded tip (r_ref).
+  double tread_point_m(int e) const {
+    const auto k = static_cast<std::size_t>(e);
+    return was_contact_[k] ? r_ref_ + u_commit_[k] : r_ref_;
+  }
 
   // NodeReaction: g(u) = -e_r,z N(u).
   double reaction(int e, double u_m, double& dg_du) const override;
 
-  // After the solve, for element e in contact with radial displacement u:
+  // After the solve, for element e in contact with radial displacement u (means are
+  // area-weighted over the element's loaded columns):
   struct ElementState {
     double normal_N = 0.0;         // vertical normal force
     double dN_ds = 0.0;            // (N/m) its slope against the sinkage
-    double sinkage_m = 0.0;        // footprint-mean sinkage below the undisturbed surface
-    double pressure_Pa = 0.0;      // normal force over the footprint area h_c h_l
-    double shear_disp_m = 0.0;     // j of this evaluation
+    double sinkage_m = 0.0;        // mean sinkage below the undisturbed surface
+    double pressure_Pa = 0.0;      // normal force over the area of the owned columns
+    double shear_disp_m = 0.0;     // mean j of this evaluation
     double shear_limit_N = 0.0;    // Janosi-Hanamoto limit
     double shear_dlimit_dN = 0.0;  // its slope against N
     double shear_dlimit_dj = 0.0;  // (N/m) its slope against j
-    double loaded_area_m2 = 0.0;   // footprint area carrying the full viscous term
-    double contact_area_m2 = 0.0;  // footprint area with positive pressure
+    double loaded_area_m2 = 0.0;   // column area carrying the full viscous term
+    double contact_area_m2 = 0.0;  // column area with positive pressure
   };
   ElementState state(int e, double u_m) const;
   double e_rz(int e) const { return erz_[static_cast<std::size_t>(e)]; }
   double damping_Pa_s_per_m() const { return grid_.params().damping_Pa_s_per_m; }
   // Viscous pressure of candidate e in this evaluation (Pa): R max(0, -v_z), v_z the
-  // sinking speed of its rim-fixed point; 0 while that point rises.
+  // sinking speed of its tip point; 0 while that point rises.
   double viscous_pressure_Pa(int e) const { return pd_[static_cast<std::size_t>(e)]; }
-  double tip_height_m(int e, double u_m) const {
+  // The tread plane's height H(u) (above, relative to the footprint's reference point) and
+  // its slope: s_c = Z_c - H(u) with dH/du = dH_du(e); dH/dq from plane_slope.
+  double plane_height_m(int e, double u_m) const {
     const auto k = static_cast<std::size_t>(e);
-    return oz_[k] + (r_ref_ + u_m) * erz_[k];
+    return h0_[k] + u_m * hu_[k];
   }
+  double dH_du(int e) const { return hu_[static_cast<std::size_t>(e)]; }
+  Eigen::Vector2d plane_slope(int e) const {
+    const auto k = static_cast<std::size_t>(e);
+    return Eigen::Vector2d(sx_[k], sy_[k]);
+  }
+  // Columns owned by element e in this evaluation.
+  int columns_owned(int e) const { return col_count_[static_cast<std::size_t>(e)]; }
 
   // Commits the accepted step: `contact` lists the contact elements, u_r their radial
   // displacements (indexed by element), patch_b_m the smaller patch dimension.
@@ -97,28 +127,31 @@ class SoilContact final : public NodeReaction {
   std::size_t state_bytes() const;
 
  private:
+  // Owned columns with the same relative height, plastic sinkage and j share one
+  // pressure evaluation (rows across a level tread).
   struct Group {
-    double z0_m, s_plastic_m, area_m2;
+    double z0_rel_m, s_plastic_m, j_m, area_m2;
   };
-  struct Sample {
+  struct Column {
     long ix, iy;
-    double z0_m;
+    double z0_rel_m;  // Z_c = z0_c - sigma . (xy_c - ref): the sinkage is Z_c - H(u)
   };
   const BeamTyreParams p_;
   terrain::SoilGrid& grid_;
-  double r_ref_, h_c_, h_l_, area_;
-  int m_c_, m_l_;
+  double r_ref_, h_c_, h_l_, cell_area_;
+  double tan_half_;  // tan(pi / N_c): the sector half-width
   double tan_phi_;
   double b_m_;  // Bekker's b: smaller patch dimension of the last accepted step
   double k_;    // Bekker k = k_c / b + k_phi at b_m_
   double dt_ = 0.0;
 
   // Per element (N): prepared for candidates of this evaluation.
-  std::vector<double> oz_, erz_, pd_, vt_;
-  std::vector<int> grp_begin_, grp_count_, smp_begin_;
+  std::vector<double> erz_, pd_, vt_;
+  std::vector<double> h0_, hu_;            // plane height H(0) and dH/du
+  std::vector<double> sx_, sy_, rx_, ry_;  // plane slope, reference point (fixed per footprint)
+  std::vector<int> grp_begin_, grp_count_, col_begin_, col_count_;
   // Committed per element.
-  std::vector<double> j_commit_, cx_commit_, cy_commit_;  // j and footprint centre
-  std::vector<Eigen::Vector2d> tip_xy_, dir_xy_;          // ray origin and direction (x, y)
+  std::vector<double> u_commit_;
   std::vector<std::uint8_t> was_contact_;
   // Footprint cache: footprints built since the last commit (epoch_) are reused.
   std::vector<std::uint32_t> built_epoch_;
@@ -127,20 +160,16 @@ class SoilContact final : public NodeReaction {
   std::vector<int> committed_list_;
   std::vector<int> cands_;
   std::vector<Group> groups_;
-  std::vector<Sample> samples_;
+  std::vector<Column> columns_;
+  // Columns loaded at the last commit (their j is reset if not loaded at the next).
+  std::vector<std::pair<long, long>> loaded_;
   struct Update {
     long ix, iy;
-    double target_m, s_m, p_Pa;
+    double target_m, s_m, p_Pa, j_m;
   };
   std::vector<Update> updates_;  // commit scratch
-  // A loaded column's updates merged (commit scratch over the updates' bounding box).
-  struct ColumnUpdate {
-    double target_sum_m = 0.0, s_max_m = 0.0, p_max_Pa = 0.0;
-    int count = 0;
-  };
-  std::vector<ColumnUpdate> merged_;
-  // Applies one column's merged update to the grid.
-  void apply_update(long ix, long iy, const ColumnUpdate& c);
+  // Builds element e's owned columns (footprint) from its geometry.
+  void build_footprint(const SoilElementGeom& g);
 };
 
 }  // namespace bt::beamtire

@@ -21,12 +21,14 @@
 namespace bt::terrain {
 
 struct SoilCell {
-  // Single precision keeps a column at 12 bytes; 6e-8 relative is far below any
+  // Single precision keeps a column at 16 bytes; 6e-8 relative is far below any
   // sinkage that matters (3 nm at 5 cm).
   float plastic_sinkage_m = 0.0f;  // (m) s_p: where the unloaded column rests, below the
                                    // undisturbed surface (the rut depth)
   float max_sinkage_m = 0.0f;      // (m) largest sinkage reached
   float max_pressure_Pa = 0.0f;    // (Pa) largest pressure reached
+  float shear_disp_m = 0.0f;       // (m) Janosi j: slip distance of the tread over this
+                                   // column since it was last unloaded (0 when unloaded)
 };
 
 class SoilGrid {
@@ -54,6 +56,10 @@ class SoilGrid {
   double plastic_sinkage_m(long ix, long iy) const {
     const SoilCell* c = find(ix, iy);
     return c ? static_cast<double>(c->plastic_sinkage_m) : 0.0;
+  }
+  double shear_disp_m(long ix, long iy) const {
+    const SoilCell* c = find(ix, iy);
+    return c ? static_cast<double>(c->shear_disp_m) : 0.0;
   }
   // The column's state, allocating its tile if needed.
   SoilCell& touch(long ix, long iy);

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <memory>
+#include <numbers>
 
 #include "beamtire/beam_tyre.h"
 #include "beamtire/friction_params.h"
@@ -48,13 +49,17 @@ RimPose pose_at(double z, double vz = 0.0) {
   return ps;
 }
 
-void press(const char* preset, double cell_m) {
+// A rigid wheel of 360 x 4 elements pressed slowly (0.5 mm per accepted step) to 30 mm;
+// returns the worst |F_z / W - 1| for z0 >= 10 mm.
+double press(const char* preset, double cell_m) {
   terrain::SoilParams sp = *terrain::find_soil_preset(preset);
   sp.damping_Pa_s_per_m = 0.0;
   sp.cell_m = cell_m;
   terrain::SoilGrid soil(sp, 0.0);
   const contact::PlaneGround ground(Eigen::Vector3d::UnitZ(), 0.0);
-  const BeamTyreParams p = rigid_wheel(720, 5);
+  BeamTyreParams p = rigid_wheel(360, 4);
+  p.r_ref_m = 0.29;  // h_c = 5.06 mm, h_l = 50 mm
+  p.k.r_axial_Npm = 1e10 * p.h_circ_m() * p.h_lat_m();
   BeamTyre tyre(p);
   tyre.set_soil(&soil);
   const double dt = 1e-3;
@@ -65,27 +70,30 @@ void press(const char* preset, double cell_m) {
     const BeamResult& r = tyre.evaluate(pose_at(p.r_ref_m - z0, -0.5), ground, dt);
     const double W = pressed_load(p.r_ref_m, p.width_m, sp.bekker_k(b), sp.n, z0);
     if (z0 >= 10e-3 - 1e-12) {
-      EXPECT_NEAR(r.F_W.z(), W, 0.03 * W) << preset << " z0 = " << z0;
+      EXPECT_NEAR(r.F_W.z(), W, 0.03 * W) << preset << " cell " << cell_m << " z0 = " << z0;
       worst = std::max(worst, std::abs(r.F_W.z() / W - 1.0));
-      // The tread hardly deflects: the deepest element sinks by the hub's travel, and the
-      // load-weighted mean sinkage lies below it.
+      // The tread hardly deflects: the deepest element sinks by the hub's travel (less
+      // half a column's offset from the tip when the columns are larger than the
+      // elements), and the load-weighted mean sinkage lies below it.
       double deepest = 0.0;
       for (int e : tyre.contact_elements())
         deepest = std::max(deepest, tyre.soil_state(e).sinkage_m);
-      EXPECT_NEAR(deepest, z0, 0.02 * z0);
+      EXPECT_NEAR(deepest, z0, 0.02 * z0 + cell_m * cell_m / p.r_ref_m);
       EXPECT_LT(r.sinkage_m, deepest);
     }
     tyre.commit(pose_at(p.r_ref_m - z0, -0.5), ground, dt);
   }
-  ::testing::Test::RecordProperty(std::string("worst_rel_error_") + preset, std::to_string(worst));
-  std::printf("pressed rigid wheel on %s (cell %g m): worst |W/W_Bekker - 1| = %.4f\n", preset,
-              cell_m, worst);
+  std::printf("pressed rigid wheel on %s (cell %g m, h_c %g m): worst |W/W_Bekker - 1| = %.4f\n",
+              preset, cell_m, p.h_circ_m(), worst);
+  return worst;
 }
 
 TEST(SoilContact, RigidWheelPressedMatchesBekkerIntegral) {
-  // Columns no wider than the elements (h_c = 2.66 mm), as docs/soil.md advises.
-  press("chrono_default", 0.0025);  // k_c = 0: independent of b
-  press("lete_sand", 0.0025);       // k_c / b with the patch's smaller dimension
+  // Columns from a quarter to twice the element spacing h_c: the column-centred
+  // coupling gives the vertical-column integral at every size.
+  const double hc = 2.0 * std::numbers::pi * 0.29 / 360;
+  for (double f : {0.25, 0.5, 1.0, 1.5, 2.0}) press("chrono_default", f * hc);  // k_c = 0
+  press("lete_sand", 0.5 * hc);  // k_c / b with the patch's smaller dimension
 }
 
 TEST(SoilContact, TrialEvaluationsLeaveTheSoilUnchanged) {
