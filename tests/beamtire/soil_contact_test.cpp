@@ -96,6 +96,92 @@ TEST(SoilContact, RigidWheelPressedMatchesBekkerIntegral) {
   press("lete_sand", 0.5 * hc);  // k_c / b with the patch's smaller dimension
 }
 
+// Wong-Reece's shear integral with SCM's vertical-column pressure at sinkage z0 (the
+// pressure acts vertically: no horizontal part): theta1 = acos(1 - z0 / R),
+// p = k (R (cos theta - cos theta1))^n, j = R[(theta1 - theta) - (1 - i)(sin theta1 -
+// sin theta)], tau = (c + p tan phi)(1 - exp(-j / K)); DP = b R int tau cos theta,
+// T = b R^2 int tau, over 0..theta1.
+void wong_reece(const terrain::SoilParams& sp, double R, double b, double z0, double slip,
+                double& dp_N, double& torque_Nm) {
+  const double k = sp.bekker_k(b), tphi = std::tan(sp.friction_angle_deg * std::numbers::pi / 180);
+  const double th1 = std::acos(1.0 - z0 / R);
+  const int m = 4000;
+  dp_N = torque_Nm = 0.0;
+  for (int q = 0; q < m; ++q) {
+    const double th = (q + 0.5) * th1 / m;
+    const double p = k * std::pow(R * (std::cos(th) - std::cos(th1)), sp.n);
+    const double j = R * ((th1 - th) - (1.0 - slip) * (std::sin(th1) - std::sin(th)));
+    const double tau = (sp.cohesion_Pa + p * tphi) * (1.0 - std::exp(-j / sp.janosi_k_m));
+    dp_N += b * R * tau * std::cos(th) * th1 / m;
+    torque_Nm += b * R * R * tau * th1 / m;
+  }
+}
+
+// A rigid wheel driven at slip i over level soil at a fixed sinkage z0 (hub height, spin
+// and speed prescribed): once the tread has passed over a contact length, the shear
+// strength the columns offer, sum over the contact elements of the Janosi-Hanamoto limit
+// along e_theta (horizontal part: drawbar pull; times the lever: torque), is what a
+// rigid tread sliding everywhere carries. Returns (DP, T).
+std::pair<double, double> driven_shear(double cell_m, double slip) {
+  terrain::SoilParams sp = *terrain::find_soil_preset("chrono_default");
+  sp.damping_Pa_s_per_m = 0.0;
+  // The closed form leaves the rear half unloaded: K_e 50 times SCM's, so the soil's
+  // elastic rebound behind the bottom (0.2 mm at SCM's K_e, 9 % of the load) vanishes.
+  sp.elastic_k_Pa_per_m = 1e10;
+  sp.cell_m = cell_m;
+  terrain::SoilGrid soil(sp, 0.0);
+  const contact::PlaneGround ground(Eigen::Vector3d::UnitZ(), 0.0);
+  BeamTyreParams p = rigid_wheel(360, 4);
+  p.r_ref_m = 0.29;
+  p.k.r_axial_Npm = 1e10 * p.h_circ_m() * p.h_lat_m();
+  BeamTyre tyre(p);
+  tyre.set_soil(&soil);
+  const double dt = 1e-3, v = 0.5, omega = v / (p.r_ref_m * (1.0 - slip)), z0 = 0.03;
+  RimPose s = pose_at(p.r_ref_m - z0);
+  s.v_W.x() = v;
+  s.omega_radps = omega;
+  double dp = 0.0, T = 0.0;
+  const int steps = 500, avg = 100;  // 0.25 m of travel (contact length 0.26 m)
+  for (int k = 0; k < steps; ++k) {
+    s.p_W.x() += v * dt;
+    s.phi_rad += omega * dt;
+    tyre.evaluate(s, ground, dt);
+    if (k >= steps - avg) {
+      Eigen::Vector3d er, et, ez;
+      for (int e : tyre.contact_elements()) {
+        tyre.frame_W(e, er, et, ez);
+        const double lim = tyre.soil_state(e).shear_limit_N;
+        dp += lim * std::abs(et.x()) / avg;
+        T += lim * p.r_ref_m / avg;
+      }
+    }
+    tyre.commit(s, ground, dt);
+  }
+  double dp_wr, T_wr;
+  wong_reece(sp, p.r_ref_m, p.width_m, z0, slip, dp_wr, T_wr);
+  std::printf(
+      "driven rigid wheel, i = %.1f, cell %.2f mm: DP %.1f N (Wong-Reece %.1f, ratio %.3f), "
+      "T %.2f N m (%.2f, %.3f)\n",
+      slip, 1e3 * cell_m, dp, dp_wr, dp / dp_wr, T, T_wr, T / T_wr);
+  EXPECT_NEAR(dp, dp_wr, 0.10 * dp_wr) << "i = " << slip << ", cell " << cell_m;
+  EXPECT_NEAR(T, T_wr, 0.10 * T_wr) << "i = " << slip << ", cell " << cell_m;
+  return {dp, T};
+}
+
+TEST(SoilContact, DrivenRigidWheelShearMatchesWongReeceIntegral) {
+  // j accumulates on the columns from the tread point's own slip (v - omega x arm at the
+  // tip), so the strength follows i; at 5 mm cells (h_c) and 2.5 mm (h_c / 2).
+  const double hc = 2.0 * std::numbers::pi * 0.29 / 360;
+  for (double slip : {0.1, 0.2, 0.4}) {
+    const auto coarse = driven_shear(hc, slip);
+    if (slip == 0.2) {
+      const auto fine = driven_shear(0.5 * hc, slip);
+      EXPECT_NEAR(coarse.first, fine.first, 0.05 * fine.first);
+      EXPECT_NEAR(coarse.second, fine.second, 0.05 * fine.second);
+    }
+  }
+}
+
 TEST(SoilContact, TrialEvaluationsLeaveTheSoilUnchanged) {
   terrain::SoilParams sp = *terrain::find_soil_preset("chrono_default");
   sp.cell_m = 0.01;
