@@ -36,6 +36,7 @@ BeamTyre::BeamTyre(const BeamTyreParams& p)
 BeamTyre::~BeamTyre() = default;
 
 void BeamTyre::set_soil(terrain::SoilGrid* grid) {
+  soil_pose_valid_ = soil_pose_provisional_ = false;
   if (!grid) {
     soil_.reset();
     soil_state_.clear();
@@ -373,7 +374,13 @@ const BeamResult& BeamTyre::evaluate(const RimPose& pose, const contact::Ground&
   last_.sphi = std::sin(pose.phi_rad);
   last_.dt_s = dt_s;
   StageClock clock(stages_);
-  if (soil_) soil_->begin(dt_s);
+  if (soil_) {
+    if (!soil_pose_valid_) {
+      soil_pose_ = pose;
+      soil_pose_valid_ = soil_pose_provisional_ = true;
+    }
+    soil_->begin(dt_s);
+  }
   find_candidates(pose, ground);
   clock.lap(Stage::rays);
   solve_radial(dt_s);
@@ -408,6 +415,13 @@ const BeamResult& BeamTyre::evaluate(const RimPose& pose, const contact::Ground&
 }
 
 void BeamTyre::commit(const RimPose& pose, const contact::Ground& ground, double dt_s) {
+  if (soil_ && soil_pose_provisional_) {
+    // The first accepted step: its footprints on its own pose, whatever was tried first.
+    soil_pose_ = pose;
+    soil_pose_provisional_ = false;
+    soil_->rebuild_footprints();
+    last_.evaluated = false;
+  }
   if (!last_.evaluated || !same_pose(pose, last_.pose) || dt_s != last_.dt_s)
     evaluate(pose, ground, dt_s);
   const int nl = p_.n_lat;

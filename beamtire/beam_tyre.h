@@ -261,8 +261,11 @@ class BeamTyre {
   std::vector<SoilContact::ElementState> soil_state_;  // per element, contact ones valid
   // The rim pose of the last commit on soil: the soil footprints of a step are built on it
   // (so they depend on committed state only, whatever poses Newton tries).
+  // Before the first commit the first evaluated pose stands in (provisional), so Newton's
+  // first step also sees fixed footprints; the first commit rebuilds them on its own pose.
   RimPose soil_pose_;
   bool soil_pose_valid_ = false;
+  bool soil_pose_provisional_ = false;
   // Mutable state of the evaluations.
   ElementFields el_;
   CandidateSet cand_;

@@ -33,7 +33,10 @@ void BeamTyre::find_candidates(const RimPose& pose, const contact::Ground& groun
   cand_.rays_cast = 0;
 
   const int nc = p_.n_circ, nl = p_.n_lat;
-  const double r = p_.r_ref_m, half_b = 0.5 * p_.width_m;
+  // On soil an element whose tip is just above the surface can still bear with the lower
+  // edge of its tread plane: its ray is cast a little beyond r_ref, so the candidate set
+  // (hence the reaction) does not change abruptly with the pose.
+  const double r = p_.r_ref_m + (soil_ ? p_.h_circ_m() : 0.0), half_b = 0.5 * p_.width_m;
   const Eigen::Vector3d x_C = pose.R_WC.col(0), y_C = pose.R_WC.col(1), z_C = pose.R_WC.col(2);
   const double cp = last_.cphi, sp = last_.sphi;
   constexpr int kLeaf = 4;
@@ -109,7 +112,7 @@ void BeamTyre::find_candidates(const RimPose& pose, const contact::Ground& groun
 
 void BeamTyre::flush_rays(const contact::Ground& ground) {
   if (cand_.rays.empty()) return;
-  const double r = p_.r_ref_m;
+  const double r = p_.r_ref_m + (soil_ ? p_.h_circ_m() : 0.0);  // as find_candidates
   const int nl = p_.n_lat;
   ground.cast_rays(cand_.rays.data(), cand_.hits.data(), cand_.rays.size());
   cand_.rays_cast += static_cast<int>(cand_.rays.size());
@@ -132,7 +135,7 @@ void BeamTyre::flush_rays(const contact::Ground& ground) {
       g.e_lat_W = ez;
       g.edge_neg = e % nl == 0;
       g.edge_pos = e % nl == nl - 1;
-      g.has_ref = soil_pose_valid_;
+      g.has_ref = soil_pose_valid_;  // set by evaluate() from the first pose on
       if (g.has_ref) {
         // The element's frame at the committed pose: the footprint's owners and slope.
         const RimPose& rp = soil_pose_;
@@ -159,7 +162,7 @@ void BeamTyre::flush_rays(const contact::Ground& ground) {
       cand_.t_m.push_back(h.t_m);
       cand_.normal_W.push_back(Eigen::Vector3d::UnitZ());
       el_.type_r[ee] = NodeType::soil;
-      el_.bound[ee] = h.t_m - r;
+      el_.bound[ee] = h.t_m - p_.r_ref_m;
       win_.seeds.push_back(e / nl);
       continue;
     }

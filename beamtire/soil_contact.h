@@ -15,8 +15,9 @@
 // Tread surface over a column. Element e's tread is the plane through its tip with normal
 // e_r: over (x, y) it lies at z_tip + sigma . ((x, y) - xy_tip), sigma = -e_r,xy / e_r,z its
 // slope. The slope and the owners are those of the rim pose of the last commit (before
-// the first commit: of the evaluated pose), so they are fixed for the step whatever poses
-// Newton tries; the tip moves with u and the rim pose, so the column's sinkage
+// the first commit: of the first evaluated pose, and the first commit rebuilds them on its
+// own pose), so they are fixed for the step whatever poses Newton tries; the tip moves with u and
+// the rim pose, so the column's sinkage
 //     s_c = z0_c - sigma . xy_c - H(u, q),   H = z_tip - sigma . xy_tip,
 // has ds/du = -(e_r,z - sigma . e_r,xy) (= -1 / e_r,z: the plane moves along its normal).
 // The pressure p_c (terrain/soil_law.h) plus the viscous term min(R max(0, -v_z),
@@ -73,6 +74,8 @@ class SoilContact final : public NodeReaction {
 
   // Starts an evaluation: forgets the previous candidate set.
   void begin(double dt_s);
+  // The next evaluation builds the footprints afresh (the reference pose changed).
+  void rebuild_footprints() { stale_ = true; }
   // Adds a candidate (must have e_r,z <= -0.2); returns false if it cannot bear on the
   // columns (then it is not a soil node).
   bool add(const SoilElementGeom& g);
