@@ -182,6 +182,34 @@ TEST(SoilContact, DrivenRigidWheelShearMatchesWongReeceIntegral) {
   }
 }
 
+TEST(SoilContact, ReactionIsContinuousInThePoseBeforeTheFirstCommit) {
+  // Newton's trial poses of the first step see footprints fixed on the first evaluated
+  // pose: sliding the hub by 5 um steps over 1 mm, F_z changes smoothly. Owners assigned
+  // afresh at every pose would switch whole rows of columns between elements whose
+  // planes differ by some micrometres there: jumps of 0.02 N against 0.0004 N.
+  terrain::SoilParams sp = *terrain::find_soil_preset("chrono_default");
+  sp.damping_Pa_s_per_m = 0.0;
+  BeamTyreParams p = rigid_wheel(360, 4);
+  p.r_ref_m = 0.29;
+  p.k.r_axial_Npm = 1e10 * p.h_circ_m() * p.h_lat_m();
+  sp.cell_m = p.h_circ_m();
+  terrain::SoilGrid soil(sp, 0.0);
+  const contact::PlaneGround ground(Eigen::Vector3d::UnitZ(), 0.0);
+  BeamTyre tyre(p);
+  tyre.set_soil(&soil);
+  double prev = 0.0, worst = 0.0;
+  for (int k = 0; k <= 200; ++k) {
+    RimPose s = pose_at(p.r_ref_m - 0.02);
+    s.p_W.x() = 5e-6 * k;
+    const double Fz = tyre.evaluate(s, ground, 1e-3).F_W.z();
+    if (k > 0) worst = std::max(worst, std::abs(Fz - prev));
+    prev = Fz;
+  }
+  std::printf("largest F_z change per 5 um of hub travel: %.4f N of %.0f N\n", worst, prev);
+  EXPECT_GT(prev, 500.0);
+  EXPECT_LT(worst, 0.005);
+}
+
 TEST(SoilContact, TrialEvaluationsLeaveTheSoilUnchanged) {
   terrain::SoilParams sp = *terrain::find_soil_preset("chrono_default");
   sp.cell_m = 0.01;
