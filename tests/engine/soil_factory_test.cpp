@@ -247,6 +247,45 @@ TEST(SoilScenario, DrawbarPullRisesWithSlipAndStaysBelowTheShearStrength) {
   }
 }
 
+TEST(SoilScenario, LateralForceAtASlipAngleFollowsTydexAndStaysBelowTheShearStrength) {
+  // Free rolling (kappa = 0) at slip angles -5, -2.5, 0, 2.5, 5 deg, 1500 N held.
+  ScenarioDocument doc =
+      load("soil_slip_sweep.toml", {"slip_sweep.kappa_points=0", "slip_sweep.alpha_points=5",
+                                    "slip_sweep.alpha_max_deg=5.0", "slip_sweep.settle_m=0.25"});
+  const std::string dir = (std::filesystem::temp_directory_path() / "bt_soil_alpha_test").string();
+  SlipSweepOptions opt;
+  opt.out_dir = dir;
+  std::ostringstream out, err;
+  ASSERT_EQ(run_slip_sweep(doc, opt, out, err), 0) << err.str();
+  std::ifstream csv(dir + "/slip_sweep.csv");
+  std::string line;
+  std::getline(csv, line);
+  std::vector<double> alpha, fy, fz;
+  while (std::getline(csv, line)) {
+    std::stringstream ls(line);
+    std::string c[9];
+    for (auto& x : c) std::getline(ls, x, ',');
+    alpha.push_back(std::stod(c[3]));
+    fy.push_back(std::stod(c[5]));
+    fz.push_back(std::stod(c[6]));
+  }
+  ASSERT_EQ(fy.size(), 5u);
+  std::printf("F_y at alpha -5, -2.5, 0, 2.5, 5 deg: %.1f %.1f %.1f %.1f %.1f N\n", fy[0], fy[1],
+              fy[2], fy[3], fy[4]);
+  // TYDEX/ISO: a positive slip angle gives a negative lateral force, growing with alpha.
+  EXPECT_DOUBLE_EQ(alpha[4], 5.0);
+  EXPECT_LT(fy[3], 0.0);
+  EXPECT_LT(fy[4], fy[3]);
+  EXPECT_GT(fy[1], 0.0);
+  EXPECT_GT(fy[0], fy[1]);
+  EXPECT_LT(std::abs(fy[2]), 0.1 * std::abs(fy[4]));
+  for (std::size_t i = 0; i < fy.size(); ++i) {
+    EXPECT_NEAR(fz[i], 1500.0, 1.0);
+    // SCM default soil: c = 0, phi = 30 deg: |F_y| < c A + W tan(phi).
+    EXPECT_LT(std::abs(fy[i]), fz[i] * std::tan(30.0 * 3.14159265358979 / 180.0));
+  }
+}
+
 TEST(SoilScenario, FinalSurfaceReadsBackAsTheNextRunsSurface) {
   // Run 1: the drop dents the soil; run 2 drops again onto soil_final.asc as its surface
   // (a new, virgin soil on the dented shape): it comes to rest lower than run 1 did.
