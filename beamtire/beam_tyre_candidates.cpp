@@ -33,7 +33,10 @@ void BeamTyre::find_candidates(const RimPose& pose, const contact::Ground& groun
   cand_.rays_cast = 0;
 
   const int nc = p_.n_circ, nl = p_.n_lat;
-  const double r = p_.r_ref_m, half_b = 0.5 * p_.width_m;
+  // On soil an element whose tip is just above the surface can still bear with the lower
+  // edge of its tread plane: its ray is cast a little beyond r_ref, so the candidate set
+  // (hence the reaction) does not change abruptly with the pose.
+  const double r = p_.r_ref_m + (soil_ ? p_.h_circ_m() : 0.0), half_b = 0.5 * p_.width_m;
   const Eigen::Vector3d x_C = pose.R_WC.col(0), y_C = pose.R_WC.col(1), z_C = pose.R_WC.col(2);
   const double cp = last_.cphi, sp = last_.sphi;
   constexpr int kLeaf = 4;
@@ -109,7 +112,7 @@ void BeamTyre::find_candidates(const RimPose& pose, const contact::Ground& groun
 
 void BeamTyre::flush_rays(const contact::Ground& ground) {
   if (cand_.rays.empty()) return;
-  const double r = p_.r_ref_m;
+  const double r = p_.r_ref_m + (soil_ ? p_.h_circ_m() : 0.0);  // as find_candidates
   const int nl = p_.n_lat;
   ground.cast_rays(cand_.rays.data(), cand_.hits.data(), cand_.rays.size());
   cand_.rays_cast += static_cast<int>(cand_.rays.size());
@@ -129,18 +132,37 @@ void BeamTyre::flush_rays(const contact::Ground& ground) {
       Eigen::Vector3d er, et, ez;
       frame_W(e, er, et, ez);
       g.e_theta_W = et;
+      g.e_lat_W = ez;
+      g.edge_neg = e % nl == 0;
+      g.edge_pos = e % nl == nl - 1;
+      g.has_ref = soil_pose_valid_;  // set by evaluate() from the first pose on
+      if (g.has_ref) {
+        // The element's frame at the committed pose: the footprint's owners and slope.
+        const RimPose& rp = soil_pose_;
+        const auto i = static_cast<std::size_t>(e / nl);
+        const double cr = std::cos(rp.phi_rad), sr = std::sin(rp.phi_rad);
+        const double c = lay_.cos0[i] * cr - lay_.sin0[i] * sr;
+        const double s = lay_.sin0[i] * cr + lay_.cos0[i] * sr;
+        g.ref_e_r_W = c * rp.R_WC.col(0) - s * rp.R_WC.col(2);
+        g.ref_e_theta_W = -s * rp.R_WC.col(0) - c * rp.R_WC.col(2);
+        g.ref_e_lat_W = rp.R_WC.col(1);
+        g.ref_origin_W = rp.p_W + lay_.zlat[static_cast<std::size_t>(e % nl)] * g.ref_e_lat_W;
+      }
       g.t_hit_m = h.t_m;
-      const Eigen::Vector3d arm = g.origin_W - last_.pose.p_W + h.t_m * er;
+      // The tread point in contact (the committed tip, or the unloaded tip for an element
+      // entering contact): its sinking speed drives the damping, its slip on the soil
+      // (the velocity in the tread plane) the Janosi displacement.
+      const Eigen::Vector3d arm = g.origin_W - last_.pose.p_W + soil_->tread_point_m(e) * er;
       const Eigen::Vector3d v = last_.pose.v_W + last_.pose.omega_radps * ez.cross(arm);
       g.v_z_mps = v.z();
-      g.v_t_mps = std::hypot(v.x(), v.y());
+      g.v_t_mps = (v - v.dot(er) * er).norm();
       if (!soil_->add(g)) continue;
       cand_.of[ee] = static_cast<int>(cand_.elem.size());
       cand_.elem.push_back(e);
       cand_.t_m.push_back(h.t_m);
       cand_.normal_W.push_back(Eigen::Vector3d::UnitZ());
       el_.type_r[ee] = NodeType::soil;
-      el_.bound[ee] = h.t_m - r;
+      el_.bound[ee] = h.t_m - p_.r_ref_m;
       win_.seeds.push_back(e / nl);
       continue;
     }

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <memory>
+#include <numbers>
 
 #include "beamtire/beam_tyre.h"
 #include "beamtire/friction_params.h"
@@ -48,13 +49,17 @@ RimPose pose_at(double z, double vz = 0.0) {
   return ps;
 }
 
-void press(const char* preset, double cell_m) {
+// A rigid wheel of 360 x 4 elements pressed slowly (0.5 mm per accepted step) to 30 mm;
+// returns the worst |F_z / W - 1| for z0 >= 10 mm.
+double press(const char* preset, double cell_m) {
   terrain::SoilParams sp = *terrain::find_soil_preset(preset);
   sp.damping_Pa_s_per_m = 0.0;
   sp.cell_m = cell_m;
   terrain::SoilGrid soil(sp, 0.0);
   const contact::PlaneGround ground(Eigen::Vector3d::UnitZ(), 0.0);
-  const BeamTyreParams p = rigid_wheel(720, 5);
+  BeamTyreParams p = rigid_wheel(360, 4);
+  p.r_ref_m = 0.29;  // h_c = 5.06 mm, h_l = 50 mm
+  p.k.r_axial_Npm = 1e10 * p.h_circ_m() * p.h_lat_m();
   BeamTyre tyre(p);
   tyre.set_soil(&soil);
   const double dt = 1e-3;
@@ -65,27 +70,144 @@ void press(const char* preset, double cell_m) {
     const BeamResult& r = tyre.evaluate(pose_at(p.r_ref_m - z0, -0.5), ground, dt);
     const double W = pressed_load(p.r_ref_m, p.width_m, sp.bekker_k(b), sp.n, z0);
     if (z0 >= 10e-3 - 1e-12) {
-      EXPECT_NEAR(r.F_W.z(), W, 0.03 * W) << preset << " z0 = " << z0;
+      EXPECT_NEAR(r.F_W.z(), W, 0.03 * W) << preset << " cell " << cell_m << " z0 = " << z0;
       worst = std::max(worst, std::abs(r.F_W.z() / W - 1.0));
-      // The tread hardly deflects: the deepest element sinks by the hub's travel, and the
-      // load-weighted mean sinkage lies below it.
+      // The tread hardly deflects: the deepest element sinks by the hub's travel (less
+      // half a column's offset from the tip when the columns are larger than the
+      // elements), and the load-weighted mean sinkage lies below it.
       double deepest = 0.0;
       for (int e : tyre.contact_elements())
         deepest = std::max(deepest, tyre.soil_state(e).sinkage_m);
-      EXPECT_NEAR(deepest, z0, 0.02 * z0);
+      EXPECT_NEAR(deepest, z0, 0.02 * z0 + cell_m * cell_m / p.r_ref_m);
       EXPECT_LT(r.sinkage_m, deepest);
     }
     tyre.commit(pose_at(p.r_ref_m - z0, -0.5), ground, dt);
   }
-  ::testing::Test::RecordProperty(std::string("worst_rel_error_") + preset, std::to_string(worst));
-  std::printf("pressed rigid wheel on %s (cell %g m): worst |W/W_Bekker - 1| = %.4f\n", preset,
-              cell_m, worst);
+  std::printf("pressed rigid wheel on %s (cell %g m, h_c %g m): worst |W/W_Bekker - 1| = %.4f\n",
+              preset, cell_m, p.h_circ_m(), worst);
+  return worst;
 }
 
 TEST(SoilContact, RigidWheelPressedMatchesBekkerIntegral) {
-  // Columns no wider than the elements (h_c = 2.66 mm), as docs/soil.md advises.
-  press("chrono_default", 0.0025);  // k_c = 0: independent of b
-  press("lete_sand", 0.0025);       // k_c / b with the patch's smaller dimension
+  // Columns from a quarter to twice the element spacing h_c: the column-centred
+  // coupling gives the vertical-column integral at every size.
+  const double hc = 2.0 * std::numbers::pi * 0.29 / 360;
+  for (double f : {0.25, 0.5, 1.0, 1.5, 2.0}) press("chrono_default", f * hc);  // k_c = 0
+  press("lete_sand", 0.5 * hc);  // k_c / b with the patch's smaller dimension
+}
+
+// Wong-Reece's shear integral with SCM's vertical-column pressure at sinkage z0 (the
+// pressure acts vertically: no horizontal part): theta1 = acos(1 - z0 / R),
+// p = k (R (cos theta - cos theta1))^n, j = R[(theta1 - theta) - (1 - i)(sin theta1 -
+// sin theta)], tau = (c + p tan phi)(1 - exp(-j / K)); DP = b R int tau cos theta,
+// T = b R^2 int tau, over 0..theta1.
+void wong_reece(const terrain::SoilParams& sp, double R, double b, double z0, double slip,
+                double& dp_N, double& torque_Nm) {
+  const double k = sp.bekker_k(b), tphi = std::tan(sp.friction_angle_deg * std::numbers::pi / 180);
+  const double th1 = std::acos(1.0 - z0 / R);
+  const int m = 4000;
+  dp_N = torque_Nm = 0.0;
+  for (int q = 0; q < m; ++q) {
+    const double th = (q + 0.5) * th1 / m;
+    const double p = k * std::pow(R * (std::cos(th) - std::cos(th1)), sp.n);
+    const double j = R * ((th1 - th) - (1.0 - slip) * (std::sin(th1) - std::sin(th)));
+    const double tau = (sp.cohesion_Pa + p * tphi) * (1.0 - std::exp(-j / sp.janosi_k_m));
+    dp_N += b * R * tau * std::cos(th) * th1 / m;
+    torque_Nm += b * R * R * tau * th1 / m;
+  }
+}
+
+// A rigid wheel driven at slip i over level soil at a fixed sinkage z0 (hub height, spin
+// and speed prescribed): once the tread has passed over a contact length, the shear
+// strength the columns offer, sum over the contact elements of the Janosi-Hanamoto limit
+// along e_theta (horizontal part: drawbar pull; times the lever: torque), is what a
+// rigid tread sliding everywhere carries. Returns (DP, T).
+std::pair<double, double> driven_shear(double cell_m, double slip) {
+  terrain::SoilParams sp = *terrain::find_soil_preset("chrono_default");
+  sp.damping_Pa_s_per_m = 0.0;
+  // The closed form leaves the rear half unloaded: K_e 50 times SCM's, so the soil's
+  // elastic rebound behind the bottom (0.2 mm at SCM's K_e, 9 % of the load) vanishes.
+  sp.elastic_k_Pa_per_m = 1e10;
+  sp.cell_m = cell_m;
+  terrain::SoilGrid soil(sp, 0.0);
+  const contact::PlaneGround ground(Eigen::Vector3d::UnitZ(), 0.0);
+  BeamTyreParams p = rigid_wheel(360, 4);
+  p.r_ref_m = 0.29;
+  p.k.r_axial_Npm = 1e10 * p.h_circ_m() * p.h_lat_m();
+  BeamTyre tyre(p);
+  tyre.set_soil(&soil);
+  const double dt = 1e-3, v = 0.5, omega = v / (p.r_ref_m * (1.0 - slip)), z0 = 0.03;
+  RimPose s = pose_at(p.r_ref_m - z0);
+  s.v_W.x() = v;
+  s.omega_radps = omega;
+  double dp = 0.0, T = 0.0;
+  const int steps = 500, avg = 100;  // 0.25 m of travel (contact length 0.26 m)
+  for (int k = 0; k < steps; ++k) {
+    s.p_W.x() += v * dt;
+    s.phi_rad += omega * dt;
+    tyre.evaluate(s, ground, dt);
+    if (k >= steps - avg) {
+      Eigen::Vector3d er, et, ez;
+      for (int e : tyre.contact_elements()) {
+        tyre.frame_W(e, er, et, ez);
+        const double lim = tyre.soil_state(e).shear_limit_N;
+        dp += lim * std::abs(et.x()) / avg;
+        T += lim * p.r_ref_m / avg;
+      }
+    }
+    tyre.commit(s, ground, dt);
+  }
+  double dp_wr, T_wr;
+  wong_reece(sp, p.r_ref_m, p.width_m, z0, slip, dp_wr, T_wr);
+  std::printf(
+      "driven rigid wheel, i = %.1f, cell %.2f mm: DP %.1f N (Wong-Reece %.1f, ratio %.3f), "
+      "T %.2f N m (%.2f, %.3f)\n",
+      slip, 1e3 * cell_m, dp, dp_wr, dp / dp_wr, T, T_wr, T / T_wr);
+  EXPECT_NEAR(dp, dp_wr, 0.10 * dp_wr) << "i = " << slip << ", cell " << cell_m;
+  EXPECT_NEAR(T, T_wr, 0.10 * T_wr) << "i = " << slip << ", cell " << cell_m;
+  return {dp, T};
+}
+
+TEST(SoilContact, DrivenRigidWheelShearMatchesWongReeceIntegral) {
+  // j accumulates on the columns from the tread point's own slip (v - omega x arm at the
+  // tip), so the strength follows i; at 5 mm cells (h_c) and 2.5 mm (h_c / 2).
+  const double hc = 2.0 * std::numbers::pi * 0.29 / 360;
+  for (double slip : {0.1, 0.2, 0.4}) {
+    const auto coarse = driven_shear(hc, slip);
+    if (slip == 0.2) {
+      const auto fine = driven_shear(0.5 * hc, slip);
+      EXPECT_NEAR(coarse.first, fine.first, 0.05 * fine.first);
+      EXPECT_NEAR(coarse.second, fine.second, 0.05 * fine.second);
+    }
+  }
+}
+
+TEST(SoilContact, ReactionIsContinuousInThePoseBeforeTheFirstCommit) {
+  // Newton's trial poses of the first step see footprints fixed on the first evaluated
+  // pose: sliding the hub by 5 um steps over 1 mm, F_z changes smoothly. Owners assigned
+  // afresh at every pose would switch whole rows of columns between elements whose
+  // planes differ by some micrometres there: jumps of 0.02 N against 0.0004 N.
+  terrain::SoilParams sp = *terrain::find_soil_preset("chrono_default");
+  sp.damping_Pa_s_per_m = 0.0;
+  BeamTyreParams p = rigid_wheel(360, 4);
+  p.r_ref_m = 0.29;
+  p.k.r_axial_Npm = 1e10 * p.h_circ_m() * p.h_lat_m();
+  sp.cell_m = p.h_circ_m();
+  terrain::SoilGrid soil(sp, 0.0);
+  const contact::PlaneGround ground(Eigen::Vector3d::UnitZ(), 0.0);
+  BeamTyre tyre(p);
+  tyre.set_soil(&soil);
+  double prev = 0.0, worst = 0.0;
+  for (int k = 0; k <= 200; ++k) {
+    RimPose s = pose_at(p.r_ref_m - 0.02);
+    s.p_W.x() = 5e-6 * k;
+    const double Fz = tyre.evaluate(s, ground, 1e-3).F_W.z();
+    if (k > 0) worst = std::max(worst, std::abs(Fz - prev));
+    prev = Fz;
+  }
+  std::printf("largest F_z change per 5 um of hub travel: %.4f N of %.0f N\n", worst, prev);
+  EXPECT_GT(prev, 500.0);
+  EXPECT_LT(worst, 0.005);
 }
 
 TEST(SoilContact, TrialEvaluationsLeaveTheSoilUnchanged) {
