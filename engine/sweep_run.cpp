@@ -142,6 +142,19 @@ void SweepProgress::finish() {
   }
 }
 
+namespace {
+// Case i's row, or a failed row saying `message` where none came back.
+SweepRow row_or_failed(const SweepPlan& plan, int i, const char* message) {
+  const std::optional<SweepRow>& row = plan.rows[static_cast<std::size_t>(i)];
+  if (row) return *row;
+  SweepRow r;
+  r.index = i;
+  r.message = message;
+  r.results.assign(sweep_result_columns().size(), std::nullopt);
+  return r;
+}
+}  // namespace
+
 int finish_interrupted_sweep(const SweepPlan& plan, std::ostream& err) {
   const int n = static_cast<int>(plan.spec.cases.size());
   // The rows so far as sweep.csv.partial (an incomplete sweep has no sweep.csv).
@@ -149,15 +162,7 @@ int finish_interrupted_sweep(const SweepPlan& plan, std::ostream& err) {
   f.write(sweep_csv_header(plan.spec) + "\n");
   int completed = 0;
   for (int i = 0; i < n; ++i) {
-    const std::optional<SweepRow>& row = plan.rows[static_cast<std::size_t>(i)];
-    SweepRow r;
-    if (row) {
-      r = *row;
-    } else {
-      r.index = i;
-      r.message = "not run (interrupted)";
-      r.results.assign(sweep_result_columns().size(), std::nullopt);
-    }
+    const SweepRow r = row_or_failed(plan, i, "not run (interrupted)");
     completed += r.completed ? 1 : 0;
     f.write(sweep_csv_line(plan.spec, r) + "\n");
   }
@@ -177,17 +182,9 @@ int finish_sweep(const SweepPlan& plan, double wall_s, int workers, int threads,
   f.write(sweep_csv_header(plan.spec) + "\n");
   int completed = 0, failed = 0, missing = 0;
   for (int i = 0; i < n; ++i) {
-    const std::optional<SweepRow>& row = plan.rows[static_cast<std::size_t>(i)];
-    SweepRow r;
-    if (row) {
-      r = *row;
-    } else {
-      // Not reported back (cannot happen unless a worker vanished): a failed row.
-      r.index = i;
-      r.message = "no result received";
-      r.results.assign(sweep_result_columns().size(), std::nullopt);
-      ++missing;
-    }
+    // A row not reported back cannot happen unless a worker vanished: a failed row.
+    if (!plan.rows[static_cast<std::size_t>(i)]) ++missing;
+    const SweepRow r = row_or_failed(plan, i, "no result received");
     (r.completed ? completed : failed) += 1;
     f.write(sweep_csv_line(plan.spec, r) + "\n");
     if (!r.completed) {
