@@ -15,8 +15,9 @@ constexpr double kV3 = sizeof(Eigen::Vector3d), kV2 = sizeof(Eigen::Vector2d);
 double BeamMemoryEstimate::total_B(std::int64_t n_circ, std::int64_t n_lat) const {
   const double nc = static_cast<double>(n_circ), nl = static_cast<double>(n_lat);
   // The dense mode table exists only where the net does not take FFTW's transforms.
-  const bool dense = n_lat <= LateralModes::kDenseMaxLayers &&
-                     LateralModes::automatic(static_cast<int>(n_lat)) == LateralModes::Method::dense;
+  const bool dense =
+      n_lat <= LateralModes::kDenseMaxLayers &&
+      LateralModes::automatic(static_cast<int>(n_lat)) == LateralModes::Method::dense;
   const double modes = dense ? nl * nl : 0.0;
   return per_element_B * nc * nl + per_column_B * nc + per_layer_B * nl + per_mode_B * modes +
          fixed_B;

@@ -18,8 +18,9 @@ struct BeamMemoryEstimate {
   double per_element_B = 0.0;  // arrays sized with the net (N_c N_l)
   double per_column_B = 0.0;   // arrays sized with N_c
   double per_layer_B = 0.0;    // arrays sized with N_l
-  double per_mode_B = 0.0;     // per entry of the N_l x N_l mode table (dense lateral transforms only: LateralModes::automatic)
-  double fixed_B = 0.0;        // the ray batch
+  double per_mode_B = 0.0;  // per entry of the N_l x N_l mode table (dense lateral transforms only:
+                            // LateralModes::automatic)
+  double fixed_B = 0.0;     // the ray batch
   // Bytes for N_c x N_l elements (64-bit inputs: no overflow for any user value).
   double total_B(std::int64_t n_circ, std::int64_t n_lat) const;
 };
