@@ -134,6 +134,10 @@ class BeamTyre {
   // soil's state changes only in commit().
   void set_soil(terrain::SoilGrid* grid);
   const SoilContact* soil() const { return soil_.get(); }
+  // How far along its ray an element looks for the ground (fixed within a step).
+  double soil_reach_m() const {
+    return p_.r_ref_m + (soil_ ? p_.h_circ_m() + soil_->grid().max_heap_m() : 0.0);
+  }
   // Soil state of contact element e of the last evaluation (soil only).
   const SoilContact::ElementState& soil_state(int e) const {
     return soil_state_[static_cast<std::size_t>(e)];

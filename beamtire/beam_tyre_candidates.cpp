@@ -34,9 +34,10 @@ void BeamTyre::find_candidates(const RimPose& pose, const contact::Ground& groun
 
   const int nc = p_.n_circ, nl = p_.n_lat;
   // On soil an element whose tip is just above the surface can still bear with the lower
-  // edge of its tread plane: its ray is cast a little beyond r_ref, so the candidate set
-  // (hence the reaction) does not change abruptly with the pose.
-  const double r = p_.r_ref_m + (soil_ ? p_.h_circ_m() : 0.0), half_b = 0.5 * p_.width_m;
+  // edge of its tread plane, or on a bulldozed heap: its ray is cast beyond r_ref by an
+  // element spacing plus the highest heap, so the candidate set (hence the reaction) does
+  // not change abruptly with the pose.
+  const double r = soil_reach_m(), half_b = 0.5 * p_.width_m;
   const Eigen::Vector3d x_C = pose.R_WC.col(0), y_C = pose.R_WC.col(1), z_C = pose.R_WC.col(2);
   const double cp = last_.cphi, sp = last_.sphi;
   constexpr int kLeaf = 4;
@@ -112,7 +113,7 @@ void BeamTyre::find_candidates(const RimPose& pose, const contact::Ground& groun
 
 void BeamTyre::flush_rays(const contact::Ground& ground) {
   if (cand_.rays.empty()) return;
-  const double r = p_.r_ref_m + (soil_ ? p_.h_circ_m() : 0.0);  // as find_candidates
+  const double r = soil_reach_m();  // as find_candidates
   const int nl = p_.n_lat;
   ground.cast_rays(cand_.rays.data(), cand_.hits.data(), cand_.rays.size());
   cand_.rays_cast += static_cast<int>(cand_.rays.size());

@@ -276,14 +276,20 @@ void SoilContact::commit(const std::vector<int>& contact, const double* u_r, dou
   // Reset rule: a column unloaded at this step forgets its shear displacement.
   for (const auto& [ix, iy] : loaded_) grid_.touch(ix, iy).shear_disp_m = 0.0f;
   loaded_.clear();
+  double displaced_m = 0.0;  // sum of the plastic sinkage increments (bulldozing)
   for (const Update& u : updates_) {
     terrain::SoilCell& cell = grid_.touch(u.ix, u.iy);
+    const float sp_old = cell.plastic_sinkage_m;
     cell.plastic_sinkage_m = std::max(cell.plastic_sinkage_m, static_cast<float>(u.target_m));
+    displaced_m += static_cast<double>(cell.plastic_sinkage_m) - static_cast<double>(sp_old);
     cell.max_sinkage_m = std::max(cell.max_sinkage_m, static_cast<float>(u.s_m));
     cell.max_pressure_Pa = std::max(cell.max_pressure_Pa, static_cast<float>(u.p_Pa));
     cell.shear_disp_m = std::max(cell.shear_disp_m, static_cast<float>(u.j_m));
     loaded_.emplace_back(u.ix, u.iy);
   }
+  // The soil pressed out of the rut is heaped around the contact (loaded_ lists the
+  // contact columns, each once: one owner per column).
+  if (sp.bulldozing) bulldozer_.apply(grid_, loaded_, displaced_m * cell_area_);
   updates_.clear();
   for (int e : committed_list_) was_contact_[static_cast<std::size_t>(e)] = 0;
   committed_list_.clear();

@@ -35,7 +35,8 @@
 // sum_c cell^2 (c + p_c tan phi)(1 - exp(-j_c / K)).
 //
 // State. The soil changes only in commit(): every loaded column on the yield branch
-// moves its plastic sinkage to s - p / K_e (one owner per column: no averaging).
+// moves its plastic sinkage to s - p / K_e (one owner per column: no averaging); with
+// bulldozing the volume so displaced is heaped around the contact (soil_bulldozing.h).
 #pragma once
 
 #include <Eigen/Core>
@@ -44,6 +45,7 @@
 
 #include "beamtire/beam_params.h"
 #include "beamtire/tread_net.h"
+#include "terrain/soil_bulldozing.h"
 #include "terrain/soil_grid.h"
 
 namespace bt::beamtire {
@@ -170,7 +172,8 @@ class SoilContact final : public NodeReaction {
     long ix, iy;
     double target_m, s_m, p_Pa, j_m;
   };
-  std::vector<Update> updates_;  // commit scratch
+  std::vector<Update> updates_;       // commit scratch
+  terrain::SoilBulldozer bulldozer_;  // with [soil] bulldozing: berms around the contact
   // Builds element e's owned columns (footprint) from its geometry.
   void build_footprint(const SoilElementGeom& g);
 };

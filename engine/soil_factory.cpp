@@ -47,6 +47,13 @@ SoilSetup make_soil(SectionReader& s, const std::string& scenario_dir,
   p.damping_Pa_s_per_m =
       s.number("damping_Pa_s_per_m", p.damping_Pa_s_per_m, Range::non_negative());
   p.cell_m = s.number("cell_m", p.cell_m, Range::closed(1e-4, 1.0));
+  p.bulldozing = s.boolean("bulldozing", p.bulldozing);
+  p.bulldozing_erosion_angle_deg = s.number("bulldozing_erosion_angle_deg",
+                                            p.bulldozing_erosion_angle_deg, Range::open(0.0, 90.0));
+  p.bulldozing_flow_factor =
+      s.number("bulldozing_flow_factor", p.bulldozing_flow_factor, Range::closed(0.0, 1.0));
+  p.bulldozing_smoothing_passes = static_cast<int>(
+      s.integer("bulldozing_smoothing_passes", p.bulldozing_smoothing_passes, 0, 100));
   try {
     terrain::validate(p);
   } catch (const std::invalid_argument& e) {

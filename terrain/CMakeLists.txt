@@ -7,6 +7,7 @@ add_library(bt_terrain
   soil_params.cpp
   soil_presets.cpp
   soil_grid.cpp
+  soil_bulldozing.cpp
   memory_budget.cpp
 )
 target_link_libraries(bt_terrain PUBLIC bt_options Eigen3::Eigen)

@@ -7,6 +7,7 @@
 // Only the tyre's commit() changes the state (Newton trial evaluations read it).
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <deque>
@@ -26,7 +27,8 @@ struct SoilCell {
   // Single precision keeps a column at 16 bytes; 6e-8 relative is far below any
   // sinkage that matters (3 nm at 5 cm).
   float plastic_sinkage_m = 0.0f;  // (m) s_p: where the unloaded column rests, below the
-                                   // undisturbed surface (the rut depth)
+                                   // undisturbed surface (the rut depth; negative for a
+                                   // bulldozed heap above it)
   float max_sinkage_m = 0.0f;      // (m) largest sinkage reached
   float max_pressure_Pa = 0.0f;    // (Pa) largest pressure reached
   float shear_disp_m = 0.0f;       // (m) Janosi j: slip distance of the tread over this
@@ -67,6 +69,10 @@ class SoilGrid {
   SoilCell& touch(long ix, long iy);
 
   std::size_t touched_cells() const { return touched_; }
+  // An upper bound of the highest heap above the undisturbed surface (bulldozing; 0
+  // without): the tyre looks this much further for the soil under its tread.
+  double max_heap_m() const { return max_heap_m_; }
+  void note_heap_m(double h_m) { max_heap_m_ = std::max(max_heap_m_, h_m); }
   // Heap bytes held by the state (tiles, their index).
   std::size_t bytes() const;
   // Bounding box of the touched columns (false when none).
@@ -106,6 +112,7 @@ class SoilGrid {
   std::unordered_map<std::uint64_t, std::uint32_t> index_;
   std::deque<Tile> tiles_;  // stable, no capacity doubling
   std::size_t touched_ = 0;
+  double max_heap_m_ = 0.0;
   long bx0_ = 0, by0_ = 0, bx1_ = -1, by1_ = -1;
 };
 

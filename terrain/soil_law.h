@@ -10,6 +10,12 @@
 // reloading below the largest sinkage reached run along the elastic line of slope K_e,
 // which meets the virgin curve again at that largest sinkage (s_p is moved there). The
 // plastic sinkage left after unloading is the rut.
+//
+// A heap (bulldozing: s_p < 0, the column's surface above the undisturbed one) is loose
+// soil: it loads like virgin soil from its own surface, the yield pressure taking the
+// sinkage below the heap's top, k (s - s_p)^n, until the column is pressed back to the
+// undisturbed level (s_p = 0, where the two forms meet). With s_p >= 0 the law is the one
+// above, bit for bit.
 #pragma once
 
 #include <algorithm>
@@ -29,11 +35,13 @@ inline ColumnPressure column_pressure(double s_m, double s_plastic_m, double k, 
   ColumnPressure c;
   if (!(s_m > s_plastic_m)) return c;
   const double elastic = ke * (s_m - s_plastic_m);
-  const double sn = std::pow(s_m, n);
+  // Sinkage below the column's loose top (the heap's, else the undisturbed surface).
+  const double s_yield_m = s_plastic_m < 0.0 ? s_m - s_plastic_m : s_m;
+  const double sn = std::pow(s_yield_m, n);
   const double yield = k * sn;
   if (yield < elastic) {
     c.p_Pa = yield;
-    c.dp_ds = n * yield / s_m;
+    c.dp_ds = n * yield / s_yield_m;
     c.plastic = true;
   } else {
     c.p_Pa = elastic;

@@ -24,6 +24,12 @@ void validate(const SoilParams& p) {
   if (!(std::isfinite(p.damping_Pa_s_per_m) && p.damping_Pa_s_per_m >= 0.0))
     bad("damping_Pa_s_per_m", "must be >= 0");
   if (!(std::isfinite(p.cell_m) && p.cell_m > 0.0)) bad("cell_m", "must be > 0");
+  if (!(p.bulldozing_erosion_angle_deg > 0.0 && p.bulldozing_erosion_angle_deg < 90.0))
+    bad("bulldozing_erosion_angle_deg", "must be in (0, 90)");
+  if (!(p.bulldozing_flow_factor >= 0.0 && p.bulldozing_flow_factor <= 1.0))
+    bad("bulldozing_flow_factor", "must be in [0, 1]");
+  if (!(p.bulldozing_smoothing_passes >= 0 && p.bulldozing_smoothing_passes <= 100))
+    bad("bulldozing_smoothing_passes", "must be in [0, 100]");
 }
 
 }  // namespace bt::terrain

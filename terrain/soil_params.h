@@ -18,6 +18,13 @@ struct SoilParams {
   double elastic_k_Pa_per_m = 2e8;   // (Pa/m) unloading/reloading stiffness K_e
   double damping_Pa_s_per_m = 0.0;   // (Pa s/m) viscous pressure per sinkage rate
   double cell_m = 0.01;              // (m) side of a soil column
+  // Bulldozing (terrain/soil_bulldozing.h): the volume a step displaces plastically from
+  // the contact columns, times the flow factor, is heaped on the ring of columns around
+  // the contact, then eroded down to the angle of repose.
+  bool bulldozing = false;
+  double bulldozing_erosion_angle_deg = 40.0;  // (deg) angle of repose, (0, 90)
+  double bulldozing_flow_factor = 1.0;         // (-) fraction moved (rest compacted), [0, 1]
+  int bulldozing_smoothing_passes = 3;         // (-) erosion passes per step, [0, 100]
 
   // Bekker's stiffness k = k_c / b + k_phi for a contact of smaller dimension b (m).
   double bekker_k(double b_m) const { return k_c / b_m + k_phi; }

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -359,6 +360,13 @@ TEST(SoilScenario, RangeMessagesStateTheDocumentedInterval) {
   EXPECT_EQ(error_of("cell_m = 0.00005"),
             "r.toml:6: key 'soil.cell_m': value 5e-05 is outside [0.0001, 1]");
   // The interval's ends: 0 and 1 are members where the brackets say so.
+  EXPECT_EQ(error_of("bulldozing_erosion_angle_deg = 90.0"),
+            "r.toml:6: key 'soil.bulldozing_erosion_angle_deg': value 90 is outside (0, 90)");
+  EXPECT_EQ(error_of("bulldozing_flow_factor = 1.5"),
+            "r.toml:6: key 'soil.bulldozing_flow_factor': value 1.5 is outside [0, 1]");
+  EXPECT_EQ(error_of("bulldozing_smoothing_passes = 101"),
+            "r.toml:6: key 'soil.bulldozing_smoothing_passes': value 101 is outside [0, 100]");
+  EXPECT_EQ(error_of("bulldozing_flow_factor = 0.0\nbulldozing_smoothing_passes = 100"), "");
   EXPECT_EQ(error_of("friction_angle_deg = 0.0\ncohesion_Pa = 100.0"), "");
   EXPECT_EQ(error_of("cell_m = 1.0"), "");
 }
@@ -390,6 +398,14 @@ type = "soil"
       {"surface = \"grid.csv\"", "soil.surface"},
       {"k_c = 0.0\nk_phi = 0.0", "soil.k_phi"},
       {"wrong_key = 1.0", "soil.wrong_key"},
+      {"bulldozing = 1", "soil.bulldozing"},
+      {"bulldozing_erosion_angle_deg = 0.0", "soil.bulldozing_erosion_angle_deg"},
+      {"bulldozing_erosion_angle_deg = 90.0", "soil.bulldozing_erosion_angle_deg"},
+      {"bulldozing_flow_factor = -0.1", "soil.bulldozing_flow_factor"},
+      {"bulldozing_flow_factor = 1.2", "soil.bulldozing_flow_factor"},
+      {"bulldozing_smoothing_passes = -1", "soil.bulldozing_smoothing_passes"},
+      {"bulldozing_smoothing_passes = 101", "soil.bulldozing_smoothing_passes"},
+      {"bulldozing_smoothing_passes = 2.5", "soil.bulldozing_smoothing_passes"},
   };
   for (const Case& c : cases) {
     ScenarioDocument doc = ScenarioDocument::from_string(base + c.text + "\n", "bad.toml");
@@ -411,6 +427,135 @@ type = "soil"
   } catch (const ScenarioError& e) {
     EXPECT_NE(std::string(e.what()).find("tyre.model"), std::string::npos) << e.what();
   }
+}
+
+// Bulldozing through the engine: a short towed pass of soil_pull.toml (0.3 s, 15 cm).
+struct BulldozedPass {
+  double rut_m3 = 0.0, berm_m3 = 0.0;  // below and above the undisturbed surface
+  double rut_depth_m = 0.0, berm_height_m = 0.0;
+  double beside_m = 0.0;  // highest column beside the rut (|y| > width / 2), above z = 0
+  int exit_code = -1;
+};
+BulldozedPass bulldozed_pass(const std::string& name, const std::vector<std::string>& sets) {
+  const std::string dir = (std::filesystem::temp_directory_path() / name).string();
+  std::vector<std::string> all = {"scenario.duration_s=0.3", "output.every_n_steps=100"};
+  all.insert(all.end(), sets.begin(), sets.end());
+  ScenarioDocument doc = load("soil_pull.toml", all);
+  RunOptions opt;
+  opt.out_dir = dir;
+  std::ostringstream out, err;
+  BulldozedPass r;
+  r.exit_code = run_scenario(doc, opt, out, err).exit_code;
+  if (r.exit_code != 0) return r;
+  // From the written surface (soil_final.asc: z0 - s_p on the plane z0 = 0).
+  const terrain::HeightGrid fin = terrain::load_esri_ascii(dir + "/soil_final.asc");
+  const double a = fin.dx_m() * fin.dy_m();
+  for (int j = 0; j < fin.ny(); ++j) {
+    for (int i = 0; i < fin.nx(); ++i) {
+      const double h = fin.node(i, j);
+      (h < 0.0 ? r.rut_m3 : r.berm_m3) += std::abs(h) * a;
+      r.rut_depth_m = std::max(r.rut_depth_m, -h);
+      r.berm_height_m = std::max(r.berm_height_m, h);
+      if (std::abs(fin.y0_m() + j * fin.dy_m()) > 0.11) r.beside_m = std::max(r.beside_m, h);
+    }
+  }
+  std::filesystem::remove_all(dir);
+  return r;
+}
+
+TEST(SoilBulldozing, RollingPassConservesSoilVolumeAndRaisesBermsBesideTheRut) {
+  const BulldozedPass r = bulldozed_pass("bt_bulldoze_volume", {"soil.bulldozing=true"});
+  ASSERT_EQ(r.exit_code, 0);
+  std::printf("rut %.4g m^3 (%.1f mm deep), berms %.4g m^3 (%.1f mm high)\n", r.rut_m3,
+              1e3 * r.rut_depth_m, r.berm_m3, 1e3 * r.berm_height_m);
+  EXPECT_GT(r.rut_depth_m, 0.02);
+  EXPECT_NEAR(r.berm_m3, r.rut_m3, 0.01 * r.rut_m3);  // flow factor 1: all of it moved
+  EXPECT_GT(r.beside_m, 0.002);                       // a berm beside the rut
+  // Flow factor 0.5: half of each step's displaced volume is compacted (a heap loaded
+  // again is displaced again, so the berms hold less than half the rut in the end).
+  const BulldozedPass h = bulldozed_pass(
+      "bt_bulldoze_half", {"soil.bulldozing=true", "soil.bulldozing_flow_factor=0.5"});
+  ASSERT_EQ(h.exit_code, 0);
+  EXPECT_GT(h.berm_m3, 0.05 * h.rut_m3);
+  EXPECT_LT(h.berm_m3, 0.5 * h.rut_m3);
+}
+
+TEST(SoilBulldozing, BermHeightGrowsWithSinkage) {
+  // 800 N and 1500 N on the same soil: the heavier wheel sinks deeper and heaps higher.
+  const BulldozedPass light =
+      bulldozed_pass("bt_bulldoze_light", {"soil.bulldozing=true", "rig.extra_load_N=554.75"});
+  const BulldozedPass heavy = bulldozed_pass("bt_bulldoze_heavy", {"soil.bulldozing=true"});
+  ASSERT_EQ(light.exit_code, 0);
+  ASSERT_EQ(heavy.exit_code, 0);
+  std::printf("800 N: rut %.1f mm, berm %.1f mm; 1500 N: rut %.1f mm, berm %.1f mm\n",
+              1e3 * light.rut_depth_m, 1e3 * light.berm_height_m, 1e3 * heavy.rut_depth_m,
+              1e3 * heavy.berm_height_m);
+  EXPECT_GT(heavy.rut_depth_m, light.rut_depth_m * 1.1);
+  EXPECT_GT(heavy.berm_height_m, light.berm_height_m * 1.1);
+  EXPECT_GT(heavy.berm_m3, light.berm_m3 * 1.1);
+}
+
+TEST(SoilBulldozing, OffLeavesEveryColumnAndTheRunExactlyAsWithoutTheKeys) {
+  auto run = [](const std::vector<std::string>& sets, std::vector<double>& hub) {
+    std::vector<std::string> all = {"scenario.duration_s=0.1"};
+    all.insert(all.end(), sets.begin(), sets.end());
+    ScenarioDocument doc = load("soil_pull.toml", all);
+    auto sim = std::make_unique<Simulation>(doc);
+    while (!sim->done()) {
+      sim->step();
+      for (double v : {sim->rim().p_W.z(), sim->rim().omega_radps, sim->tyre_output().F_W.x(),
+                       sim->tyre_output().F_W.z()})
+        hub.push_back(v);
+    }
+    return sim;
+  };
+  std::vector<double> hub_a, hub_b;
+  const auto a = run({}, hub_a);
+  const auto b =
+      run({"soil.bulldozing=false", "soil.bulldozing_flow_factor=0.5",
+           "soil.bulldozing_erosion_angle_deg=20.0", "soil.bulldozing_smoothing_passes=9"},
+          hub_b);
+  EXPECT_TRUE(hub_a == hub_b);
+  const terrain::SoilGrid& ga = *a->soil();
+  const terrain::SoilGrid& gb = *b->soil();
+  ASSERT_EQ(ga.touched_cells(), gb.touched_cells());
+  long ix0, iy0, ix1, iy1;
+  ASSERT_TRUE(ga.touched_bounds(ix0, iy0, ix1, iy1));
+  long differ = 0, below = 0;
+  for (long ix = ix0 - 2; ix <= ix1 + 2; ++ix) {
+    for (long iy = iy0 - 2; iy <= iy1 + 2; ++iy) {
+      const terrain::SoilCell* ca = ga.find(ix, iy);
+      const terrain::SoilCell* cb = gb.find(ix, iy);
+      if ((ca == nullptr) != (cb == nullptr)) {
+        ++differ;
+        continue;
+      }
+      if (ca == nullptr) continue;
+      if (ca->plastic_sinkage_m != cb->plastic_sinkage_m ||
+          ca->max_sinkage_m != cb->max_sinkage_m || ca->shear_disp_m != cb->shear_disp_m)
+        ++differ;
+      if (ca->plastic_sinkage_m < 0.0f) ++below;
+    }
+  }
+  EXPECT_EQ(differ, 0);
+  EXPECT_EQ(below, 0);  // no heap anywhere without bulldozing
+}
+
+TEST(SoilBulldozing, BadValuesExitWithStatus2NamingFileLineAndKey) {
+  const std::string path =
+      (std::filesystem::temp_directory_path() / "bt_bulldoze_bad.toml").string();
+  std::ofstream(path) << "[tyre]\nmodel = \"beam\"\n[ground]\ntype = \"soil\"\n[soil]\n"
+                         "bulldozing = true\nbulldozing_flow_factor = 2.0\n";
+  ScenarioDocument doc = ScenarioDocument::from_file(path);
+  RunOptions opt;
+  opt.out_dir = (std::filesystem::temp_directory_path() / "bt_bulldoze_bad").string();
+  std::ostringstream out, err;
+  const RunResult r = run_scenario(doc, opt, out, err);
+  std::filesystem::remove(path);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.error.find("bt_bulldoze_bad.toml:7: key 'soil.bulldozing_flow_factor'"),
+            std::string::npos)
+      << r.error;
 }
 
 }  // namespace

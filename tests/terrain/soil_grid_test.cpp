@@ -1,4 +1,4 @@
-// The soil column law, the sparse soil grid and the presets.
+// The soil column law, the sparse soil grid, bulldozing and the presets.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -6,8 +6,11 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <utility>
+#include <vector>
 
 #include "terrain/grid_io.h"
+#include "terrain/soil_bulldozing.h"
 #include "terrain/soil_grid.h"
 #include "terrain/soil_law.h"
 #include "terrain/soil_presets.h"
@@ -90,6 +93,124 @@ TEST(SoilGrid, FinalSurfaceIsReadableBackAsAHeightfield) {
   EXPECT_NEAR(h.height(g.cell_center_x(4), g.cell_center_y(2)), 0.09, 1e-8);
   EXPECT_NEAR(h.height(g.cell_center_x(0), g.cell_center_y(2)), 0.1, 1e-12);
   EXPECT_NEAR(h.height(g.cell_center_x(0), g.cell_center_y(0)), 0.1, 1e-12);
+}
+
+// Bulldozing: a block of contact columns pressed down by a known plastic increment.
+struct PressedBlock {
+  std::vector<ColumnIndex> contact;
+  double displaced_m3 = 0.0;
+};
+PressedBlock press_block(SoilGrid& g, long nx, long ny, double ds_m) {
+  PressedBlock b;
+  for (long ix = 0; ix < nx; ++ix) {
+    for (long iy = 0; iy < ny; ++iy) {
+      SoilCell& c = g.touch(ix, iy);
+      const float before = c.plastic_sinkage_m;
+      c.plastic_sinkage_m = static_cast<float>(before + ds_m);
+      b.displaced_m3 +=
+          (static_cast<double>(c.plastic_sinkage_m) - before) * g.cell_m() * g.cell_m();
+      b.contact.emplace_back(ix, iy);
+    }
+  }
+  return b;
+}
+
+// Sum of s_p cell^2 over a window (the volume below the undisturbed surface, heaps
+// counting negative), and the rut and berm volumes apart.
+struct Volumes {
+  double net_m3 = 0.0, rut_m3 = 0.0, berm_m3 = 0.0;
+};
+Volumes volumes(const SoilGrid& g, long lo, long hi) {
+  Volumes v;
+  const double a = g.cell_m() * g.cell_m();
+  for (long ix = lo; ix <= hi; ++ix) {
+    for (long iy = lo; iy <= hi; ++iy) {
+      const double sp = g.plastic_sinkage_m(ix, iy);
+      v.net_m3 += sp * a;
+      (sp > 0.0 ? v.rut_m3 : v.berm_m3) += std::abs(sp) * a;
+    }
+  }
+  return v;
+}
+
+TEST(SoilBulldozing, DisplacedVolumeIsSharedEquallyByTheRingTimesTheFlowFactor) {
+  for (const double flow : {1.0, 0.4, 0.0}) {
+    SoilParams p;
+    p.cell_m = 0.01;
+    p.bulldozing = true;
+    p.bulldozing_flow_factor = flow;
+    p.bulldozing_smoothing_passes = 0;  // the ring alone
+    SoilGrid g(p, 0.0);
+    // A rut column left behind the block (s_p > 0): soil is not pushed back into it.
+    g.touch(-1, 0).plastic_sinkage_m = 0.002f;
+    const PressedBlock b = press_block(g, 5, 3, 0.004);
+    SoilBulldozer dozer;
+    ASSERT_EQ(dozer.ring(b.contact).size(), 2u * 5u + 2u * 3u);  // the edge neighbours
+    dozer.apply(g, b.contact, b.displaced_m3);
+    EXPECT_EQ(g.plastic_sinkage_m(-1, 0), static_cast<double>(0.002f));
+    // Each of the other 15 ring columns rises by flow * 15 * 4 mm / 15; corners stay.
+    const double rise = flow * 15.0 * 0.004 / 15.0;
+    EXPECT_NEAR(g.plastic_sinkage_m(-1, 1), -rise, 1e-9);
+    EXPECT_NEAR(g.plastic_sinkage_m(5, 0), -rise, 1e-9);
+    EXPECT_NEAR(g.plastic_sinkage_m(2, 3), -rise, 1e-9);
+    EXPECT_NEAR(g.plastic_sinkage_m(2, -1), -rise, 1e-9);
+    EXPECT_EQ(g.plastic_sinkage_m(-1, -1), 0.0);
+    EXPECT_NEAR(g.plastic_sinkage_m(2, 1), 0.004, 1e-9);  // the contact keeps its rut
+    const Volumes v = volumes(g, -5, 10);
+    const double rut_before = 0.002 * 1e-4;  // the old rut column's volume
+    EXPECT_NEAR(v.berm_m3, flow * (v.rut_m3 - rut_before), 1e-6 * v.rut_m3);
+  }
+}
+
+TEST(SoilBulldozing, ErosionLeavesNoSlopeAboveTheAngleAndConservesVolume) {
+  SoilParams p;
+  p.cell_m = 0.01;
+  p.bulldozing = true;
+  p.bulldozing_smoothing_passes = 0;
+  SoilGrid g(p, 0.0);
+  // A deep rut: the ring gets a 50 mm wall, far steeper than 40 degrees (8.4 mm a cell).
+  const PressedBlock b = press_block(g, 10, 6, 0.03);
+  SoilBulldozer dozer;
+  dozer.apply(g, b.contact, b.displaced_m3);
+  const Volumes before = volumes(g, -40, 50);
+  const double wall = -g.plastic_sinkage_m(-1, 2);
+  ASSERT_GT(wall, 0.04);
+  const double tan_angle = std::tan(40.0 * std::numbers::pi / 180.0);
+  dozer.erode(g, b.contact, dozer.ring(b.contact), 100, tan_angle);
+  const Volumes after = volumes(g, -40, 50);
+  // Every move is between two columns: the volume is conserved to float rounding.
+  EXPECT_NEAR(after.net_m3, before.net_m3, 1e-7 * before.rut_m3);
+  EXPECT_NEAR(after.rut_m3, before.rut_m3, 1e-7 * before.rut_m3);  // the contact is not eroded
+  // No step between non-contact edge neighbours above tan(angle) cell.
+  auto in_contact = [](long ix, long iy) { return ix >= 0 && ix < 10 && iy >= 0 && iy < 6; };
+  double steepest = 0.0;
+  for (long ix = -40; ix < 50; ++ix) {
+    for (long iy = -40; iy < 50; ++iy) {
+      if (in_contact(ix, iy)) continue;
+      for (const auto& [jx, jy] : {std::pair{ix + 1, iy}, std::pair{ix, iy + 1}}) {
+        if (in_contact(jx, jy)) continue;
+        const double dh = g.plastic_sinkage_m(ix, iy) - g.plastic_sinkage_m(jx, jy);
+        steepest = std::max(steepest, std::abs(dh) / p.cell_m);
+      }
+    }
+  }
+  EXPECT_LE(steepest, tan_angle * (1.0 + 1e-3));
+  EXPECT_LT(-g.plastic_sinkage_m(-1, 2), 0.5 * wall);  // the wall has slumped
+  EXPECT_LT(g.plastic_sinkage_m(-3, 2), 0.0);          // onto the columns beyond the ring
+}
+
+TEST(SoilBulldozing, HeapLoadsLikeVirginSoilFromItsOwnTop) {
+  // A heap 5 mm high (s_p = -5 mm): the yield pressure takes the sinkage below its top.
+  const double k = 2e6, n = 1.1, ke = 2e8, sp = -0.005;
+  for (const double s : {-0.004, 0.0, 0.01}) {
+    const ColumnPressure c = column_pressure(s, sp, k, n, ke);
+    EXPECT_TRUE(c.plastic);
+    EXPECT_NEAR(c.p_Pa, bekker(k, n, s - sp), 1e-9 * c.p_Pa);
+  }
+  EXPECT_EQ(column_pressure(-0.006, sp, k, n, ke).p_Pa, 0.0);  // above the heap's top
+  // At the undisturbed level the two forms meet: continuous in s_p through 0.
+  EXPECT_NEAR(column_pressure(0.02, -1e-12, k, n, ke).p_Pa, bekker(k, n, 0.02),
+              1e-9 * bekker(k, n, 0.02));
 }
 
 TEST(SoilPresets, WongTableConvertedToSI) {
