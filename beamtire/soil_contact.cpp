@@ -275,6 +275,7 @@ void SoilContact::commit(const std::vector<int>& contact, const double* u_r, dou
   }
   // Reset rule: a column unloaded at this step forgets its shear displacement.
   for (const auto& [ix, iy] : loaded_) grid_.touch(ix, iy).shear_disp_m = 0.0f;
+  if (sp.bulldozing) released_.swap(loaded_);  // the previous contact (erosion seeds)
   loaded_.clear();
   double displaced_m = 0.0;  // sum of the plastic sinkage increments (bulldozing)
   for (const Update& u : updates_) {
@@ -289,7 +290,7 @@ void SoilContact::commit(const std::vector<int>& contact, const double* u_r, dou
   }
   // The soil pressed out of the rut is heaped around the contact (loaded_ lists the
   // contact columns, each once: one owner per column).
-  if (sp.bulldozing) bulldozer_.apply(grid_, loaded_, displaced_m * cell_area_);
+  if (sp.bulldozing) bulldozer_.apply(grid_, loaded_, released_, displaced_m * cell_area_);
   updates_.clear();
   for (int e : committed_list_) was_contact_[static_cast<std::size_t>(e)] = 0;
   committed_list_.clear();

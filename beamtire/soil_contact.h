@@ -172,8 +172,9 @@ class SoilContact final : public NodeReaction {
     long ix, iy;
     double target_m, s_m, p_Pa, j_m;
   };
-  std::vector<Update> updates_;       // commit scratch
-  terrain::SoilBulldozer bulldozer_;  // with [soil] bulldozing: berms around the contact
+  std::vector<Update> updates_;                  // commit scratch
+  terrain::SoilBulldozer bulldozer_;             // with [soil] bulldozing: berms around the contact
+  std::vector<std::pair<long, long>> released_;  // bulldozing: the previous step's contact
   // Builds element e's owned columns (footprint) from its geometry.
   void build_footprint(const SoilElementGeom& g);
 };

@@ -11,8 +11,9 @@
 // f V / (n cell^2): its surface, z0 - s_p, rises (s_p < 0 is a heap above the
 // undisturbed surface).
 //
-// Erosion. Then `passes` sweeps over the columns that received material (and, within
-// each sweep, every column the material reaches, so the domain grows as the berm spreads):
+// Erosion. Then `passes` sweeps over the columns that received material and those the
+// tread released at this step (and, within each sweep, every column the material
+// reaches, so the domain grows as the berm spreads):
 // where two edge neighbours, neither in contact, differ in surface height by more than
 // tan(angle) cell, half the excess moves from the higher to the lower one, which leaves
 // that pair exactly at the angle. Each move conserves volume; contact columns neither
@@ -32,9 +33,11 @@ using ColumnIndex = std::pair<long, long>;  // (ix, iy)
 
 class SoilBulldozer {
  public:
-  // contact: the columns in contact at this step (each once); displaced_m3: the volume
-  // their plastic sinkage grew by. Uses the grid's bulldozing parameters.
-  void apply(SoilGrid& grid, const std::vector<ColumnIndex>& contact, double displaced_m3);
+  // contact: the columns in contact at this step (each once); released: those in
+  // contact at the previous step (erosion also starts from them); displaced_m3: the
+  // volume the contact's plastic sinkage grew by. Uses the grid's bulldozing parameters.
+  void apply(SoilGrid& grid, const std::vector<ColumnIndex>& contact,
+             const std::vector<ColumnIndex>& released, double displaced_m3);
 
   // The ring of `contact` (columns outside it sharing an edge with it), in a fixed order.
   const std::vector<ColumnIndex>& ring(const std::vector<ColumnIndex>& contact);
@@ -50,7 +53,7 @@ class SoilBulldozer {
   }
   void set_contact(const std::vector<ColumnIndex>& contact);
   std::unordered_set<std::uint64_t> contact_set_, seen_;
-  std::vector<ColumnIndex> ring_, receivers_, active_;
+  std::vector<ColumnIndex> ring_, receivers_, seeds_, active_;
 };
 
 }  // namespace bt::terrain

@@ -146,7 +146,7 @@ TEST(SoilBulldozing, DisplacedVolumeIsSharedEquallyByTheRingTimesTheFlowFactor) 
     const PressedBlock b = press_block(g, 5, 3, 0.004);
     SoilBulldozer dozer;
     ASSERT_EQ(dozer.ring(b.contact).size(), 2u * 5u + 2u * 3u);  // the edge neighbours
-    dozer.apply(g, b.contact, b.displaced_m3);
+    dozer.apply(g, b.contact, {}, b.displaced_m3);
     EXPECT_EQ(g.plastic_sinkage_m(-1, 0), static_cast<double>(0.002f));
     // Each of the other 15 ring columns rises by flow * 15 * 4 mm / 15; corners stay.
     const double rise = flow * 15.0 * 0.004 / 15.0;
@@ -171,7 +171,7 @@ TEST(SoilBulldozing, ErosionLeavesNoSlopeAboveTheAngleAndConservesVolume) {
   // A deep rut: the ring gets a 50 mm wall, far steeper than 40 degrees (8.4 mm a cell).
   const PressedBlock b = press_block(g, 10, 6, 0.03);
   SoilBulldozer dozer;
-  dozer.apply(g, b.contact, b.displaced_m3);
+  dozer.apply(g, b.contact, {}, b.displaced_m3);
   const Volumes before = volumes(g, -40, 50);
   const double wall = -g.plastic_sinkage_m(-1, 2);
   ASSERT_GT(wall, 0.04);
@@ -197,6 +197,28 @@ TEST(SoilBulldozing, ErosionLeavesNoSlopeAboveTheAngleAndConservesVolume) {
   EXPECT_LE(steepest, tan_angle * (1.0 + 1e-3));
   EXPECT_LT(-g.plastic_sinkage_m(-1, 2), 0.5 * wall);  // the wall has slumped
   EXPECT_LT(g.plastic_sinkage_m(-3, 2), 0.0);          // onto the columns beyond the ring
+}
+
+TEST(SoilBulldozing, ColumnsTheTreadReleasesAreErodedInto) {
+  SoilParams p;
+  p.cell_m = 0.01;
+  p.bulldozing = true;
+  p.bulldozing_smoothing_passes = 50;
+  SoilGrid g(p, 0.0);
+  // A rut column the tread has just left, beside a 30 mm heap: nothing is displaced.
+  g.touch(0, 0).plastic_sinkage_m = 0.03f;
+  g.touch(1, 0).plastic_sinkage_m = -0.03f;
+  SoilBulldozer dozer;
+  dozer.apply(g, {}, {}, 0.0);  // no seeds: nothing moves
+  EXPECT_EQ(g.plastic_sinkage_m(1, 0), static_cast<double>(-0.03f));
+  const Volumes before = volumes(g, -20, 20);
+  dozer.apply(g, {}, {{0, 0}}, 0.0);
+  const Volumes after = volumes(g, -20, 20);
+  const double tan_angle = std::tan(40.0 * std::numbers::pi / 180.0);
+  EXPECT_LE(std::abs(g.plastic_sinkage_m(1, 0) - g.plastic_sinkage_m(0, 0)),
+            tan_angle * p.cell_m * (1.0 + 1e-3));
+  EXPECT_NEAR(after.net_m3, before.net_m3, 1e-7 * before.rut_m3);
+  EXPECT_GE(g.max_heap_m(), -g.plastic_sinkage_m(1, 0));  // the rays' reach covers it
 }
 
 TEST(SoilBulldozing, HeapLoadsLikeVirginSoilFromItsOwnTop) {
