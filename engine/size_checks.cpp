@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <string>
 
 #include "beamtire/beam_params.h"
@@ -112,7 +113,16 @@ HubTravel hub_travel(const RigParams& rig, double duration_s) {
 void check_soil_rut_size(double width_m, double r_ref_m, const TyreBuildContext& ctx) {
   const double cell = ctx.soil->cell_m();
   const double length_m = std::max(ctx.travel_m, r_ref_m * ctx.travel_spin_rad) + 2.0 * r_ref_m;
-  const double across_m = width_m + 2.0 * cell;
+  double across_m = width_m + 2.0 * cell;
+  // Bulldozing heaps berms beside the rut: a rut as deep as the tyre's radius, its soil
+  // in two berms at the angle of repose, is w = sqrt(r_ref width / tan(angle)) wide each.
+  const terrain::SoilParams& sp = ctx.soil->params();
+  double berm_m = 0.0;
+  if (sp.bulldozing) {
+    const double tan_angle = std::tan(sp.bulldozing_erosion_angle_deg * std::numbers::pi / 180.0);
+    berm_m = std::sqrt(r_ref_m * width_m / tan_angle) + cell;
+    across_m += 2.0 * berm_m;
+  }
   terrain::SizeRequest r;
   r.context = ctx.document ? ctx.document->file() : std::string();
   std::string cell_key = "soil.cell_m";
@@ -120,8 +130,9 @@ void check_soil_rut_size(double width_m, double r_ref_m, const TyreBuildContext&
   const std::uint64_t nx = cells_along(length_m, cell), ny = cells_along(across_m, cell);
   r.count = terrain::saturating_multiply(nx, ny);
   r.count_text = "a rut of " + number(length_m) + " m (" + ctx.travel_label +
-                 " + the tyre's diameter) × " + number(across_m) + " m (tyre width + 2 cells) at " +
-                 cell_key + " = " + number(cell) + " m: " + std::to_string(nx) + " × " +
+                 " + the tyre's diameter) × " + number(across_m) + " m (tyre width + 2 cells" +
+                 (berm_m > 0.0 ? " + 2 berms of " + number(berm_m) + " m" : std::string()) +
+                 ") at " + cell_key + " = " + number(cell) + " m: " + std::to_string(nx) + " × " +
                  std::to_string(ny);
   r.unit = "soil cells";
   r.unit_one = "cell";

@@ -173,6 +173,21 @@ TEST(MemoryBudget, SoilRutRefused) {
   fs::remove_all(d);
 }
 
+// With bulldozing the estimate also counts the berms beside the rut: at 40 degrees
+// sqrt(r_ref width / tan 40) + a cell = sqrt(0.305 * 0.2 / 0.8391) + 0.0001 = 0.2697 m each.
+TEST(MemoryBudget, SoilRutWithBermsRefused) {
+  const fs::path d = temp_dir("soil_berms");
+  const std::string ex = source_path("examples/soil_bulldozing.toml");
+  const auto r = run_limited("run " + ex +
+                                 " --set soil.cell_m=0.0001 --max-memory-gb 0.1"
+                                 " --print-scenario",
+                             d);
+  EXPECT_EQ(r.status, 2) << r.err;
+  expect_has(r.err, ex + ": a rut of ");
+  expect_has(r.err, " × 0.739648 m (tyre width + 2 cells + 2 berms of 0.269724 m) at soil.cell_m");
+  fs::remove_all(d);
+}
+
 TEST(MemoryBudget, HeightfieldGridAndFclMeshRefused) {
   const fs::path d = temp_dir("hf");
   const std::string ex = source_path("examples/heightfield.toml");
