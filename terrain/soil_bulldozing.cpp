@@ -46,6 +46,8 @@ void SoilBulldozer::apply(SoilGrid& grid, const std::vector<ColumnIndex>& contac
       if (!(grid.plastic_sinkage_m(ix, iy) > 0.0)) receivers_.emplace_back(ix, iy);
     }
     if (receivers_.empty()) receivers_ = ring_;
+  }
+  if (!receivers_.empty()) {
     // Equal shares: each receiver's surface rises by the same height.
     const double rise_m =
         moved_m3 / (static_cast<double>(receivers_.size()) * grid.cell_m() * grid.cell_m());
