@@ -170,14 +170,18 @@ std::pair<double, double> driven_shear(double cell_m, double slip) {
 
 TEST(SoilContact, DrivenRigidWheelShearMatchesWongReeceIntegral) {
   // j accumulates on the columns from the tread point's own slip (v - omega x arm at the
-  // tip), so the strength follows i; at 5 mm cells (h_c) and 2.5 mm (h_c / 2).
+  // tip), so the strength follows i; at 5 mm cells (h_c), and at i = 0.2 also on 2.5 mm
+  // (h_c / 2) and 10 mm (2 h_c) cells: within 5 % of the h_c / 2 run.
   const double hc = 2.0 * std::numbers::pi * 0.29 / 360;
   for (double slip : {0.1, 0.2, 0.4}) {
     const auto coarse = driven_shear(hc, slip);
     if (slip == 0.2) {
       const auto fine = driven_shear(0.5 * hc, slip);
-      EXPECT_NEAR(coarse.first, fine.first, 0.05 * fine.first);
-      EXPECT_NEAR(coarse.second, fine.second, 0.05 * fine.second);
+      const auto wide = driven_shear(2.0 * hc, slip);
+      for (const auto& r : {coarse, wide}) {
+        EXPECT_NEAR(r.first, fine.first, 0.05 * fine.first);
+        EXPECT_NEAR(r.second, fine.second, 0.05 * fine.second);
+      }
     }
   }
 }

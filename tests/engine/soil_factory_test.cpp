@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <numbers>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -167,11 +168,39 @@ TEST(SoilScenario, TowedSinkageAndResistanceConvergeWithRefinement) {
   EXPECT_LT(std::abs(res[1] - res[0]), 0.05 * res[1]);
 }
 
-// A stiff wheel (soil_pull.toml's tyre with K_r = 1e9 N/m^3, SCM default soil without
-// damping) run to a steady state; means over the last third of the run.
+// Wong-Reece's towed rigid wheel (front half loaded, vertical pressure k z^n as the
+// columns give it, Janosi-Hanamoto shear with j(theta) = R[(theta1 - theta) - (1 - i)
+// (sin theta1 - sin theta)]): at sinkage z0, the slip i = 1 - v / (omega R) at which the
+// shear's torque balances the pressure's moment about the axle (no driving torque).
+double wong_reece_towed_slip(double z0) {
+  const double R = 0.305, k = 2e6, n = 1.1, K = 0.01, tan_phi = std::tan(std::numbers::pi / 6.0);
+  const double th1 = std::acos(1.0 - z0 / R);
+  auto net_torque = [&](double i) {  // shear torque + pressure moment (per unit width)
+    double T = 0.0;
+    const int N = 2000;
+    for (int q = 0; q < N; ++q) {
+      const double th = th1 * (q + 0.5) / N, dth = th1 / N;
+      const double p = k * std::pow(R * std::cos(th) - (R - z0), n);
+      const double j = R * ((th1 - th) - (1.0 - i) * (std::sin(th1) - std::sin(th)));
+      const double tau = p * tan_phi * (1.0 - std::exp(-std::abs(j) / K)) * (j < 0 ? -1.0 : 1.0);
+      T += tau * R * R * dth + p * R * std::sin(th) * R * std::cos(th) * dth;
+    }
+    return T;
+  };
+  double lo = -0.9, hi = 0.0;  // net torque rises with i
+  for (int it = 0; it < 60; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (net_torque(mid) < 0.0 ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+// A stiff wheel (soil_pull.toml's tyre, its real-tyre tangential tread, K_r = 1e9 N/m^3,
+// SCM default soil without damping) run to a steady state; means over the last third.
 struct SteadyRoll {
   double sinkage_m = 0.0;  // R - z_hub: the rigid wheel's sinkage below the surface
   double Fx_N = 0.0, Fz_N = 0.0;
+  double omega_radps = 0.0;
 };
 SteadyRoll steady_roll(double cell_m, int n_circ, double duration_s) {
   std::vector<std::string> sets = {"scenario.duration_s=" + std::to_string(duration_s),
@@ -191,28 +220,75 @@ SteadyRoll steady_roll(double cell_m, int n_circ, double duration_s) {
       m.sinkage_m += R - sim.rim().p_W.z();
       m.Fx_N += sim.tyre_output().F_W.x();
       m.Fz_N += sim.tyre_output().F_W.z();
+      m.omega_radps += sim.rim().omega_radps;
       ++n;
     }
   }
   m.sinkage_m /= n;
   m.Fx_N /= n;
   m.Fz_N /= n;
+  m.omega_radps /= n;
   return m;
 }
 
 TEST(SoilScenario, TowedStiffWheelConvergesAcrossCellAndElementSizes) {
   // Cells h_c / 2, h_c and 2 h_c under 360 x 3 (h_c = 5.3 mm), and 2.66 mm cells (h_c)
-  // under 720 x 3: steady sinkage within 5 % of the 720 x 3 run; motion resistance
-  // within 5 % for cells up to h_c, 10 % at 2 h_c (docs/soil.md).
+  // under 720 x 3: steady sinkage and motion resistance within 5 % of the 720 x 3 run,
+  // reported against Bekker's z0 and R_c and Wong-Reece's towed slip (docs/soil.md).
+  const double R = 0.305, v = 0.5, kphi = 2e6, nn = 1.1, b = 0.2, D = 2 * R;
   std::vector<SteadyRoll> runs;
   for (double cell : {0.00266, 0.0053, 0.0106}) runs.push_back(steady_roll(cell, 360, 0.75));
   runs.push_back(steady_roll(0.00266, 720, 0.75));
   const SteadyRoll& ref = runs[3];
   for (std::size_t k = 0; k < runs.size(); ++k) {
     const SteadyRoll& r = runs[k];
-    std::printf("towed: sinkage %.2f mm, resistance %.1f N\n", 1e3 * r.sinkage_m, -r.Fx_N);
+    const double W = r.Fz_N;
+    const double z0 =
+        std::pow(3.0 * W / ((3.0 - nn) * b * kphi * std::sqrt(D)), 2.0 / (2 * nn + 1));
+    const double Rc = b * kphi * std::pow(z0, nn + 1) / (nn + 1);
+    const double slip = 1.0 - v / (r.omega_radps * R), slip_wr = wong_reece_towed_slip(r.sinkage_m);
+    std::printf(
+        "towed, %s: sinkage %.2f mm (Bekker z0 %.2f, %.3f), resistance %.1f N (Bekker R_c "
+        "%.1f, %.3f), slip %.4f (Wong-Reece %.4f)\n",
+        k == 3 ? "720 x 3, 2.66 mm"
+               : (k == 0 ? "360 x 3, 2.66 mm" : (k == 1 ? "360 x 3, 5.3 mm" : "360 x 3, 10.6 mm")),
+        1e3 * r.sinkage_m, 1e3 * z0, r.sinkage_m / z0, -r.Fx_N, Rc, -r.Fx_N / Rc, slip, slip_wr);
     EXPECT_NEAR(r.sinkage_m, ref.sinkage_m, 0.05 * ref.sinkage_m);
-    EXPECT_NEAR(r.Fx_N, ref.Fx_N, (k == 2 ? 0.10 : 0.05) * std::abs(ref.Fx_N));
+    EXPECT_NEAR(r.Fx_N, ref.Fx_N, 0.05 * std::abs(ref.Fx_N));
+    // Against the closed forms (rear rebound and vertical columns: not exact).
+    EXPECT_NEAR(r.sinkage_m / z0, 1.0, 0.15);
+    EXPECT_NEAR(-r.Fx_N / Rc, 1.0, 0.2);
+    // The skid of the towed wheel is Wong-Reece's (well resolved columns).
+    if (k < 2) {
+      EXPECT_NEAR(slip / slip_wr, 1.0, 0.3);
+    }
+  }
+}
+
+// Every friction law allowed on soil rolls a towed free wheel: the example's tyre (a
+// real tyre's tangential tread) with the kinematic and Coulomb laws rolls at |kappa| below
+// 5 % (hub.csv's slip); the stick-slip law skids as Wong-Reece's towed wheel does (the
+// shear follows each tread point's slip; TowedStiffWheelConverges... checks it).
+TEST(SoilScenario, TowedFreeWheelRollsWithTheKinematicAndCoulombLaws) {
+  for (const char* law : {"kinematic", "coulomb"}) {
+    ScenarioDocument doc = load(
+        "soil_pull.toml", {"scenario.duration_s=0.6", std::string("friction.law=\"") + law + "\""});
+    Simulation sim(doc);
+    double slip = 0.0, omega = 0.0;
+    int n = 0;
+    while (!sim.done()) {
+      sim.step();
+      if (sim.t() > 0.4) {
+        slip += sim.tyre_output().slip;
+        omega += sim.rim().omega_radps;
+        ++n;
+      }
+    }
+    slip /= n;
+    omega /= n;
+    std::printf("%s: towed free wheel on soil, slip %.4f, omega %.3f rad/s\n", law, slip, omega);
+    EXPECT_LT(std::abs(slip), 0.05) << law;
+    EXPECT_GT(omega, 0.9 * 0.5 / 0.305) << law;  // it turns: at least 90 % of v / R
   }
 }
 
@@ -438,7 +514,9 @@ struct BulldozedPass {
 };
 BulldozedPass bulldozed_pass(const std::string& name, const std::vector<std::string>& sets) {
   const std::string dir = (std::filesystem::temp_directory_path() / name).string();
-  std::vector<std::string> all = {"scenario.duration_s=0.3", "output.every_n_steps=100"};
+  // 5 mm columns: the berms' shape, not the converged resistance, is under test.
+  std::vector<std::string> all = {"scenario.duration_s=0.3", "output.every_n_steps=100",
+                                  "soil.cell_m=0.005"};
   all.insert(all.end(), sets.begin(), sets.end());
   ScenarioDocument doc = load("soil_pull.toml", all);
   RunOptions opt;
