@@ -300,7 +300,7 @@ TEST(SoilContact, JacobianMatchesCentralDifferences) {
   }
 }
 
-// The soil pull's state (examples/soil_pull.toml: thesis net, kinematic law capped by the
+// A soil pull state (examples/soil_pull.toml with the thesis net: kinematic law capped by the
 // Janosi-Hanamoto strength, 5 mm columns): a rut rolled at 0.5 m/s with brake slip, then
 // every entry of dQ/dq against central differences of the whole evaluation.
 TEST(SoilContact, JacobianWithKinematicLawMatchesCentralDifferences) {

@@ -444,7 +444,38 @@ TEST(SoilScenario, RangeMessagesStateTheDocumentedInterval) {
             "r.toml:6: key 'soil.bulldozing_smoothing_passes': value 101 is outside [0, 100]");
   EXPECT_EQ(error_of("bulldozing_flow_factor = 0.0\nbulldozing_smoothing_passes = 100"), "");
   EXPECT_EQ(error_of("friction_angle_deg = 0.0\ncohesion_Pa = 100.0"), "");
-  EXPECT_EQ(error_of("cell_m = 1.0"), "");
+  // 1 m is inside the interval; under the default tyre (60 around, h_c = 32 mm) it is
+  // refused as wider than 2 h_c, not as out of range.
+  const std::string wide = error_of("cell_m = 1.0");
+  EXPECT_EQ(wide.find("is outside"), std::string::npos) << wide;
+  EXPECT_NE(wide.find("wider than twice the tread's element spacing"), std::string::npos) << wide;
+}
+
+// Columns wider than 2 h_c are refused before the run (on the thesis tread the wheel then
+// turns backwards; docs/soil.md): exit 2, the message names both keys where they were set.
+TEST(SoilScenario, ColumnsWiderThanTwiceTheElementSpacingAreRefused) {
+  const std::string path =
+      (std::filesystem::temp_directory_path() / "bt_soil_wide_cells.toml").string();
+  std::ofstream(path) << "[tyre]\nmodel = \"beam\"\nn_circ = 360\nn_lat = 3\n"
+                         "[ground]\ntype = \"soil\"\n[soil]\ncell_m = 0.0107\n";
+  ScenarioDocument doc = ScenarioDocument::from_file(path);
+  RunOptions opt;
+  opt.out_dir = (std::filesystem::temp_directory_path() / "bt_soil_wide_cells").string();
+  std::ostringstream out, err;
+  const RunResult r = run_scenario(doc, opt, out, err);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.error.find(path + ": soil.cell_m (" + path +
+                         ":8) = 0.0107 m is wider than twice the tread's element spacing"),
+            std::string::npos)
+      << r.error;
+  EXPECT_NE(r.error.find("tyre.n_circ (" + path + ":3) = 360"), std::string::npos) << r.error;
+  EXPECT_NE(r.error.find("use soil.cell_m <= 0.01064"), std::string::npos) << r.error;
+  // 2 h_c itself runs (SoilScenario.TowedStiffWheelConverges... rolls on it).
+  ScenarioDocument ok = ScenarioDocument::from_file(path);
+  ok.apply_override("soil.cell_m=0.0106");
+  ok.apply_override("scenario.duration_s=0.002");
+  EXPECT_NO_THROW(Simulation sim(ok));
+  std::filesystem::remove(path);
 }
 
 TEST(SoilScenario, BadSoilInputNamesFileLineAndKey) {
