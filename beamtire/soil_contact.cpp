@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "terrain/soil_law.h"
@@ -10,6 +11,28 @@ namespace bt::beamtire {
 
 namespace {
 constexpr double kMinFlatness = 0.2;  // |e_r,z| below which a ray does not bear on columns
+
+// Whether a row of columns (x fixed, y in [y_lo, y_hi], undisturbed heights in
+// [z_lo, z_hi]) can hold a point of the sector seen from O along er, et: ar > 0 and
+// -ar tan_half <= at < ar tan_half somewhere. ar and at are linear in (y, z), so their
+// extremes over the rectangle are at its corners; the margin (far above round-off, far
+// below a cell) keeps every row the per-column test could accept.
+bool row_meets_sector(double dx, double y_lo, double y_hi, double z_lo, double z_hi,
+                      const Eigen::Vector3d& O, const Eigen::Vector3d& er,
+                      const Eigen::Vector3d& et, double tan_half) {
+  constexpr double kMargin_m = 1e-9;
+  double ar_max = -1e300, lo_max = -1e300, hi_min = 1e300;
+  for (const double y : {y_lo, y_hi}) {
+    for (const double z : {z_lo, z_hi}) {
+      const Eigen::Vector3d d(dx, y - O.y(), z - O.z());
+      const double ar = d.dot(er), at = d.dot(et);
+      ar_max = std::max(ar_max, ar);
+      lo_max = std::max(lo_max, at + ar * tan_half);
+      hi_min = std::min(hi_min, at - ar * tan_half);
+    }
+  }
+  return ar_max > -kMargin_m && lo_max >= -kMargin_m && hi_min < kMargin_m;
+}
 }  // namespace
 
 SoilContact::SoilContact(const BeamTyreParams& p, terrain::SoilGrid& grid)
@@ -34,6 +57,9 @@ SoilContact::SoilContact(const BeamTyreParams& p, terrain::SoilGrid& grid)
   col_begin_.assign(n, 0);
   col_count_.assign(n, 0);
   u_commit_.assign(n, 0.0);
+  memo_u_.assign(n, std::numeric_limits<double>::quiet_NaN());
+  memo_g_.assign(n, 0.0);
+  memo_dg_.assign(n, 0.0);
   was_contact_.assign(n, 0);
   built_epoch_.assign(n, 0u);
   committed_list_.reserve(n);
@@ -44,14 +70,16 @@ std::size_t SoilContact::state_bytes() const {
   const std::size_t d = sizeof(double), i = sizeof(int);
   return (h0_.capacity() + hu_.capacity() + sx_.capacity() + sy_.capacity() + rx_.capacity() +
           ry_.capacity() + erz_.capacity() + pd_.capacity() + vt_.capacity() +
-          u_commit_.capacity()) *
+          u_commit_.capacity() + memo_u_.capacity() + memo_g_.capacity() + memo_dg_.capacity()) *
              d +
          (grp_begin_.capacity() + grp_count_.capacity() + col_begin_.capacity() +
           col_count_.capacity() + committed_list_.capacity() + cands_.capacity()) *
              i +
          was_contact_.capacity() + built_epoch_.capacity() * sizeof(std::uint32_t) +
          groups_.capacity() * sizeof(Group) + columns_.capacity() * sizeof(Column) +
-         loaded_.capacity() * sizeof(std::pair<long, long>) + updates_.capacity() * sizeof(Update);
+         loaded_.capacity() * sizeof(std::pair<long, long>) +
+         loaded_cells_.capacity() * sizeof(terrain::SoilCell*) +
+         updates_.capacity() * sizeof(Update);
 }
 
 void SoilContact::begin(double dt_s) {
@@ -76,6 +104,7 @@ bool SoilContact::add(const SoilElementGeom& g) {
   // Viscous pressure: resists the tip point's sinking speed (never pulls).
   pd_[e] = grid_.params().damping_Pa_s_per_m * std::max(0.0, -g.v_z_mps);
   cands_.push_back(g.element);
+  memo_u_[e] = std::numeric_limits<double>::quiet_NaN();  // a new plane and viscous term
   // Footprints on the committed pose are built once per step (trial poses see a reaction
   // continuous in the pose); before the first commit every evaluation builds them on its
   // own pose.
@@ -134,11 +163,24 @@ void SoilContact::build_footprint(const SoilElementGeom& g) {
   }
   const long ix0 = grid_.cell_x(x0) - 1, ix1 = grid_.cell_x(x1) + 1;
   const long iy0 = grid_.cell_y(y0) - 1, iy1 = grid_.cell_y(y1) + 1;
+  grid_.fill_patch(patch_, ix0, iy0, ix1, iy1);
+  const terrain::SoilParams& soil = grid_.params();
+  const double y_lo = grid_.cell_center_y(iy0), y_hi = grid_.cell_center_y(iy1);
+  z_row_.resize(static_cast<std::size_t>(iy1 - iy0 + 1));
   for (long ix = ix0; ix <= ix1; ++ix) {
     const double x = grid_.cell_center_x(ix);
+    // Most rows of the box lie outside the sector (it is narrow in x): skip those whole.
+    double z_lo = 1e300, z_hi = -1e300;
+    for (long iy = iy0; iy <= iy1; ++iy) {
+      const double z0 = grid_.surface0_m(x, grid_.cell_center_y(iy));
+      z_row_[static_cast<std::size_t>(iy - iy0)] = z0;
+      z_lo = std::min(z_lo, z0);
+      z_hi = std::max(z_hi, z0);
+    }
+    if (!row_meets_sector(x - O.x(), y_lo, y_hi, z_lo, z_hi, O, er, et, tan_half_)) continue;
     for (long iy = iy0; iy <= iy1; ++iy) {
       const double y = grid_.cell_center_y(iy);
-      const double z0 = grid_.surface0_m(x, y);
+      const double z0 = z_row_[static_cast<std::size_t>(iy - iy0)];
       // Owner test at the column's undisturbed point: the same point for every element,
       // so the sectors and strips partition the columns.
       const Eigen::Vector3d d = Eigen::Vector3d(x, y, z0) - O;
@@ -154,20 +196,22 @@ void SoilContact::build_footprint(const SoilElementGeom& g) {
       if (!(w > 0.0)) continue;
       const double area = cell * std::min(w, cell);
       const double z0_rel = z0 - sx_[e] * (x - rx_[e]) - sy_[e] * (y - ry_[e]);
-      columns_.push_back({ix, iy, z0_rel});
-      const terrain::SoilCell* c = grid_.find(ix, iy);
+      terrain::SoilCell* c = patch_.find(ix, iy);
       const double sp = c ? static_cast<double>(c->plastic_sinkage_m) : 0.0;
       const double j = c ? static_cast<double>(c->shear_disp_m) : 0.0;
-      bool merged = false;
-      for (std::size_t k = static_cast<std::size_t>(grp_begin_[e]); k < groups_.size(); ++k) {
-        Group& gr = groups_[k];
-        if (std::abs(gr.z0_rel_m - z0_rel) <= 1e-12 && gr.s_plastic_m == sp && gr.j_m == j) {
-          gr.area_m2 += area;
-          merged = true;
-          break;
-        }
+      // Merge with the last group only (the previous column of the same row across the
+      // tread, where a level tread repeats the height): constant cost per column.
+      if (static_cast<int>(groups_.size()) > grp_begin_[e] &&
+          std::abs(groups_.back().z0_rel_m - z0_rel) <= 1e-12 && groups_.back().s_plastic_m == sp &&
+          groups_.back().j_m == j) {
+        groups_.back().area_m2 += area;
+      } else {
+        groups_.push_back(
+            {z0_rel, sp, j, area,
+             terrain::elastic_limit_m(sp, c ? static_cast<double>(c->max_sinkage_m) : 0.0, k_,
+                                      soil.n, soil.elastic_k_Pa_per_m)});
       }
-      if (!merged) groups_.push_back({z0_rel, sp, j, area});
+      columns_.push_back({ix, iy, z0_rel, c, static_cast<int>(groups_.size()) - 1});
     }
   }
   grp_count_[e] = static_cast<int>(groups_.size()) - grp_begin_[e];
@@ -176,6 +220,10 @@ void SoilContact::build_footprint(const SoilElementGeom& g) {
 
 double SoilContact::reaction(int e, double u_m, double& dg_du) const {
   const auto k = static_cast<std::size_t>(e);
+  if (u_m == memo_u_[k]) {
+    dg_du = memo_dg_[k];
+    return memo_g_[k];
+  }
   const double erz = erz_[k];
   const double z = plane_height_m(e, u_m);
   const terrain::SoilParams& sp = grid_.params();
@@ -185,8 +233,8 @@ double SoilContact::reaction(int e, double u_m, double& dg_du) const {
   for (std::size_t g = g0; g < g1; ++g) {
     const Group& gr = groups_[g];
     const double s = gr.z0_rel_m - z;
-    const terrain::ColumnPressure c =
-        terrain::column_pressure(s, gr.s_plastic_m, k_, sp.n, sp.elastic_k_Pa_per_m);
+    const terrain::ColumnPressure c = terrain::column_pressure_fast(
+        s, gr.s_plastic_m, gr.s_elastic_m, k_, sp.n, sp.elastic_k_Pa_per_m);
     if (!(c.p_Pa > 0.0)) continue;
     // The viscous part builds up over the column's elastic compression: no jump at
     // first touch, so the reaction stays continuous and monotone in u.
@@ -197,6 +245,9 @@ double SoilContact::reaction(int e, double u_m, double& dg_du) const {
   }
   // s = Z - H(u): ds/du = -dH/du.
   dg_du = erz * hu_[k] * dN;
+  memo_u_[k] = u_m;
+  memo_g_[k] = -erz * N;
+  memo_dg_[k] = dg_du;
   return -erz * N;
 }
 
@@ -214,8 +265,8 @@ SoilContact::ElementState SoilContact::state(int e, double u_m) const {
     const double s = gr.z0_rel_m - z;
     s_all += gr.area_m2 * s;
     a_all += gr.area_m2;
-    const terrain::ColumnPressure c =
-        terrain::column_pressure(s, gr.s_plastic_m, k_, sp.n, sp.elastic_k_Pa_per_m);
+    const terrain::ColumnPressure c = terrain::column_pressure_fast(
+        s, gr.s_plastic_m, gr.s_elastic_m, k_, sp.n, sp.elastic_k_Pa_per_m);
     if (!(c.p_Pa > 0.0)) continue;
     const double ve = sp.elastic_k_Pa_per_m * (s - gr.s_plastic_m);
     const bool ramp = ve < pd_[k];
@@ -250,6 +301,7 @@ void SoilContact::commit(const std::vector<int>& contact, const double* u_r, dou
   const terrain::SoilParams& sp = grid_.params();
   updates_.clear();
   stale_ = true;
+  std::fill(memo_u_.begin(), memo_u_.end(), std::numeric_limits<double>::quiet_NaN());
   // Every loaded column of the contact elements: its new plastic level and j. A column
   // has one owner, so its update comes from one tread height (no averaging).
   for (int e : contact) {
@@ -262,24 +314,26 @@ void SoilContact::commit(const std::vector<int>& contact, const double* u_r, dou
     for (std::size_t q = c0; q < c1; ++q) {
       const Column& col = columns_[q];
       const double s = col.z0_rel_m - z;
-      const terrain::SoilCell* cell = grid_.find(col.ix, col.iy);
+      terrain::SoilCell* cell = col.cell;
       const double splast = cell ? static_cast<double>(cell->plastic_sinkage_m) : 0.0;
-      const terrain::ColumnPressure c =
-          terrain::column_pressure(s, splast, k_, sp.n, sp.elastic_k_Pa_per_m);
+      const terrain::ColumnPressure c = terrain::column_pressure_fast(
+          s, splast, groups_[static_cast<std::size_t>(col.group)].s_elastic_m, k_, sp.n,
+          sp.elastic_k_Pa_per_m);
       if (!(c.p_Pa > 0.0)) continue;
       const double target =
           c.plastic ? terrain::plastic_sinkage_after(s, c.p_Pa, sp.elastic_k_Pa_per_m) : splast;
       const double j = (cell ? static_cast<double>(cell->shear_disp_m) : 0.0) + dj;
-      updates_.push_back({col.ix, col.iy, target, s, c.p_Pa, j});
+      updates_.push_back({col.ix, col.iy, cell, target, s, c.p_Pa, j});
     }
   }
   // Reset rule: a column unloaded at this step forgets its shear displacement.
-  for (const auto& [ix, iy] : loaded_) grid_.touch(ix, iy).shear_disp_m = 0.0f;
+  for (terrain::SoilCell* cell : loaded_cells_) cell->shear_disp_m = 0.0f;
   if (sp.bulldozing) released_.swap(loaded_);  // the previous contact (erosion seeds)
   loaded_.clear();
+  loaded_cells_.clear();
   double displaced_m = 0.0;  // sum of the plastic sinkage increments (bulldozing)
   for (const Update& u : updates_) {
-    terrain::SoilCell& cell = grid_.touch(u.ix, u.iy);
+    terrain::SoilCell& cell = u.cell ? *u.cell : grid_.touch(u.ix, u.iy);
     const float sp_old = cell.plastic_sinkage_m;
     cell.plastic_sinkage_m = std::max(cell.plastic_sinkage_m, static_cast<float>(u.target_m));
     displaced_m += static_cast<double>(cell.plastic_sinkage_m) - static_cast<double>(sp_old);
@@ -287,6 +341,7 @@ void SoilContact::commit(const std::vector<int>& contact, const double* u_r, dou
     cell.max_pressure_Pa = std::max(cell.max_pressure_Pa, static_cast<float>(u.p_Pa));
     cell.shear_disp_m = std::max(cell.shear_disp_m, static_cast<float>(u.j_m));
     loaded_.emplace_back(u.ix, u.iy);
+    loaded_cells_.push_back(&cell);
   }
   // The soil pressed out of the rut is heaped around the contact (loaded_ lists the
   // contact columns, each once: one owner per column).

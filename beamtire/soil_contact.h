@@ -88,7 +88,10 @@ class SoilContact final : public NodeReaction {
     return was_contact_[k] ? r_ref_ + u_commit_[k] : r_ref_;
   }
 
-  // NodeReaction: g(u) = -e_r,z N(u).
+  // NodeReaction: g(u) = -e_r,z N(u). The last value per element is kept: the net
+  // solve asks again at the same u (a column's next visit starts where its last ended,
+  // and the final reactions are taken there). Calls for distinct elements may run
+  // concurrently (each writes only its own element's entry).
   double reaction(int e, double u_m, double& dg_du) const override;
 
   // After the solve, for element e in contact with radial displacement u (means are
@@ -134,12 +137,16 @@ class SoilContact final : public NodeReaction {
  private:
   // Owned columns with the same relative height, plastic sinkage and j share one
   // pressure evaluation (rows across a level tread).
+  // s_elastic_m: below it the column law is on its elastic branch (no pow needed,
+  // terrain::elastic_limit_m).
   struct Group {
-    double z0_rel_m, s_plastic_m, j_m, area_m2;
+    double z0_rel_m, s_plastic_m, j_m, area_m2, s_elastic_m;
   };
   struct Column {
     long ix, iy;
-    double z0_rel_m;  // Z_c = z0_c - sigma . (xy_c - ref): the sinkage is Z_c - H(u)
+    double z0_rel_m;          // Z_c = z0_c - sigma . (xy_c - ref): the sinkage is Z_c - H(u)
+    terrain::SoilCell* cell;  // its state when it was ever loaded (tiles never move), else null
+    int group;                // its group (same plastic sinkage, so the same elastic limit)
   };
   const BeamTyreParams p_;
   terrain::SoilGrid& grid_;
@@ -155,6 +162,8 @@ class SoilContact final : public NodeReaction {
   std::vector<double> h0_, hu_;            // plane height H(0) and dH/du
   std::vector<double> sx_, sy_, rx_, ry_;  // plane slope, reference point (fixed per footprint)
   std::vector<int> grp_begin_, grp_count_, col_begin_, col_count_;
+  // reaction()'s last u, g and dg/du per element (u NaN: none since add()).
+  mutable std::vector<double> memo_u_, memo_g_, memo_dg_;
   // Committed per element.
   std::vector<double> u_commit_;
   std::vector<std::uint8_t> was_contact_;
@@ -168,12 +177,16 @@ class SoilContact final : public NodeReaction {
   std::vector<Column> columns_;
   // Columns loaded at the last commit (their j is reset if not loaded at the next).
   std::vector<std::pair<long, long>> loaded_;
+  std::vector<terrain::SoilCell*> loaded_cells_;  // the same columns' states
   struct Update {
     long ix, iy;
+    terrain::SoilCell* cell;  // null: never loaded before (touch() allocates it)
     double target_m, s_m, p_Pa, j_m;
   };
-  std::vector<Update> updates_;                  // commit scratch
-  terrain::SoilBulldozer bulldozer_;             // with [soil] bulldozing: berms around the contact
+  terrain::SoilGrid::Patch patch_;    // build_footprint scratch: the box's tiles
+  std::vector<double> z_row_;         // build_footprint scratch: a row's undisturbed heights
+  std::vector<Update> updates_;       // commit scratch
+  terrain::SoilBulldozer bulldozer_;  // with [soil] bulldozing: berms around the contact
   std::vector<std::pair<long, long>> released_;  // bulldozing: the previous step's contact
   // Builds element e's owned columns (footprint) from its geometry.
   void build_footprint(const SoilElementGeom& g);

@@ -63,6 +63,21 @@ SoilCell& SoilGrid::touch(long ix, long iy) {
   return t.cell[static_cast<std::size_t>(k)];
 }
 
+void SoilGrid::fill_patch(Patch& patch, long ix0, long iy0, long ix1, long iy1) {
+  const long tx0 = floor_div(ix0, kTile), ty0 = floor_div(iy0, kTile);
+  const long tx1 = floor_div(ix1, kTile), ty1 = floor_div(iy1, kTile);
+  patch.tx0_ = tx0;
+  patch.ty0_ = ty0;
+  patch.ntx_ = tx1 - tx0 + 1;
+  patch.tiles_.clear();
+  for (long ty = ty0; ty <= ty1; ++ty) {
+    for (long tx = tx0; tx <= tx1; ++tx) {
+      const auto it = index_.find(key(tx, ty));
+      patch.tiles_.push_back(it == index_.end() ? nullptr : &tiles_[it->second]);
+    }
+  }
+}
+
 std::size_t SoilGrid::bytes() const {
   // Tiles plus the index: buckets and one node (key, value, next pointer, hash) per tile.
   return tiles_.size() * sizeof(Tile) + index_.bucket_count() * sizeof(void*) +

@@ -68,6 +68,27 @@ class SoilGrid {
   // The column's state, allocating its tile if needed.
   SoilCell& touch(long ix, long iy);
 
+ private:
+  struct Tile;
+
+ public:
+  // Direct lookup over a box of columns: the tiles covering it are fetched once (one
+  // hash lookup per tile, not per column), then a column costs index arithmetic. Valid
+  // until the next touch() that allocates a tile inside the box (the columns it returns
+  // stay valid: tiles never move).
+  class Patch {
+   public:
+    // The column's state, or null if it was never loaded; (ix, iy) inside the box.
+    SoilCell* find(long ix, long iy) const;
+
+   private:
+    friend class SoilGrid;
+    long tx0_ = 0, ty0_ = 0, ntx_ = 0;
+    std::vector<Tile*> tiles_;  // row-major over the box's tiles, null where none
+  };
+  // Fills `patch` (its storage is reused) for the box ix0..ix1 x iy0..iy1 (inclusive).
+  void fill_patch(Patch& patch, long ix0, long iy0, long ix1, long iy1);
+
   std::size_t touched_cells() const { return touched_; }
   // An upper bound of the highest heap above the undisturbed surface (bulldozing; 0
   // without): the tyre looks this much further for the soil under its tread.
@@ -115,5 +136,17 @@ class SoilGrid {
   double max_heap_m_ = 0.0;
   long bx0_ = 0, by0_ = 0, bx1_ = -1, by1_ = -1;
 };
+
+inline SoilCell* SoilGrid::Patch::find(long ix, long iy) const {
+  // Tiles are 8 x 8: the shift and mask are floor division and modulo for negative
+  // indices too.
+  static_assert(kTile == 8);
+  const long tx = ix >> 3, ty = iy >> 3;
+  Tile* t = tiles_[static_cast<std::size_t>((tx - tx0_) + ntx_ * (ty - ty0_))];
+  if (!t) return nullptr;
+  const int k = static_cast<int>((ix & 7) + kTile * (iy & 7));
+  if (!((t->used >> k) & 1u)) return nullptr;
+  return &t->cell[static_cast<std::size_t>(k)];
+}
 
 }  // namespace bt::terrain

@@ -50,6 +50,49 @@ inline ColumnPressure column_pressure(double s_m, double s_plastic_m, double k, 
   return c;
 }
 
+// A sinkage up to which a column with plastic sinkage s_p > 0 is certainly on its
+// elastic branch (K_e (s - s_p) < k s^n), so its pressure there needs no pow; s_p when
+// none can be certified (virgin soil, a heap, or a state the check rejects). The elastic
+// line meets the yield curve at s* = s_p + k s*^n / K_e. s_guess estimates s* (the
+// column's largest sinkage, where its s_p was set); failing that, the fixed point from
+// s_p, which converges from below by the factor n k s^(n-1) / K_e per pass. The bound
+// is taken a little below the estimate and then certified: f(s) = k s^n - K_e (s - s_p)
+// is positive at s_p; for n <= 1 f is concave, so f > 0 at the bound keeps it positive
+// on the whole interval; for n > 1 f is convex, and f' <= 0 at the bound makes it
+// decreasing there as well.
+inline double elastic_limit_m(double s_plastic_m, double s_guess_m, double k, double n, double ke) {
+  if (!(s_plastic_m > 0.0) || !(k > 0.0) || !(ke > 0.0)) return s_plastic_m;
+  auto certified = [&](double bound) {
+    const double yield = k * std::pow(bound, n), elastic = ke * (bound - s_plastic_m);
+    // A margin well above round-off: evaluations below the bound compare the same way.
+    return yield > elastic * (1.0 + 1e-9) && (n <= 1.0 || n * yield / bound <= ke);
+  };
+  // The stored largest sinkage and s_p are single precision (1e-7 relative): 1e-3 of
+  // the elastic range below the estimate clears that.
+  const double margin = 1.0 - 1e-3;
+  if (s_guess_m > s_plastic_m) {
+    const double bound = s_plastic_m + (s_guess_m - s_plastic_m) * margin;
+    if (certified(bound)) return bound;
+  }
+  double s = s_plastic_m;
+  for (int it = 0; it < 4; ++it) s = s_plastic_m + k * std::pow(s, n) / ke;
+  const double bound = s_plastic_m + (s - s_plastic_m) * margin;
+  return certified(bound) ? bound : s_plastic_m;
+}
+
+// column_pressure with the elastic branch taken without pow below s_elastic_m (from
+// elastic_limit_m for the same s_p, k, n, K_e): the same result, bit for bit.
+inline ColumnPressure column_pressure_fast(double s_m, double s_plastic_m, double s_elastic_m,
+                                           double k, double n, double ke) {
+  if (s_m > s_plastic_m && s_m <= s_elastic_m) {
+    ColumnPressure c;
+    c.p_Pa = ke * (s_m - s_plastic_m);
+    c.dp_ds = ke;
+    return c;
+  }
+  return column_pressure(s_m, s_plastic_m, k, n, ke);
+}
+
 // Plastic sinkage after a column was loaded to sinkage s on the yield branch with
 // pressure p: the elastic line through (s, p) meets p = 0 there.
 inline double plastic_sinkage_after(double s_m, double p_Pa, double ke) {

@@ -52,6 +52,61 @@ TEST(SoilColumn, VirginLoadingFollowsBekkerUnloadingHasSlopeKeReloadingRejoins) 
   EXPECT_NEAR(beyond.p_Pa, bekker(k, n, smax + 1e-3), 1e-9 * pmax);
 }
 
+// The pow-free elastic branch (elastic_limit_m, column_pressure_fast) against the plain
+// law and against min(K_e (s - s_p), k s^n) written out, over loading, unloading and
+// reloading of columns of several soils (n below, at and above 1; K_e soft and stiff).
+TEST(SoilColumn, ElasticFastPathEqualsThePlainLaw) {
+  struct Soil {
+    double k, n, ke;
+  };
+  const Soil soils[] = {
+      {2e6, 1.1, 2e8}, {8e5, 0.8, 5e7}, {1.5e6, 1.0, 1e8}, {3e6, 1.3, 3e7}, {2e6, 1.1, 1e5}};
+  int fast = 0;
+  for (const Soil& so : soils) {
+    for (const double smax : {1e-4, 3e-3, 0.02, 0.08}) {
+      const double pmax = bekker(so.k, so.n, smax);
+      const double sp = plastic_sinkage_after(smax, pmax, so.ke);
+      // With the largest sinkage as the estimate (as a column stores it), and without.
+      const double sel =
+          elastic_limit_m(sp, static_cast<double>(static_cast<float>(smax)), so.k, so.n, so.ke);
+      const double sel_fp = elastic_limit_m(sp, 0.0, so.k, so.n, so.ke);
+      EXPECT_LE(sel_fp, smax * (1.0 + 1e-12));
+      // Never above the crossing of the elastic line and the virgin curve (s_max).
+      EXPECT_LE(sel, smax * (1.0 + 1e-12)) << so.n << " " << smax;
+      if (so.ke >= 1e7 && sp > 0.0) {
+        // Stiff soils: the certified range is all of the unloading line but 1e-5 of it.
+        EXPECT_GE(sel - sp, (1.0 - 2e-3) * (smax - sp)) << so.n << " " << smax;
+        EXPECT_GT(sel_fp, sp) << so.n << " " << smax;
+      }
+      for (int i = -20; i <= 400; ++i) {
+        const double s = sp + (smax - sp) * (i / 200.0);
+        const ColumnPressure a = column_pressure(s, sp, so.k, so.n, so.ke);
+        for (const double lim : {sel, sel_fp}) {
+          const ColumnPressure b = column_pressure_fast(s, sp, lim, so.k, so.n, so.ke);
+          EXPECT_EQ(a.p_Pa, b.p_Pa) << s;
+          EXPECT_EQ(a.dp_ds, b.dp_ds) << s;
+          EXPECT_EQ(a.plastic, b.plastic) << s;
+        }
+        const ColumnPressure b = column_pressure_fast(s, sp, sel, so.k, so.n, so.ke);
+        // A heap (s_p < 0) yields from its own top.
+        const double s_yield = sp < 0.0 ? s - sp : s;
+        const double plain = s > sp ? std::min(so.ke * (s - sp), bekker(so.k, so.n, s_yield)) : 0.0;
+        EXPECT_NEAR(b.p_Pa, plain, 1e-12 * std::max(plain, 1.0)) << s;
+        fast += s > sp && s <= sel;
+      }
+    }
+  }
+  EXPECT_GT(fast, 1000);  // the fast branch was exercised
+  // Virgin soil and heaps have no certified elastic range.
+  EXPECT_EQ(elastic_limit_m(0.0, 0.01, 2e6, 1.1, 2e8), 0.0);
+  EXPECT_EQ(elastic_limit_m(-0.005, 0.01, 2e6, 1.1, 2e8), -0.005);
+  // A wrong estimate (beyond the crossing) is refused and the fixed point used instead.
+  const double sp = plastic_sinkage_after(0.02, bekker(2e6, 1.1, 0.02), 2e8);
+  const double far = elastic_limit_m(sp, 0.04, 2e6, 1.1, 2e8);
+  EXPECT_GT(far, sp);
+  EXPECT_LT(far, 0.02);
+}
+
 TEST(SoilColumn, JanosiHanamotoSaturatesAtMohrCoulombStrength) {
   const double c = 1e3, tp = std::tan(30.0 * std::numbers::pi / 180.0), K = 0.01, p = 5e4;
   EXPECT_EQ(janosi_shear_Pa(p, 0.0, c, tp, K), 0.0);
@@ -73,6 +128,28 @@ TEST(SoilGrid, SparseTilesAndBytesPerTouchedCell) {
   EXPECT_DOUBLE_EQ(g.plastic_sinkage_m(99999, -10), static_cast<double>(0.01f));
   EXPECT_DOUBLE_EQ(g.plastic_sinkage_m(99999, 10), 0.0);
   EXPECT_DOUBLE_EQ(g.plastic_sinkage_m(-1, 0), 0.0);
+}
+
+TEST(SoilGrid, PatchLookupFindsWhatTheIndexFinds) {
+  SoilParams p;
+  p.cell_m = 0.01;
+  SoilGrid g(p, 0.0);
+  // Scattered columns on both sides of 0 (tile boundaries at multiples of 8).
+  for (long ix = -19; ix <= 21; ix += 3)
+    for (long iy = -17; iy <= 9; iy += 5)
+      g.touch(ix, iy).plastic_sinkage_m = 1e-3f * static_cast<float>(ix);
+  SoilGrid::Patch patch;
+  g.fill_patch(patch, -30, -20, 25, 12);
+  int hits = 0;
+  for (long ix = -30; ix <= 25; ++ix) {
+    for (long iy = -20; iy <= 12; ++iy) {
+      EXPECT_EQ(patch.find(ix, iy), g.find(ix, iy)) << ix << " " << iy;
+      hits += patch.find(ix, iy) != nullptr;
+    }
+  }
+  EXPECT_EQ(hits, 14 * 6);
+  g.fill_patch(patch, 3, 4, 3, 4);  // reused storage, one column
+  EXPECT_EQ(patch.find(3, 4), nullptr);
 }
 
 TEST(SoilGrid, FinalSurfaceIsReadableBackAsAHeightfield) {
