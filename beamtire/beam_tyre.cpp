@@ -69,7 +69,10 @@ std::size_t BeamTyre::state_bytes() const {
   b += (lay_.cos0.capacity() + lay_.sin0.capacity() + lay_.zlat.capacity()) * sizeof(double);
   if (soil_) {
     b += soil_->state_bytes() + soil_state_.capacity() * sizeof(SoilContact::ElementState) +
-         (jac_.soil.capacity() + jac_.soil_dNv.capacity()) * sizeof(double);
+         (jac_.soil.capacity() + jac_.soil_dNv.capacity() + jac_.soil_diag.capacity() +
+          jac_.soil_rhs.capacity()) *
+             sizeof(double) +
+         jac_.soil_solve.bytes();
   }
   return b;
 }

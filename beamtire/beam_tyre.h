@@ -230,6 +230,7 @@ class BeamTyre {
                  double wsum);
   void jacobian(const RimPose& pose, BeamJacobian& jac);
   void jacobian_soil(const RimPose& pose, BeamJacobian& jac);
+  void sweep_soil_jacobian(double* X) const;
   Eigen::Vector4d soil_ds_dq(std::size_t k) const;
   double soil_dNv_dphi(const RimPose& pose, std::size_t k) const;
   // Adds the change of the tangential forces' spin-torque lever (du_dq: du_r/dq per

@@ -105,6 +105,39 @@ double BeamTyre::soil_dNv_dphi(const RimPose& pose, std::size_t k) const {
   return jac_.soil_dNv[2 * k] * pose.omega_radps * y_C.cross(rt * cf_.e_theta[k]).z();
 }
 
+// The soil patch system by Gauss-Seidel sweeps: the fallback when the contact closes
+// the ring (SoilPatchSolve needs a free position to order the patch as a band).
+void BeamTyre::sweep_soil_jacobian(double* X) const {
+  using Vec6 = Eigen::Matrix<double, kSoilJacobianColumns, 1>;
+  constexpr std::size_t m = kSoilJacobianColumns;
+  const int nl = p_.n_lat, nc = p_.n_circ;
+  const double kc = lay_.s[2].k_c, kl = lay_.s[2].k_l;
+  auto member = [&](std::size_t e) { return el_.contact[e] != 0; };
+  double xmax = 0.0;
+  // A Newton Jacobian needs a few digits, not the solver tolerance.
+  for (int sweep = 0; sweep < 200; ++sweep) {
+    double change = 0.0;
+    for (std::size_t k = 0; k < last_.contact_list.size(); ++k) {
+      const int e = last_.contact_list[k];
+      const auto ee = static_cast<std::size_t>(e);
+      const int i = e / nl, j = e % nl;
+      Vec6 rhs = Eigen::Map<const Vec6>(jac_.soil_rhs.data() + m * k);
+      const auto ep = static_cast<std::size_t>(((i + 1) % nc) * nl + j);
+      const auto em = static_cast<std::size_t>(((i + nc - 1) % nc) * nl + j);
+      if (member(ep)) rhs += kc * Eigen::Map<const Vec6>(X + m * ep);
+      if (member(em)) rhs += kc * Eigen::Map<const Vec6>(X + m * em);
+      if (j > 0 && member(ee - 1)) rhs += kl * Eigen::Map<const Vec6>(X + m * (ee - 1));
+      if (j < nl - 1 && member(ee + 1)) rhs += kl * Eigen::Map<const Vec6>(X + m * (ee + 1));
+      Eigen::Map<Vec6> xe(X + m * ee);
+      const Vec6 xn = rhs / jac_.soil_diag[k];
+      change = std::max(change, (xn - xe).cwiseAbs().maxCoeff());
+      xmax = std::max(xmax, xn.cwiseAbs().maxCoeff());
+      xe = xn;
+    }
+    if (change <= 1e-7 * xmax || change == 0.0) break;
+  }
+}
+
 void BeamTyre::jacobian_soil(const RimPose& pose, BeamJacobian& jac) {
   using Vec6 = Eigen::Matrix<double, kSoilJacobianColumns, 1>;
   constexpr std::size_t m = kSoilJacobianColumns;
@@ -132,39 +165,27 @@ void BeamTyre::jacobian_soil(const RimPose& pose, BeamJacobian& jac) {
     jac_.soil_dNv[2 * k] = dvz;
     jac_.soil_dNv[2 * k + 1] = dw;
   }
-  auto member = [&](std::size_t e) { return el_.contact[e] != 0; };
-  double xmax = 0.0;
-  // A Newton Jacobian needs a few digits, not the solver tolerance.
-  for (int sweep = 0; sweep < 200; ++sweep) {
-    double change = 0.0;
-    for (std::size_t k = 0; k < last_.contact_list.size(); ++k) {
-      const int e = last_.contact_list[k];
-      const auto ee = static_cast<std::size_t>(e);
-      const int i = e / nl, j = e % nl;
-      const SoilContact::ElementState& st = soil_state_[ee];
-      const double erz = cf_.e_r[k].z(), etz = cf_.e_theta[k].z();
-      const double dNds = st.dN_ds;
-      const Eigen::Vector4d dsdq = soil_ds_dq(k);
-      Vec6 rhs;
-      rhs << erz * dNds * dsdq[0], erz * dNds * dsdq[1], erz * dNds * dsdq[2],
-          erz * (dNds * dsdq[3] + soil_dNv_dphi(pose, k)) + etz * st.normal_N,
-          erz * jac_.soil_dNv[2 * k], erz * jac_.soil_dNv[2 * k + 1];
-      const int deg = (j > 0) + (j < nl - 1);
-      const double diag = win_.k0_eff + 2.0 * kc + kl * deg + erz * soil_->dH_du(e) * dNds;
-      const auto ep = static_cast<std::size_t>(((i + 1) % nc) * nl + j);
-      const auto em = static_cast<std::size_t>(((i + nc - 1) % nc) * nl + j);
-      if (member(ep)) rhs += kc * Eigen::Map<const Vec6>(X + m * ep);
-      if (member(em)) rhs += kc * Eigen::Map<const Vec6>(X + m * em);
-      if (j > 0 && member(ee - 1)) rhs += kl * Eigen::Map<const Vec6>(X + m * (ee - 1));
-      if (j < nl - 1 && member(ee + 1)) rhs += kl * Eigen::Map<const Vec6>(X + m * (ee + 1));
-      Eigen::Map<Vec6> xe(X + m * ee);
-      const Vec6 xn = rhs / diag;
-      change = std::max(change, (xn - xe).cwiseAbs().maxCoeff());
-      xmax = std::max(xmax, xn.cwiseAbs().maxCoeff());
-      xe = xn;
-    }
-    if (change <= 1e-7 * xmax || change == 0.0) break;
+  // Each contact element's diagonal and right-hand side (six columns: x, y, z, phi and
+  // the rates v_z, omega), then one direct solve over the patch.
+  const std::size_t nk = last_.contact_list.size();
+  jac_.soil_diag.resize(nk);
+  jac_.soil_rhs.resize(m * nk);
+  for (std::size_t k = 0; k < nk; ++k) {
+    const int e = last_.contact_list[k];
+    const SoilContact::ElementState& st = soil_state_[static_cast<std::size_t>(e)];
+    const double erz = cf_.e_r[k].z(), etz = cf_.e_theta[k].z();
+    const double dNds = st.dN_ds;
+    const Eigen::Vector4d dsdq = soil_ds_dq(k);
+    Eigen::Map<Vec6> rhs(jac_.soil_rhs.data() + m * k);
+    rhs << erz * dNds * dsdq[0], erz * dNds * dsdq[1], erz * dNds * dsdq[2],
+        erz * (dNds * dsdq[3] + soil_dNv_dphi(pose, k)) + etz * st.normal_N,
+        erz * jac_.soil_dNv[2 * k], erz * jac_.soil_dNv[2 * k + 1];
+    const int j = e % nl, deg = (j > 0) + (j < nl - 1);
+    jac_.soil_diag[k] = win_.k0_eff + 2.0 * kc + kl * deg + erz * soil_->dH_du(e) * dNds;
   }
+  if (!jac_.soil_solve.solve(nc, nl, last_.contact_list, jac_.soil_diag.data(), kc, kl,
+                             jac_.soil_rhs.data(), static_cast<int>(m), X))
+    sweep_soil_jacobian(X);
   Eigen::Matrix4d J = Eigen::Matrix4d::Zero();
   Eigen::Matrix4d Jv = Eigen::Matrix4d::Zero();
   for (std::size_t k = 0; k < last_.contact_list.size(); ++k) {

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "beamtire/beam_params.h"
+#include "beamtire/soil_patch_solve.h"
 #include "beamtire/tread_net.h"
 #include "contact/ground.h"
 
@@ -89,6 +90,8 @@ inline constexpr int kSoilJacobianColumns = 6;
 // dN_v/d(v_z, omega) (2 each).
 struct JacobianScratch {
   std::vector<double> b, soil, soil_dNv;
+  std::vector<double> soil_diag, soil_rhs;  // the soil patch system (beam_tyre_jacobian.cpp)
+  SoilPatchSolve soil_solve;
 };
 
 }  // namespace bt::beamtire

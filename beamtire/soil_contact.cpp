@@ -167,6 +167,7 @@ void SoilContact::build_footprint(const SoilElementGeom& g) {
   const terrain::SoilParams& soil = grid_.params();
   const double y_lo = grid_.cell_center_y(iy0), y_hi = grid_.cell_center_y(iy1);
   z_row_.resize(static_cast<std::size_t>(iy1 - iy0 + 1));
+  const bool level = grid_.level();
   for (long ix = ix0; ix <= ix1; ++ix) {
     const double x = grid_.cell_center_x(ix);
     // Most rows of the box lie outside the sector (it is narrow in x): skip those whole.
@@ -176,11 +177,12 @@ void SoilContact::build_footprint(const SoilElementGeom& g) {
       z_row_[static_cast<std::size_t>(iy - iy0)] = z0;
       z_lo = std::min(z_lo, z0);
       z_hi = std::max(z_hi, z0);
+      if (level) break;  // one height serves the whole row
     }
     if (!row_meets_sector(x - O.x(), y_lo, y_hi, z_lo, z_hi, O, er, et, tan_half_)) continue;
     for (long iy = iy0; iy <= iy1; ++iy) {
       const double y = grid_.cell_center_y(iy);
-      const double z0 = z_row_[static_cast<std::size_t>(iy - iy0)];
+      const double z0 = z_row_[level ? 0 : static_cast<std::size_t>(iy - iy0)];
       // Owner test at the column's undisturbed point: the same point for every element,
       // so the sectors and strips partition the columns.
       const Eigen::Vector3d d = Eigen::Vector3d(x, y, z0) - O;

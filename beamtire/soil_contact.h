@@ -135,10 +135,9 @@ class SoilContact final : public NodeReaction {
   std::size_t state_bytes() const;
 
  private:
-  // Owned columns with the same relative height, plastic sinkage and j share one
-  // pressure evaluation (rows across a level tread).
-  // s_elastic_m: below it the column law is on its elastic branch (no pow needed,
-  // terrain::elastic_limit_m).
+  // Neighbouring owned columns across the tread with the same relative height, plastic sinkage and
+  // j share one pressure evaluation (rows across a level tread). s_elastic_m: below it the column
+  // law is on its elastic branch (no pow needed, terrain::elastic_limit_m).
   struct Group {
     double z0_rel_m, s_plastic_m, j_m, area_m2, s_elastic_m;
   };

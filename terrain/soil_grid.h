@@ -50,6 +50,9 @@ class SoilGrid {
     return grid_ ? grid_->height(x_m, y_m) : height_m_;
   }
 
+  // A level plane (surface0_m the same everywhere), no heightfield.
+  bool level() const { return !grid_; }
+
   long cell_x(double x_m) const;
   long cell_y(double y_m) const;
   double cell_center_x(long ix) const { return (static_cast<double>(ix) + 0.5) * p_.cell_m; }

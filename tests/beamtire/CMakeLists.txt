@@ -19,7 +19,7 @@ bt_add_test(beamtire_scenario_tests
 
 # The beam tyre on deformable soil.
 bt_add_test(beamtire_soil_tests
-  SOURCES soil_contact_test.cpp soil_footprint_test.cpp
+  SOURCES soil_contact_test.cpp soil_footprint_test.cpp soil_patch_solve_test.cpp
   LIBS bt_beamtire bt_contact bt_terrain)
 
 # The parallel path: 1 vs 2 threads bit-identical on a 69k-element net, blocked vs
