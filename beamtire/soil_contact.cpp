@@ -76,8 +76,8 @@ std::size_t SoilContact::state_bytes() const {
           col_count_.capacity() + committed_list_.capacity() + cands_.capacity()) *
              i +
          was_contact_.capacity() + built_epoch_.capacity() * sizeof(std::uint32_t) +
-         groups_.capacity() * sizeof(Group) + columns_.capacity() * sizeof(Column) +
-         loaded_.capacity() * sizeof(std::pair<long, long>) +
+         groups_.capacity() * sizeof(Group) + group_p_.capacity() * sizeof(GroupPressure) +
+         columns_.capacity() * sizeof(Column) + loaded_.capacity() * sizeof(std::pair<long, long>) +
          loaded_cells_.capacity() * sizeof(terrain::SoilCell*) +
          updates_.capacity() * sizeof(Update);
 }
@@ -217,6 +217,7 @@ void SoilContact::build_footprint(const SoilElementGeom& g) {
     }
   }
   grp_count_[e] = static_cast<int>(groups_.size()) - grp_begin_[e];
+  group_p_.resize(groups_.size());
   col_count_[e] = static_cast<int>(columns_.size()) - col_begin_[e];
 }
 
@@ -237,6 +238,7 @@ double SoilContact::reaction(int e, double u_m, double& dg_du) const {
     const double s = gr.z0_rel_m - z;
     const terrain::ColumnPressure c = terrain::column_pressure_fast(
         s, gr.s_plastic_m, gr.s_elastic_m, k_, sp.n, sp.elastic_k_Pa_per_m);
+    group_p_[g] = {c.p_Pa, c.plastic};
     if (!(c.p_Pa > 0.0)) continue;
     // The viscous part builds up over the column's elastic compression: no jump at
     // first touch, so the reaction stays continuous and monotone in u.
@@ -303,7 +305,6 @@ void SoilContact::commit(const std::vector<int>& contact, const double* u_r, dou
   const terrain::SoilParams& sp = grid_.params();
   updates_.clear();
   stale_ = true;
-  std::fill(memo_u_.begin(), memo_u_.end(), std::numeric_limits<double>::quiet_NaN());
   // Every loaded column of the contact elements: its new plastic level and j. A column
   // has one owner, so its update comes from one tread height (no averaging).
   for (int e : contact) {
@@ -311,6 +312,9 @@ void SoilContact::commit(const std::vector<int>& contact, const double* u_r, dou
     u_commit_[k] = u_r[k];
     const double z = plane_height_m(e, u_r[k]);
     const double dj = vt_[k] * dt_;
+    // The solve's last reaction of this element was at this u: its groups' pressures
+    // serve the columns at the group's own height (the same s and s_p, bit for bit).
+    const bool at_memo = u_r[k] == memo_u_[k];
     const auto c0 = static_cast<std::size_t>(col_begin_[k]);
     const auto c1 = c0 + static_cast<std::size_t>(col_count_[k]);
     for (std::size_t q = c0; q < c1; ++q) {
@@ -318,9 +322,15 @@ void SoilContact::commit(const std::vector<int>& contact, const double* u_r, dou
       const double s = col.z0_rel_m - z;
       terrain::SoilCell* cell = col.cell;
       const double splast = cell ? static_cast<double>(cell->plastic_sinkage_m) : 0.0;
-      const terrain::ColumnPressure c = terrain::column_pressure_fast(
-          s, splast, groups_[static_cast<std::size_t>(col.group)].s_elastic_m, k_, sp.n,
-          sp.elastic_k_Pa_per_m);
+      const auto gi = static_cast<std::size_t>(col.group);
+      terrain::ColumnPressure c;
+      if (at_memo && col.z0_rel_m == groups_[gi].z0_rel_m) {
+        c.p_Pa = group_p_[gi].p_Pa;
+        c.plastic = group_p_[gi].plastic;
+      } else {
+        c = terrain::column_pressure_fast(s, splast, groups_[gi].s_elastic_m, k_, sp.n,
+                                          sp.elastic_k_Pa_per_m);
+      }
       if (!(c.p_Pa > 0.0)) continue;
       const double target =
           c.plastic ? terrain::plastic_sinkage_after(s, c.p_Pa, sp.elastic_k_Pa_per_m) : splast;
@@ -328,6 +338,8 @@ void SoilContact::commit(const std::vector<int>& contact, const double* u_r, dou
       updates_.push_back({col.ix, col.iy, cell, target, s, c.p_Pa, j});
     }
   }
+  // The soil state changes below: no reaction of this step holds after it.
+  std::fill(memo_u_.begin(), memo_u_.end(), std::numeric_limits<double>::quiet_NaN());
   // Reset rule: a column unloaded at this step forgets its shear displacement.
   for (terrain::SoilCell* cell : loaded_cells_) cell->shear_disp_m = 0.0f;
   if (sp.bulldozing) released_.swap(loaded_);  // the previous contact (erosion seeds)

@@ -161,8 +161,14 @@ class SoilContact final : public NodeReaction {
   std::vector<double> h0_, hu_;            // plane height H(0) and dH/du
   std::vector<double> sx_, sy_, rx_, ry_;  // plane slope, reference point (fixed per footprint)
   std::vector<int> grp_begin_, grp_count_, col_begin_, col_count_;
-  // reaction()'s last u, g and dg/du per element (u NaN: none since add()).
+  // reaction()'s last u, g and dg/du per element (u NaN: none since add()), and each
+  // group's pressure there (commit() at that u takes it instead of evaluating again).
   mutable std::vector<double> memo_u_, memo_g_, memo_dg_;
+  struct GroupPressure {
+    double p_Pa;
+    bool plastic;
+  };
+  mutable std::vector<GroupPressure> group_p_;
   // Committed per element.
   std::vector<double> u_commit_;
   std::vector<std::uint8_t> was_contact_;

@@ -50,30 +50,40 @@ bool SoilPatchSolve::solve(int n_circ, int n_lat, const std::vector<int>& contac
     if (e % n_lat > 0 && slot_[static_cast<std::size_t>(r - 1)] >= 0) at(r, 1) = -k_l;
     if (r >= n_lat && slot_[static_cast<std::size_t>(r - n_lat)] >= 0) at(r, n_lat) -= k_c;
   }
-  // Banded Cholesky, in place: L(r, c) for c in [r - w, r].
+  // Banded Cholesky, in place: L(r, c) for c in [r - w, r] at B[r (w + 1) + r - c].
+  double* const B = band_.data();
+  double* const Y = y_.data();
+  const int bw = w + 1;
   for (int r = 0; r < n; ++r) {
+    double* Lr = B + r * bw;
     for (int c = std::max(0, r - w); c <= r; ++c) {
-      double s = at(r, r - c);
-      for (int t = std::max(0, r - w); t < c; ++t) s -= at(r, r - t) * at(c, c - t);
-      at(r, r - c) = r == c ? std::sqrt(s) : s / at(c, 0);
+      const double* Lc = B + c * bw;
+      double sum = Lr[r - c];
+      for (int t = std::max(0, r - w); t < c; ++t) sum -= Lr[r - t] * Lc[c - t];
+      Lr[r - c] = r == c ? std::sqrt(sum) : sum / Lc[0];
     }
   }
-  // L y = b, then L^T x = y.
+  // L y = b, then L^T x = y; the m right-hand sides side by side.
   for (int r = 0; r < n; ++r) {
-    for (int q = 0; q < m; ++q) {
-      double s = y_[static_cast<std::size_t>(r * m + q)];
-      for (int t = std::max(0, r - w); t < r; ++t)
-        s -= at(r, r - t) * y_[static_cast<std::size_t>(t * m + q)];
-      y_[static_cast<std::size_t>(r * m + q)] = s / at(r, 0);
+    double* yr = Y + r * m;
+    const double* Lr = B + r * bw;
+    for (int t = std::max(0, r - w); t < r; ++t) {
+      const double l = Lr[r - t];
+      const double* yt = Y + t * m;
+      for (int q = 0; q < m; ++q) yr[q] -= l * yt[q];
     }
+    const double inv = 1.0 / Lr[0];
+    for (int q = 0; q < m; ++q) yr[q] *= inv;
   }
   for (int r = n - 1; r >= 0; --r) {
-    for (int q = 0; q < m; ++q) {
-      double s = y_[static_cast<std::size_t>(r * m + q)];
-      for (int t = r + 1; t <= std::min(n - 1, r + w); ++t)
-        s -= at(t, t - r) * y_[static_cast<std::size_t>(t * m + q)];
-      y_[static_cast<std::size_t>(r * m + q)] = s / at(r, 0);
+    double* yr = Y + r * m;
+    for (int t = r + 1; t <= std::min(n - 1, r + w); ++t) {
+      const double l = B[t * bw + t - r];
+      const double* yt = Y + t * m;
+      for (int q = 0; q < m; ++q) yr[q] -= l * yt[q];
     }
+    const double inv = 1.0 / B[r * bw];
+    for (int q = 0; q < m; ++q) yr[q] *= inv;
   }
   for (std::size_t k = 0; k < contact.size(); ++k) {
     const int r = row_of(contact[k]);

@@ -168,5 +168,45 @@ TEST(SoilFootprint, ReactionMemoFollowsANewPlaneAndACommit) {
   EXPECT_GT(dg3, 10.0 * dg2);
 }
 
+TEST(SoilFootprint, CommitAfterTheSolvesLastReactionEqualsAFreshEvaluation) {
+  // Two soils driven through the same three steps of five tilted elements; on one the
+  // commit follows a reaction at the committed u (the solve's last call: its group
+  // pressures are reused), on the other no reaction was asked (every column evaluated).
+  const BeamTyreParams p = wheel();
+  terrain::SoilParams sp = *terrain::find_soil_preset("chrono_default");
+  sp.cell_m = 0.0025;
+  terrain::SoilGrid with_memo(sp, 0.0), plain(sp, 0.0);
+  SoilContact a(p, with_memo), b(p, plain);
+  std::vector<double> u_r(static_cast<std::size_t>(p.element_count()), 0.0);
+  for (int step = 0; step < 3; ++step) {
+    std::vector<int> contact;
+    const double hub_z = 0.29 - 0.002 * step;
+    a.begin(1e-3);
+    b.begin(1e-3);
+    for (int i = -2; i <= 2; ++i) {
+      for (int j = 0; j < p.n_lat; ++j) {
+        SoilElementGeom g = element(p, i + step, j, hub_z);
+        g.e_lat_W = Eigen::Vector3d::UnitY();  // no camber on the level plane
+        g.origin_W = Eigen::Vector3d(0.0, (j - 1) * p.h_lat_m(), hub_z);
+        const double th = 2.0 * std::numbers::pi * (i + step) / p.n_circ;
+        g.e_r_W = Eigen::Vector3d(std::sin(th), 0.0, -std::cos(th));
+        g.e_theta_W = Eigen::Vector3d(std::cos(th), 0.0, std::sin(th));
+        g.t_hit_m = hub_z / std::cos(th);
+        ASSERT_TRUE(a.add(g));
+        ASSERT_TRUE(b.add(g));
+        contact.push_back(g.element);
+        u_r[static_cast<std::size_t>(g.element)] = -0.001 * (j + 1) + 0.0003 * i;
+        double dg = 0.0;
+        a.reaction(g.element, u_r[static_cast<std::size_t>(g.element)], dg);
+      }
+    }
+    a.commit(contact, u_r.data(), 0.1);
+    b.commit(contact, u_r.data(), 0.1);
+  }
+  EXPECT_GT(with_memo.touched_cells(), 100u);
+  EXPECT_EQ(with_memo.touched_cells(), plain.touched_cells());
+  EXPECT_EQ(with_memo.esri_ascii(0), plain.esri_ascii(0));
+}
+
 }  // namespace
 }  // namespace bt::beamtire
