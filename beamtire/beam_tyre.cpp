@@ -215,55 +215,68 @@ void BeamTyre::contact_frames() {
   cf_.e_r.resize(static_cast<std::size_t>(n));
   cf_.e_theta.resize(static_cast<std::size_t>(n));
   cf_.normal_N.resize(static_cast<std::size_t>(n));
-  parallel::for_each(n, n > parallel::kSumChunk, [&](long k) {
+  // frame_W with the pose's axes read once: e_r, e_theta depend on the column only.
+  const Eigen::Vector3d x_C = last_.pose.R_WC.col(0), z_C = last_.pose.R_WC.col(2);
+  const double cp = last_.cphi, sp = last_.sphi;
+  const int nl = p_.n_lat;
+  const long blocks = (n + parallel::kSumChunk - 1) / parallel::kSumChunk;
+  parallel::for_each(n, parallel::use_team(big(), blocks), parallel::Region::frames, [&](long k) {
     const auto kk = static_cast<std::size_t>(k);
     const int e = last_.contact_list[kk];
     const auto ee = static_cast<std::size_t>(e);
-    Eigen::Vector3d ez;
-    frame_W(e, cf_.e_r[kk], cf_.e_theta[kk], ez);
+    const auto i = static_cast<std::size_t>(e / nl);
+    const double c = lay_.cos0[i] * cp - lay_.sin0[i] * sp;
+    const double s = lay_.sin0[i] * cp + lay_.cos0[i] * sp;
+    Eigen::Vector3d& er = cf_.e_r[kk];
+    er = c * x_C - s * z_C;
+    cf_.e_theta[kk] = -s * x_C - c * z_C;
     const Eigen::Vector3d& nrm = cand_.normal_W[static_cast<std::size_t>(cand_.of[ee])];
-    cf_.normal_N[kk] = normal_reaction(el_.f[2][ee], nrm.dot(cf_.e_r[kk]));
+    cf_.normal_N[kk] = normal_reaction(el_.f[2][ee], nrm.dot(er));
   });
+}
+
+void BeamTyre::sum_wrench_chunk(const RimPose& pose, const Eigen::Vector3d& y_C, long ch) {
+  const long n_contact = static_cast<long>(last_.contact_list.size());
+  ChunkSums::Wrench p;
+  p.F.setZero();
+  p.M.setZero();
+  p.cop.setZero();
+  p.nsum.setZero();
+  const long k1 = std::min(n_contact, (ch + 1) * parallel::kSumChunk);
+  for (long k = ch * parallel::kSumChunk; k < k1; ++k) {
+    const int e = last_.contact_list[static_cast<std::size_t>(k)];
+    p.dmax = std::max(p.dmax, -el_.u[2][static_cast<std::size_t>(e)]);
+    add_wrench_term(pose, y_C, static_cast<std::size_t>(k), e, p.F, p.M, p.cop, p.nsum, p.wsum);
+  }
+  sums_.wrench[static_cast<std::size_t>(ch)] = p;
 }
 
 void BeamTyre::sum_wrench(const RimPose& pose) {
   const Eigen::Vector3d y_C = pose.R_WC.col(1);
-  // Sums over chunks of parallel::kSumChunk contact elements, each in element order,
-  // then the chunk sums in chunk order (one chunk: the plain serial loop).
-  struct Sums {
-    Eigen::Vector3d F = Eigen::Vector3d::Zero(), M = Eigen::Vector3d::Zero();
-    Eigen::Vector3d cop = Eigen::Vector3d::Zero(), nsum = Eigen::Vector3d::Zero();
-    double wsum = 0.0;
-    double dmax = 0.0;
-  };
+  // One team for the wrench and the patch extent: chunks of parallel::kSumChunk contact
+  // elements, each in element order, then the chunk sums in chunk order on the leader
+  // (one chunk: the plain serial loop).
   const long n_contact = static_cast<long>(last_.contact_list.size());
   const long n_chunks = std::max(1L, (n_contact + parallel::kSumChunk - 1) / parallel::kSumChunk);
-  std::vector<Sums> partial(static_cast<std::size_t>(n_chunks));
-  parallel::for_each(n_chunks, n_chunks > 1, [&](long ch) {
-    Sums& p = partial[static_cast<std::size_t>(ch)];
-    const long k1 = std::min(n_contact, (ch + 1) * parallel::kSumChunk);
-    for (long k = ch * parallel::kSumChunk; k < k1; ++k) {
-      const int e = last_.contact_list[static_cast<std::size_t>(k)];
-      p.dmax = std::max(p.dmax, -el_.u[2][static_cast<std::size_t>(e)]);
-      add_wrench_term(pose, y_C, static_cast<std::size_t>(k), e, p.F, p.M, p.cop, p.nsum, p.wsum);
-    }
-  });
-  Eigen::Vector3d F = partial[0].F, M = partial[0].M;
-  Eigen::Vector3d cop = partial[0].cop, nsum = partial[0].nsum;
-  double wsum = partial[0].wsum, dmax = partial[0].dmax;
-  for (std::size_t ch = 1; ch < partial.size(); ++ch) {
-    F += partial[ch].F;
-    M += partial[ch].M;
-    cop += partial[ch].cop;
-    nsum += partial[ch].nsum;
-    wsum += partial[ch].wsum;
-    dmax = std::max(dmax, partial[ch].dmax);
-  }
-  if (!F.allFinite() || !M.allFinite()) {
+  sums_.wrench.resize(static_cast<std::size_t>(n_chunks));
+  sums_.extent.resize(static_cast<std::size_t>(n_chunks));
+  bool finite = true;
+  parallel::team(parallel::use_team(big(), n_chunks), parallel::Region::wrench,
+                 [&](const parallel::Team& t) {
+                   for (long ch = t.lo(n_chunks); ch < t.hi(n_chunks); ++ch)
+                     sum_wrench_chunk(pose, y_C, ch);
+                   t.barrier();
+                   if (t.leader()) finite = combine_wrench(pose);
+                   t.barrier();
+                   if (!finite || n_contact == 0) return;
+                   for (long ch = t.lo(n_chunks); ch < t.hi(n_chunks); ++ch)
+                     patch_extent_chunk(pose, y_C, ch);
+                   t.barrier();
+                   if (t.leader()) combine_patch_extent();
+                 });
+  if (!finite) {
     throw std::runtime_error("beam tyre: non-finite rim wrench (check stiffnesses and ground)");
   }
-  last_.res.F_W = F;
-  last_.res.M_W = M;
   last_.res.sinkage_m = 0.0;
   last_.res.rim_sinkage_m = -1e300;
   if (soil_) {
@@ -280,8 +293,27 @@ void BeamTyre::sum_wrench(const RimPose& pose) {
     }
     if (sw > 0.0) last_.res.sinkage_m = ss / sw;
   }
+}
+
+bool BeamTyre::combine_wrench(const RimPose& pose) {
+  const std::vector<ChunkSums::Wrench>& partial = sums_.wrench;
+  Eigen::Vector3d F = partial[0].F, M = partial[0].M;
+  Eigen::Vector3d cop = partial[0].cop, nsum = partial[0].nsum;
+  double wsum = partial[0].wsum, dmax = partial[0].dmax;
+  for (std::size_t ch = 1; ch < partial.size(); ++ch) {
+    F += partial[ch].F;
+    M += partial[ch].M;
+    cop += partial[ch].cop;
+    nsum += partial[ch].nsum;
+    wsum += partial[ch].wsum;
+    dmax = std::max(dmax, partial[ch].dmax);
+  }
+  if (!F.allFinite() || !M.allFinite()) return false;
+  last_.res.F_W = F;
+  last_.res.M_W = M;
   last_.res.max_deflection_m = dmax;
   sum_patch(pose, cop, nsum, wsum);
+  return true;
 }
 
 void BeamTyre::add_wrench_term(const RimPose& pose, const Eigen::Vector3d& y_C, std::size_t k,
@@ -330,38 +362,41 @@ void BeamTyre::sum_patch(const RimPose& pose, const Eigen::Vector3d& cop,
   last_.res.M_H = last_.res.R_WH.transpose() * (M + (pose.p_W - pc.p_cop_W).cross(F));
   pc.load_N = F.dot(n);
   pc.loaded_radius_m = wsum > 0.0 ? (pc.p_cop_W - pose.p_W).norm() : p_.r_ref_m;
-  if (!last_.contact_list.empty()) {
-    const long n_contact = static_cast<long>(last_.contact_list.size());
-    const long n_chunks = (n_contact + parallel::kSumChunk - 1) / parallel::kSumChunk;
-    // Extent per chunk, then over the chunks (min / max do not depend on the order).
-    std::vector<std::array<double, 4>> ext(static_cast<std::size_t>(n_chunks),
-                                           {1e300, -1e300, 1e300, -1e300});
-    parallel::for_each(n_chunks, n_chunks > 1, [&](long ch) {
-      std::array<double, 4>& b = ext[static_cast<std::size_t>(ch)];
-      const long k1 = std::min(n_contact, (ch + 1) * parallel::kSumChunk);
-      for (long k = ch * parallel::kSumChunk; k < k1; ++k) {
-        const int e = last_.contact_list[static_cast<std::size_t>(k)];
-        const auto ee = static_cast<std::size_t>(e);
-        const Eigen::Vector3d& er = cf_.e_r[static_cast<std::size_t>(k)];
-        const Eigen::Vector3d q = lay_.zlat[static_cast<std::size_t>(e % p_.n_lat)] * y_C +
-                                  (p_.r_ref_m + el_.u[2][ee]) * er + pose.p_W - pc.p_cop_W;
-        const double x = q.dot(x_H), y = q.dot(y_H);
-        b[0] = std::min(b[0], x);
-        b[1] = std::max(b[1], x);
-        b[2] = std::min(b[2], y);
-        b[3] = std::max(b[3], y);
-      }
-    });
-    double xlo = 1e300, xhi = -1e300, ylo = 1e300, yhi = -1e300;
-    for (const std::array<double, 4>& b : ext) {
-      xlo = std::min(xlo, b[0]);
-      xhi = std::max(xhi, b[1]);
-      ylo = std::min(ylo, b[2]);
-      yhi = std::max(yhi, b[3]);
-    }
-    pc.length_m = xhi - xlo + p_.h_circ_m();
-    pc.width_m = yhi - ylo + p_.h_lat_m();
+}
+
+void BeamTyre::patch_extent_chunk(const RimPose& pose, const Eigen::Vector3d& y_C, long ch) {
+  // Extent per chunk, then over the chunks (min / max do not depend on the order).
+  const long n_contact = static_cast<long>(last_.contact_list.size());
+  const Eigen::Vector3d x_H = last_.res.R_WH.col(0), y_H = last_.res.R_WH.col(1);
+  const Eigen::Vector3d& p_cop = last_.res.patch.p_cop_W;
+  std::array<double, 4> b = {1e300, -1e300, 1e300, -1e300};
+  const long k1 = std::min(n_contact, (ch + 1) * parallel::kSumChunk);
+  for (long k = ch * parallel::kSumChunk; k < k1; ++k) {
+    const int e = last_.contact_list[static_cast<std::size_t>(k)];
+    const auto ee = static_cast<std::size_t>(e);
+    const Eigen::Vector3d& er = cf_.e_r[static_cast<std::size_t>(k)];
+    const Eigen::Vector3d q = lay_.zlat[static_cast<std::size_t>(e % p_.n_lat)] * y_C +
+                              (p_.r_ref_m + el_.u[2][ee]) * er + pose.p_W - p_cop;
+    const double x = q.dot(x_H), y = q.dot(y_H);
+    b[0] = std::min(b[0], x);
+    b[1] = std::max(b[1], x);
+    b[2] = std::min(b[2], y);
+    b[3] = std::max(b[3], y);
   }
+  sums_.extent[static_cast<std::size_t>(ch)] = b;
+}
+
+void BeamTyre::combine_patch_extent() {
+  double xlo = 1e300, xhi = -1e300, ylo = 1e300, yhi = -1e300;
+  for (const std::array<double, 4>& b : sums_.extent) {
+    xlo = std::min(xlo, b[0]);
+    xhi = std::max(xhi, b[1]);
+    ylo = std::min(ylo, b[2]);
+    yhi = std::max(yhi, b[3]);
+  }
+  ContactPatch& pc = last_.res.patch;
+  pc.length_m = xhi - xlo + p_.h_circ_m();
+  pc.width_m = yhi - ylo + p_.h_lat_m();
 }
 
 const BeamResult& BeamTyre::evaluate(const RimPose& pose, const contact::Ground& ground,

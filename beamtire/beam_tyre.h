@@ -216,6 +216,14 @@ class BeamTyre {
   // Fills cf_ for the contact list.
   void contact_frames();
   void sum_wrench(const RimPose& pose);
+  // The pieces of sum_wrench's team: chunk ch of the wrench sums, their combination (on
+  // the leader; false when non-finite), chunk ch of the patch extent and its combination.
+  void sum_wrench_chunk(const RimPose& pose, const Eigen::Vector3d& y_C, long ch);
+  bool combine_wrench(const RimPose& pose);
+  void patch_extent_chunk(const RimPose& pose, const Eigen::Vector3d& y_C, long ch);
+  void combine_patch_extent();
+  // The net is large enough for the parallel stages (BeamTyreParams::parallel_min_elements).
+  bool big() const { return lay_.n >= p_.parallel_min_elements; }
   // Adds contact element e's ground force and moment about the hub, and its weight in
   // the centre of pressure and mean normal.
   // (Inlined: called per contact element in the hot loops.)
@@ -224,11 +232,14 @@ class BeamTyre {
                                                      int e, Eigen::Vector3d& F, Eigen::Vector3d& M,
                                                      Eigen::Vector3d& cop, Eigen::Vector3d& nsum,
                                                      double& wsum) const;
-  // Patch summary (centre of pressure, TYDEX W frame and loads, extent) from last_.res's
+  // Patch summary (centre of pressure, TYDEX W frame and loads) from last_.res's
   // wrench and the normal-load-weighted sums.
   void sum_patch(const RimPose& pose, const Eigen::Vector3d& cop, const Eigen::Vector3d& nsum,
                  double wsum);
   void jacobian(const RimPose& pose, BeamJacobian& jac);
+  // b_e = dd_e/dq (jac_.b) of contact element k (of the contact list): how its ray's
+  // penetration moves with the hub.
+  void ray_gradient(const Eigen::Vector3d& y_C, long k);
   void jacobian_soil(const RimPose& pose, BeamJacobian& jac);
   Eigen::Vector4d soil_ds_dq(std::size_t k) const;
   double soil_dNv_dphi(const RimPose& pose, std::size_t k) const;
@@ -241,7 +252,16 @@ class BeamTyre {
   [[gnu::always_inline]] inline void add_jacobian_term(const Eigen::Vector3d& y_C, std::size_t k,
                                                        Eigen::Matrix4d& J) const;
 
+  // Casts the ray batch and lists its candidates (in ray order).
   void flush_rays(const contact::Ground& ground);
+  // Rigid ground, in blocks of parallel::kRayBlock rays: cast block b and count its hits
+  // (-1: an invalid hit), turn the counts into offsets (false: some block was invalid),
+  // write block b's candidates at its offset.
+  void cast_ray_block(const contact::Ground& ground, long b);
+  bool place_ray_blocks();
+  void add_ray_block(long b);
+  // Soil: ray k of the batch, serially (the soil contact collects its footprints).
+  void soil_hit(std::size_t k);
 
   // The last evaluation: its pose (and cos, sin of the spin angle), step, result and
   // contact set.
@@ -276,6 +296,7 @@ class BeamTyre {
   SolveWindows win_;
   JacobianScratch jac_;
   ContactFrames cf_;
+  ChunkSums sums_;
   Evaluation last_;
   StageTimes stages_;
 };

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "beamtire/beam_tyre.h"
+#include "beamtire/parallel.h"
 
 namespace bt::beamtire {
 
@@ -113,70 +114,139 @@ void BeamTyre::find_candidates(const RimPose& pose, const contact::Ground& groun
 
 void BeamTyre::flush_rays(const contact::Ground& ground) {
   if (cand_.rays.empty()) return;
-  const double r = soil_reach_m();  // as find_candidates
-  const int nl = p_.n_lat;
-  ground.cast_rays(cand_.rays.data(), cand_.hits.data(), cand_.rays.size());
-  cand_.rays_cast += static_cast<int>(cand_.rays.size());
-  for (std::size_t k = 0; k < cand_.rays.size(); ++k) {
-    const contact::RayHit& h = cand_.hits[k];
-    if (!(h.t_m < r)) continue;
-    if (!std::isfinite(h.t_m) || h.t_m < 0.0)
-      throw std::runtime_error("beam tyre: ground returned an invalid ray hit distance");
-    const int e = cand_.ray_e[k];
-    const auto ee = static_cast<std::size_t>(e);
-    if (soil_) {
-      // On soil the element bears on the vertical columns under it (soil_contact.h).
-      SoilElementGeom g;
-      g.element = e;
-      g.origin_W = cand_.rays[k].origin_W;
-      g.e_r_W = cand_.rays[k].dir_W;
-      Eigen::Vector3d er, et, ez;
-      frame_W(e, er, et, ez);
-      g.e_theta_W = et;
-      g.e_lat_W = ez;
-      g.edge_neg = e % nl == 0;
-      g.edge_pos = e % nl == nl - 1;
-      g.has_ref = soil_pose_valid_;  // set by evaluate() from the first pose on
-      if (g.has_ref) {
-        // The element's frame at the committed pose: the footprint's owners and slope.
-        const RimPose& rp = soil_pose_;
-        const auto i = static_cast<std::size_t>(e / nl);
-        const double cr = std::cos(rp.phi_rad), sr = std::sin(rp.phi_rad);
-        const double c = lay_.cos0[i] * cr - lay_.sin0[i] * sr;
-        const double s = lay_.sin0[i] * cr + lay_.cos0[i] * sr;
-        g.ref_e_r_W = c * rp.R_WC.col(0) - s * rp.R_WC.col(2);
-        g.ref_e_theta_W = -s * rp.R_WC.col(0) - c * rp.R_WC.col(2);
-        g.ref_e_lat_W = rp.R_WC.col(1);
-        g.ref_origin_W = rp.p_W + lay_.zlat[static_cast<std::size_t>(e % nl)] * g.ref_e_lat_W;
-      }
-      g.t_hit_m = h.t_m;
-      // The tread point in contact (the committed tip, or the unloaded tip for an element
-      // entering contact): its sinking speed drives the damping, its slip on the soil
-      // (the velocity in the tread plane) the Janosi displacement.
-      const Eigen::Vector3d arm = g.origin_W - last_.pose.p_W + soil_->tread_point_m(e) * er;
-      const Eigen::Vector3d v = last_.pose.v_W + last_.pose.omega_radps * ez.cross(arm);
-      g.v_z_mps = v.z();
-      g.v_t_mps = (v - v.dot(er) * er).norm();
-      if (!soil_->add(g)) continue;
-      cand_.of[ee] = static_cast<int>(cand_.elem.size());
-      cand_.elem.push_back(e);
-      cand_.t_m.push_back(h.t_m);
-      cand_.normal_W.push_back(Eigen::Vector3d::UnitZ());
-      el_.type_r[ee] = NodeType::soil;
-      el_.bound[ee] = h.t_m - p_.r_ref_m;
-      win_.seeds.push_back(e / nl);
-      continue;
-    }
-    cand_.of[ee] = static_cast<int>(cand_.elem.size());
-    cand_.elem.push_back(e);
-    cand_.t_m.push_back(h.t_m);
-    cand_.normal_W.push_back(h.normal_W);
-    el_.type_r[ee] = NodeType::obstacle;
-    el_.bound[ee] = h.t_m - r;
-    win_.seeds.push_back(e / nl);
+  const long n = static_cast<long>(cand_.rays.size());
+  cand_.rays_cast += static_cast<int>(n);
+  if (soil_) {
+    ground.cast_rays(cand_.rays.data(), cand_.hits.data(), cand_.rays.size());
+    for (std::size_t k = 0; k < cand_.rays.size(); ++k) soil_hit(k);
+  } else {
+    // Blocks of parallel::kRayBlock rays: cast and count the hits per block, the blocks'
+    // offsets on the leader, then each block writes its candidates at its offset, in ray
+    // order (the serial loop's order and numbers).
+    const long blocks = (n + parallel::kRayBlock - 1) / parallel::kRayBlock;
+    cand_.block_hits.resize(static_cast<std::size_t>(blocks) + 1);
+    bool bad = false;
+    parallel::team(parallel::use_team(big(), blocks), parallel::Region::rays,
+                   [&](const parallel::Team& t) {
+                     for (long b = t.lo(blocks); b < t.hi(blocks); ++b) cast_ray_block(ground, b);
+                     t.barrier();
+                     if (t.leader()) bad = !place_ray_blocks();
+                     t.barrier();
+                     if (bad) return;
+                     for (long b = t.lo(blocks); b < t.hi(blocks); ++b) add_ray_block(b);
+                   });
+    if (bad) throw std::runtime_error("beam tyre: ground returned an invalid ray hit distance");
   }
   cand_.rays.clear();
   cand_.ray_e.clear();
+}
+
+void BeamTyre::cast_ray_block(const contact::Ground& ground, long b) {
+  const double r = soil_reach_m();  // as find_candidates
+  const long n = static_cast<long>(cand_.rays.size());
+  const long k0 = b * parallel::kRayBlock, k1 = std::min(n, k0 + parallel::kRayBlock);
+  ground.cast_rays(cand_.rays.data() + k0, cand_.hits.data() + k0,
+                   static_cast<std::size_t>(k1 - k0));
+  int count = 0;
+  for (long k = k0; k < k1; ++k) {
+    const double t = cand_.hits[static_cast<std::size_t>(k)].t_m;
+    if (!(t < r)) continue;
+    if (!std::isfinite(t) || t < 0.0) {
+      count = -1;  // reported after the team
+      break;
+    }
+    ++count;
+  }
+  cand_.block_hits[static_cast<std::size_t>(b)] = count;
+}
+
+bool BeamTyre::place_ray_blocks() {
+  // Exclusive prefix sum of the hits per block, from the candidates already listed.
+  std::size_t at = cand_.elem.size();
+  for (int& h : cand_.block_hits) {
+    if (h < 0) return false;
+    const int count = h;
+    h = static_cast<int>(at);
+    at += static_cast<std::size_t>(count);
+  }
+  cand_.elem.resize(at);
+  cand_.t_m.resize(at);
+  cand_.normal_W.resize(at);
+  win_.seeds.resize(at);  // on rigid ground one seed per candidate, in the same order
+  return true;
+}
+
+void BeamTyre::add_ray_block(long b) {
+  const double r = soil_reach_m();
+  const int nl = p_.n_lat;
+  const long n = static_cast<long>(cand_.rays.size());
+  const long k0 = b * parallel::kRayBlock, k1 = std::min(n, k0 + parallel::kRayBlock);
+  auto at = static_cast<std::size_t>(cand_.block_hits[static_cast<std::size_t>(b)]);
+  for (long k = k0; k < k1; ++k) {
+    const contact::RayHit& h = cand_.hits[static_cast<std::size_t>(k)];
+    if (!(h.t_m < r)) continue;
+    const int e = cand_.ray_e[static_cast<std::size_t>(k)];
+    const auto ee = static_cast<std::size_t>(e);
+    cand_.of[ee] = static_cast<int>(at);
+    cand_.elem[at] = e;
+    cand_.t_m[at] = h.t_m;
+    cand_.normal_W[at] = h.normal_W;
+    el_.type_r[ee] = NodeType::obstacle;
+    el_.bound[ee] = h.t_m - r;
+    win_.seeds[at] = e / nl;
+    ++at;
+  }
+}
+
+void BeamTyre::soil_hit(std::size_t k) {
+  const double r = soil_reach_m();  // as find_candidates
+  const int nl = p_.n_lat;
+  const contact::RayHit& h = cand_.hits[k];
+  if (!(h.t_m < r)) return;
+  if (!std::isfinite(h.t_m) || h.t_m < 0.0)
+    throw std::runtime_error("beam tyre: ground returned an invalid ray hit distance");
+  const int e = cand_.ray_e[k];
+  const auto ee = static_cast<std::size_t>(e);
+  // On soil the element bears on the vertical columns under it (soil_contact.h).
+  SoilElementGeom g;
+  g.element = e;
+  g.origin_W = cand_.rays[k].origin_W;
+  g.e_r_W = cand_.rays[k].dir_W;
+  Eigen::Vector3d er, et, ez;
+  frame_W(e, er, et, ez);
+  g.e_theta_W = et;
+  g.e_lat_W = ez;
+  g.edge_neg = e % nl == 0;
+  g.edge_pos = e % nl == nl - 1;
+  g.has_ref = soil_pose_valid_;  // set by evaluate() from the first pose on
+  if (g.has_ref) {
+    // The element's frame at the committed pose: the footprint's owners and slope.
+    const RimPose& rp = soil_pose_;
+    const auto i = static_cast<std::size_t>(e / nl);
+    const double cr = std::cos(rp.phi_rad), sr = std::sin(rp.phi_rad);
+    const double c = lay_.cos0[i] * cr - lay_.sin0[i] * sr;
+    const double s = lay_.sin0[i] * cr + lay_.cos0[i] * sr;
+    g.ref_e_r_W = c * rp.R_WC.col(0) - s * rp.R_WC.col(2);
+    g.ref_e_theta_W = -s * rp.R_WC.col(0) - c * rp.R_WC.col(2);
+    g.ref_e_lat_W = rp.R_WC.col(1);
+    g.ref_origin_W = rp.p_W + lay_.zlat[static_cast<std::size_t>(e % nl)] * g.ref_e_lat_W;
+  }
+  g.t_hit_m = h.t_m;
+  // The tread point in contact (the committed tip, or the unloaded tip for an element
+  // entering contact): its sinking speed drives the damping, its slip on the soil
+  // (the velocity in the tread plane) the Janosi displacement.
+  const Eigen::Vector3d arm = g.origin_W - last_.pose.p_W + soil_->tread_point_m(e) * er;
+  const Eigen::Vector3d v = last_.pose.v_W + last_.pose.omega_radps * ez.cross(arm);
+  g.v_z_mps = v.z();
+  g.v_t_mps = (v - v.dot(er) * er).norm();
+  if (!soil_->add(g)) return;
+  cand_.of[ee] = static_cast<int>(cand_.elem.size());
+  cand_.elem.push_back(e);
+  cand_.t_m.push_back(h.t_m);
+  cand_.normal_W.push_back(Eigen::Vector3d::UnitZ());
+  el_.type_r[ee] = NodeType::soil;
+  el_.bound[ee] = h.t_m - p_.r_ref_m;
+  win_.seeds.push_back(e / nl);
 }
 
 }  // namespace bt::beamtire

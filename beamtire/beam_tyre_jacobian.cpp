@@ -29,38 +29,46 @@ void BeamTyre::jacobian(const RimPose& pose, BeamJacobian& jac) {
   // el_.contact), so the scratch needs no reset.
   double* const b = jac_.b.data();
   const long n_contact = static_cast<long>(last_.contact_list.size());
-  parallel::for_each(n_contact, n_contact > parallel::kSumChunk, [&](long k) {
-    const int e = last_.contact_list[static_cast<std::size_t>(k)];
-    const auto ee = static_cast<std::size_t>(e);
-    const auto c = static_cast<std::size_t>(cand_.of[ee]);
-    const Eigen::Vector3d& n = cand_.normal_W[c];
-    const Eigen::Vector3d& er = cf_.e_r[static_cast<std::size_t>(k)];
-    const double nd = n.dot(er);
-    double* be = b + 4 * ee;
-    if (!(std::abs(nd) > 1e-12)) {
-      be[0] = be[1] = be[2] = be[3] = 0.0;
-      return;
-    }
-    for (int q = 0; q < 3; ++q) be[q] = n[q] / nd;
-    be[3] = cand_.t_m[c] * n.dot(y_C.cross(er)) / nd;
-  });
-  // Chunked sum in a fixed order, as in sum_wrench().
+  // One team: b over the contact elements, a barrier (a term reads its neighbours' b),
+  // then the sum in chunks of parallel::kSumChunk in a fixed order, as in sum_wrench().
   const long n_chunks = std::max(1L, (n_contact + parallel::kSumChunk - 1) / parallel::kSumChunk);
-  std::vector<Eigen::Matrix4d> partial(static_cast<std::size_t>(n_chunks));
-  parallel::for_each(n_chunks, n_chunks > 1, [&](long ch) {
-    Eigen::Matrix4d& J = partial[static_cast<std::size_t>(ch)];
-    J.setZero();
-    const long k1 = std::min(n_contact, (ch + 1) * parallel::kSumChunk);
-    for (long k = ch * parallel::kSumChunk; k < k1; ++k)
-      add_jacobian_term(y_C, static_cast<std::size_t>(k), J);
-  });
-  Eigen::Matrix4d J = partial[0];
-  for (std::size_t ch = 1; ch < partial.size(); ++ch) J += partial[ch];
+  sums_.jacobian.resize(static_cast<std::size_t>(n_chunks));
+  parallel::team(parallel::use_team(big(), n_chunks), parallel::Region::jacobian,
+                 [&](const parallel::Team& t) {
+                   const long k1 = t.hi(n_contact);
+                   for (long k = t.lo(n_contact); k < k1; ++k) ray_gradient(y_C, k);
+                   t.barrier();
+                   for (long ch = t.lo(n_chunks); ch < t.hi(n_chunks); ++ch) {
+                     Eigen::Matrix4d J = Eigen::Matrix4d::Zero();
+                     const long c1 = std::min(n_contact, (ch + 1) * parallel::kSumChunk);
+                     for (long k = ch * parallel::kSumChunk; k < c1; ++k)
+                       add_jacobian_term(y_C, static_cast<std::size_t>(k), J);
+                     sums_.jacobian[static_cast<std::size_t>(ch)] = J;
+                   }
+                 });
+  Eigen::Matrix4d J = sums_.jacobian[0];
+  for (std::size_t ch = 1; ch < sums_.jacobian.size(); ++ch) J += sums_.jacobian[ch];
   jac.dQ_dq = J;
   if (law_) {
     law_->add_jacobian(*tangential_, jac.dQ_dq, jac.dQ_dv);
     add_tangential_lever_jacobian(b, 4, -1.0, jac.dQ_dq);
   }
+}
+
+void BeamTyre::ray_gradient(const Eigen::Vector3d& y_C, long k) {
+  const int e = last_.contact_list[static_cast<std::size_t>(k)];
+  const auto ee = static_cast<std::size_t>(e);
+  const auto c = static_cast<std::size_t>(cand_.of[ee]);
+  const Eigen::Vector3d& n = cand_.normal_W[c];
+  const Eigen::Vector3d& er = cf_.e_r[static_cast<std::size_t>(k)];
+  const double nd = n.dot(er);
+  double* be = jac_.b.data() + 4 * ee;
+  if (!(std::abs(nd) > 1e-12)) {
+    be[0] = be[1] = be[2] = be[3] = 0.0;
+    return;
+  }
+  for (int q = 0; q < 3; ++q) be[q] = n[q] / nd;
+  be[3] = cand_.t_m[c] * n.dot(y_C.cross(er)) / nd;
 }
 
 // The spin torque of a tangential force f_theta is r f_theta with the lever r = r_ref + u_r

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -55,7 +56,8 @@ struct CandidateSet {
   std::vector<int> of;  // per element: index into elem/t_m/normal_W or -1 (reset after use)
   std::vector<contact::Ray> rays;  // the batch being filled
   std::vector<contact::RayHit> hits;
-  std::vector<int> ray_e;  // element of each ray of the batch
+  std::vector<int> ray_e;       // element of each ray of the batch
+  std::vector<int> block_hits;  // per ray block: hits, then the block's first candidate
   int rays_cast = 0;
   std::vector<int> sector_stack;  // column ranges still to cull
 };
@@ -79,6 +81,20 @@ struct SolveWindows {
 struct ContactFrames {
   std::vector<Eigen::Vector3d> e_r, e_theta;
   std::vector<double> normal_N;
+};
+
+// Per-chunk results of the chunked sums (parallel::kSumChunk contact elements each, summed
+// in element order, the chunks then in chunk order), kept between evaluations so that a
+// sum allocates nothing; each slot is written once per chunk (no false sharing in the
+// loops).
+struct ChunkSums {
+  struct Wrench {
+    Eigen::Vector3d F, M, cop, nsum;  // force, moment about the hub, N-weighted point, normal
+    double wsum = 0.0, dmax = 0.0;    // sum of N, largest compression
+  };
+  std::vector<Wrench> wrench;
+  std::vector<std::array<double, 4>> extent;  // x_H lo / hi, y_H lo / hi
+  std::vector<Eigen::Matrix4d> jacobian;
 };
 
 // Columns of the soil Jacobian's solve: q = (x, y, z, phi) and the rates (v_z, omega).

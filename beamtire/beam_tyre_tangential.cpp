@@ -26,41 +26,53 @@ void BeamTyre::Tangential::prepare(const RimPose& pose, double dt_s) {
   const Eigen::Vector3d y_C = pose.R_WC.col(1);
   const long n = static_cast<long>(t_.last_.contact_list.size());
   elems_.resize(static_cast<std::size_t>(n));
-  // Independent per element: parallel above one sum chunk.
-  parallel::for_each(n, n > parallel::kSumChunk, [&](long k) {
-    const int e = t_.last_.contact_list[static_cast<std::size_t>(k)];
-    ContactElement c;
-    c.element = e;
-    c.i = e / t_.p_.n_lat;
-    c.j = e % t_.p_.n_lat;
-    const auto kk = static_cast<std::size_t>(k);
-    c.normal_N = t_.cf_.normal_N[kk];
-    c.psi_rad = kTwoPi * c.i / t_.p_.n_circ + pose.phi_rad;
-    c.e_r_W = t_.cf_.e_r[kk];
-    c.e_theta_W = t_.cf_.e_theta[kk];
-    c.e_z_W = y_C;
-    const double r = t_.p_.r_ref_m + t_.el_.u[2][static_cast<std::size_t>(e)];
-    const Eigen::Vector3d arm = t_.lay_.zlat[static_cast<std::size_t>(c.j)] * y_C + r * c.e_r_W;
-    c.p_W = pose.p_W + arm;
-    c.normal_W =
-        t_.cand_.normal_W[static_cast<std::size_t>(t_.cand_.of[static_cast<std::size_t>(e)])];
-    c.v_W = pose.v_W + pose.omega_radps * y_C.cross(arm);
-    if (t_.soil_) {
-      const SoilContact::ElementState& st = t_.soil_state_[static_cast<std::size_t>(e)];
-      c.shear_limit_N = st.shear_limit_N;
-      c.shear_dlimit_dN = st.shear_dlimit_dN;
-      c.shear_dlimit_dj = st.shear_dlimit_dj;
-      const double erz = t_.soil_->e_rz(e);
-      const double ks = erz * t_.soil_->dH_du(e) * st.dN_ds, k0 = t_.win_.k0_eff;
-      c.normal_k_Npm = ks > 0.0 ? k0 * ks / (k0 + ks) : 0.0;
-    }
-    elems_[static_cast<std::size_t>(k)] = c;
-  });
+  // Independent per element: parallel in blocks of a sum chunk. Each element is written
+  // in place (no temporary copy), from invariants read once.
+  const int nl = t_.p_.n_lat;
+  const int nc = t_.p_.n_circ;
+  const double r_ref = t_.p_.r_ref_m;
+  const long blocks = (n + parallel::kSumChunk - 1) / parallel::kSumChunk;
+  parallel::for_each(
+      n, parallel::use_team(t_.big(), blocks), parallel::Region::friction, [&](long k) {
+        const auto kk = static_cast<std::size_t>(k);
+        const int e = t_.last_.contact_list[kk];
+        const auto ee = static_cast<std::size_t>(e);
+        ContactElement& c = elems_[kk];
+        c.element = e;
+        c.i = e / nl;
+        c.j = e - c.i * nl;
+        c.normal_N = t_.cf_.normal_N[kk];
+        c.psi_rad = kTwoPi * c.i / nc + pose.phi_rad;
+        c.e_r_W = t_.cf_.e_r[kk];
+        c.e_theta_W = t_.cf_.e_theta[kk];
+        c.e_z_W = y_C;
+        const double r = r_ref + t_.el_.u[2][ee];
+        const Eigen::Vector3d arm = t_.lay_.zlat[static_cast<std::size_t>(c.j)] * y_C + r * c.e_r_W;
+        c.p_W = pose.p_W + arm;
+        c.normal_W = t_.cand_.normal_W[static_cast<std::size_t>(t_.cand_.of[ee])];
+        c.v_W = pose.v_W + pose.omega_radps * y_C.cross(arm);
+        c.shear_limit_N = -1.0;
+        c.shear_dlimit_dN = c.shear_dlimit_dj = c.normal_k_Npm = 0.0;
+        c.dN_dq.setZero();
+        c.du_r_dq.setZero();
+        c.dN_dv.setZero();
+        if (t_.soil_) soil_terms(e, c);
+      });
   for (int d = 0; d < 2; ++d) {
     force_[d].assign(elems_.size(), 0.0);
     disp_[d].assign(elems_.size(), 0.0);
     solved_[d] = false;
   }
+}
+
+void BeamTyre::Tangential::soil_terms(int e, ContactElement& c) const {
+  const SoilContact::ElementState& st = t_.soil_state_[static_cast<std::size_t>(e)];
+  c.shear_limit_N = st.shear_limit_N;
+  c.shear_dlimit_dN = st.shear_dlimit_dN;
+  c.shear_dlimit_dj = st.shear_dlimit_dj;
+  const double erz = t_.soil_->e_rz(e);
+  const double ks = erz * t_.soil_->dH_du(e) * st.dN_ds, k0 = t_.win_.k0_eff;
+  c.normal_k_Npm = ks > 0.0 ? k0 * ks / (k0 + ks) : 0.0;
 }
 
 void BeamTyre::Tangential::solve(Dir dir, const TangentialMode* mode, const double* value,

@@ -65,6 +65,8 @@ class BeamTyre::Tangential final : public TangentialSolve {
   double last_U_[2] = {0.0, 0.0};
   std::vector<int> last_set_[2];
 
+  // The soil's terms of contact element c (global index e).
+  void soil_terms(int e, ContactElement& c) const;
   // The common prescribed displacement when every element is displacement-driven to
   // the same value, else 0.
   double uniform_displacement(const TangentialMode* mode, const double* value) const;

@@ -1,12 +1,10 @@
 #include "beamtire/parallel.h"
 
-#include <omp.h>
-
 #include <atomic>
 
 namespace bt::beamtire::parallel {
 namespace {
-std::atomic<long> g_regions[2];
+std::atomic<long> g_regions[static_cast<int>(Region::count)];
 }
 
 void note_region(Region r) {

@@ -1,5 +1,7 @@
 #include "beamtire/tread_net.h"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -23,6 +25,9 @@ void ColumnWindow::build(std::vector<int>& seeds, int halo) {
   total_ = 0;
   full_ = false;
   if (seeds.empty()) return;
+  // Seeds come one per candidate element, a column's N_l in a row: dropping the
+  // adjacent repeats first leaves the sort a column list.
+  seeds.erase(std::unique(seeds.begin(), seeds.end()), seeds.end());
   std::sort(seeds.begin(), seeds.end());
   seeds.erase(std::unique(seeds.begin(), seeds.end()), seeds.end());
   if (2 * static_cast<long>(halo) + 1 >= n_circ_) {
@@ -122,7 +127,10 @@ void TreadNet::strip_rhs(const DirectionStiffness& s, int k, int L, int i, const
 double TreadNet::solve_free_run(const DirectionStiffness& s, int i0, int L, const double* left,
                                 const double* right, const NodeSpec& spec, double* u,
                                 bool& changed) {
-  if (static_cast<long>(L) * nl_ >= parallel_min_elements_)
+  // Inside an outer team (several tyres evaluated at once) the serial form: the same
+  // numbers without a nested fork.
+  if (static_cast<long>(L) * nl_ >= parallel_min_elements_ && !omp_in_parallel() &&
+      omp_get_max_threads() > 1)
     return solve_free_run_parallel(s, i0, L, left, right, spec, u, changed);
   const int nl = nl_;
   auto col = [&](int k) { return ((i0 + k) % nc_ + nc_) % nc_; };

@@ -22,8 +22,9 @@ bt_add_test(beamtire_soil_tests
   SOURCES soil_contact_test.cpp
   LIBS bt_beamtire bt_contact bt_terrain)
 
-# The parallel path: 1 vs 2 threads bit-identical on a 69k-element net, blocked vs
-# serial net solve at the same equilibrium.
+# The parallel path: 1, 2 and 4 threads bit-identical on a 69k-element net with every
+# stage's region checked to run, tyres inside an outer team as one after another, parallel
+# vs serial net solve at the same equilibrium.
 bt_add_test(beamtire_parallel_tests
   SOURCES parallel_test.cpp
   LIBS bt_beamtire bt_contact)

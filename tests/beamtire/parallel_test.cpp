@@ -1,5 +1,7 @@
-// The beam tyre's parallel path: 1 and 2 threads give bit-identical evaluations on a
-// net large enough for the parallel path to run (and the test checks that it ran), and
+// The beam tyre's parallel path: 1, 2 and 4 threads give bit-identical evaluations on a
+// net large enough for the parallel path to run (and the test checks that every stage's
+// region ran), tyres evaluated inside an outer team match the same tyres evaluated one
+// after another, and
 // the parallel net solve reaches the same equilibrium as the serial one (here: to the
 // last bit) on a drop (static press), a pull (rolling with the kinematic friction law)
 // and an obstacle (a cleat), plus the closed form of a uniform squeeze (every element
@@ -9,6 +11,7 @@
 
 #include <cmath>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "beamtire/beam_tyre.h"
@@ -61,8 +64,8 @@ struct Trace {
   int sweeps = 0;  // radial sweeps, summed over the evaluations
 };
 
-Trace run(Case c, const BeamTyreParams& p, int threads) {
-  omp_set_num_threads(threads);
+// Six steps of case c; threads as set by the caller.
+Trace run_case(Case c, const BeamTyreParams& p) {
   BeamTyre tyre(p);
   std::unique_ptr<KinematicLaw> law;
   if (c == Case::pull || c == Case::obstacle) {
@@ -111,6 +114,11 @@ Trace run(Case c, const BeamTyreParams& p, int threads) {
   return tr;
 }
 
+Trace run(Case c, const BeamTyreParams& p, int threads) {
+  omp_set_num_threads(threads);
+  return run_case(c, p);
+}
+
 const char* name(Case c) {
   return c == Case::drop       ? "drop"
          : c == Case::pull     ? "pull"
@@ -121,35 +129,56 @@ const char* name(Case c) {
 // 2880 x 24 = 69,120 elements: over 2 * kSumChunk elements in contact.
 constexpr int kNc = 2880, kNl = 24;
 
-struct Regions {
-  long net = 0, loops = 0;
-};
-Regions regions_now() {
-  return {parallel::regions_entered(parallel::Region::net_solve),
-          parallel::regions_entered(parallel::Region::element_loop)};
+using parallel::Region;
+constexpr Region kStages[] = {Region::rays, Region::frames, Region::friction, Region::wrench,
+                              Region::jacobian};
+const char* stage_name(Region r) {
+  return r == Region::rays       ? "rays"
+         : r == Region::frames   ? "frames"
+         : r == Region::friction ? "friction"
+         : r == Region::wrench   ? "wrench"
+                                 : "jacobian";
 }
 
+struct Regions {
+  long count[static_cast<int>(Region::count)] = {};
+  long operator[](Region r) const { return count[static_cast<int>(r)]; }
+  long net() const { return (*this)[Region::net_solve]; }
+};
+Regions regions_now() {
+  Regions r;
+  for (int k = 0; k < static_cast<int>(Region::count); ++k)
+    r.count[k] = parallel::regions_entered(static_cast<Region>(k));
+  return r;
+}
+
+// Runs case c on 1, 2 and 4 threads: bit-identical results, and with 2 and 4 threads every
+// stage's parallel region ran (with a team of >= 2) at every evaluation. The friction
+// stage runs only with a law (pull, obstacle).
 void expect_bit_identical(const BeamTyreParams& p, Case c, bool expect_net_regions) {
   SCOPED_TRACE(name(c));
   const Trace one = run(c, p, 1);
-  const Regions r0 = regions_now();
-  const Trace two = run(c, p, 2);
-  const Regions r1 = regions_now();
   EXPECT_GT(one.contact, 2 * parallel::kSumChunk);
-  // Each of the 6 evaluations runs the chunked sums (wrench, patch extent, Jacobian) in
-  // parallel regions with a team of 2, and the free runs of the net solve above the
-  // threshold: without a parallel path these counters stay put.
-  EXPECT_GE(r1.loops - r0.loops, 6 * 3) << "the parallel element loops did not run";
-  if (expect_net_regions) {
-    EXPECT_GE(r1.net - r0.net, 6) << "the parallel net solve did not run with 2 threads";
+  for (int threads : {2, 4}) {
+    SCOPED_TRACE(std::to_string(threads) + " threads");
+    const Regions r0 = regions_now();
+    const Trace many = run(c, p, threads);
+    const Regions r1 = regions_now();
+    for (Region r : kStages) {
+      if (r == Region::friction && c == Case::drop) continue;
+      EXPECT_GE(r1[r] - r0[r], 6) << "the parallel " << stage_name(r) << " stage did not run";
+    }
+    if (expect_net_regions) {
+      EXPECT_GE(r1.net() - r0.net(), 6) << "the parallel net solve did not run";
+    }
+    ASSERT_EQ(one.wrench.size(), many.wrench.size());
+    EXPECT_TRUE(one.wrench == many.wrench) << "wrench or Jacobian differ from 1 thread";
+    EXPECT_TRUE(one.state == many.state) << "element state differs from 1 thread";
   }
-  ASSERT_EQ(one.wrench.size(), two.wrench.size());
-  EXPECT_TRUE(one.wrench == two.wrench) << "wrench or Jacobian differ between 1 and 2 threads";
-  EXPECT_TRUE(one.state == two.state) << "element state differs between 1 and 2 threads";
 }
 
-TEST(BeamTyreParallel, OneAndTwoThreadsAreBitIdenticalAndTheParallelPathRuns) {
-  // The default threshold: the chunked element loops run in parallel (the free runs
+TEST(BeamTyreParallel, OneTwoAndFourThreadsAreBitIdenticalAndEveryStageRunsInParallel) {
+  // The default threshold: every stage's element loops run in parallel (the free runs
   // of this net, at most 192 x 24 elements, stay below it).
   const BeamTyreParams p = tyre_at(kNc, kNl, BeamTyreParams{}.parallel_min_elements);
   for (Case c : {Case::drop, Case::pull, Case::obstacle}) expect_bit_identical(p, c, false);
@@ -176,12 +205,49 @@ TEST(BeamTyreParallel, ParallelAndSerialSolvesReachTheSameEquilibrium) {
       const Regions r1 = regions_now();
       const Trace b = run(c, parallel, 2);
       const Regions r2 = regions_now();
-      EXPECT_EQ(r1.net - r0.net, 0);
-      EXPECT_GE(r2.net - r1.net, 6);
+      EXPECT_EQ(r1.net() - r0.net(), 0);
+      EXPECT_GE(r2.net() - r1.net(), 6);
       EXPECT_EQ(a.sweeps, b.sweeps);
       EXPECT_TRUE(a.wrench == b.wrench);
       EXPECT_TRUE(a.state == b.state);
     }
+  }
+  omp_set_num_threads(1);
+}
+
+// A vehicle evaluates its tyres at once from inside a parallel loop over the wheels: each
+// tyre then runs its stages' blocks serially in the same order (no nested team), so four
+// tyres evaluated inside an outer team give the results of the same four evaluated one
+// after another outside it (where each stage runs with a team of 2).
+TEST(BeamTyreParallel, TyresInsideAnOuterTeamMatchTheSameTyresOneAfterAnother) {
+  // 1440 x 12: about 1,600 elements in contact, several chunks per stage; every free
+  // run above the threshold.
+  const BeamTyreParams p = tyre_at(1440, 12, 0);
+  const BeamTyreParams q = tyre_at(720, 24, 0);
+  const Case cases[4] = {Case::drop, Case::pull, Case::obstacle, Case::pull};
+  const BeamTyreParams* params[4] = {&p, &p, &p, &q};
+  omp_set_num_threads(2);
+  std::vector<Trace> alone(4), nested(4);
+  const Regions r0 = regions_now();
+  for (int w = 0; w < 4; ++w) alone[static_cast<std::size_t>(w)] = run_case(cases[w], *params[w]);
+  const Regions r1 = regions_now();
+  for (Region r : kStages) EXPECT_GE(r1[r] - r0[r], 6) << stage_name(r);
+  EXPECT_GE(r1.net() - r0.net(), 6);
+  int outer_threads = 0;
+#pragma omp parallel for num_threads(4) schedule(static, 1)
+  for (int w = 0; w < 4; ++w) {
+    if (w == 0) outer_threads = omp_get_num_threads();
+    nested[static_cast<std::size_t>(w)] = run_case(cases[w], *params[w]);
+  }
+  const Regions r2 = regions_now();
+  ASSERT_GE(outer_threads, 2);
+  // Inside the outer team no stage forked a team of its own.
+  for (int k = 0; k < static_cast<int>(Region::count); ++k) EXPECT_EQ(r2.count[k], r1.count[k]);
+  for (std::size_t w = 0; w < 4; ++w) {
+    SCOPED_TRACE("tyre " + std::to_string(w));
+    EXPECT_GT(alone[w].contact, 2 * parallel::kSumChunk);
+    EXPECT_TRUE(alone[w].wrench == nested[w].wrench);
+    EXPECT_TRUE(alone[w].state == nested[w].state);
   }
   omp_set_num_threads(1);
 }
