@@ -124,7 +124,7 @@ void BeamTyre::flush_rays(const contact::Ground& ground) {
     // offsets on the leader, then each block writes its candidates at its offset, in ray
     // order (the serial loop's order and numbers).
     const long blocks = (n + parallel::kRayBlock - 1) / parallel::kRayBlock;
-    cand_.block_hits.resize(static_cast<std::size_t>(blocks) + 1);
+    cand_.block_hits.assign(static_cast<std::size_t>(blocks) + 1, 0);  // last: the end
     bool bad = false;
     parallel::team(parallel::use_team(big(), blocks), parallel::Region::rays,
                    [&](const parallel::Team& t) {

@@ -11,6 +11,7 @@
 
 #include <cmath>
 #include <memory>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -211,6 +212,34 @@ TEST(BeamTyreParallel, ParallelAndSerialSolvesReachTheSameEquilibrium) {
       EXPECT_TRUE(a.wrench == b.wrench);
       EXPECT_TRUE(a.state == b.state);
     }
+  }
+  omp_set_num_threads(1);
+}
+
+// The parallel ray cast lists exactly the elements whose ray meets a level plane within
+// r_ref: column i (angle psi = 2 pi i / N_c at zero spin, e_r . z = -sin psi) when
+// h / sin psi < r_ref for the hub height h, all N_l of its elements.
+TEST(BeamTyreParallel, ParallelRayCastFindsExactlyTheElementsWhoseRayMeetsThePlane) {
+  const BeamTyreParams p = tyre_at(kNc, kNl, BeamTyreParams{}.parallel_min_elements);
+  const double h = p.r_ref_m - 0.010;
+  int columns = 0;
+  for (int i = 0; i < kNc; ++i) {
+    const double s = std::sin(2.0 * std::numbers::pi * i / kNc);
+    if (s > 0.0 && h / s < p.r_ref_m) ++columns;
+  }
+  const contact::PlaneGround level(Eigen::Vector3d::UnitZ(), 0.0);
+  for (int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    BeamTyre tyre(p);
+    RimPose pose;
+    pose.p_W = Eigen::Vector3d(0.0, 0.0, h);
+    const long r0 = parallel::regions_entered(Region::rays);
+    const BeamResult& r = tyre.evaluate(pose, level, 0.0);
+    if (threads == 2) {
+      EXPECT_GE(parallel::regions_entered(Region::rays) - r0, 1);
+    }
+    EXPECT_EQ(r.candidates, columns * kNl) << threads << " threads";
+    EXPECT_LE(r.candidates, r.rays);
   }
   omp_set_num_threads(1);
 }
