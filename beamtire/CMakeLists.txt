@@ -6,6 +6,7 @@ add_library(bt_beamtire STATIC
   lateral_modes.cpp
   tread_net.cpp
   tread_net_parallel.cpp
+  tread_net_coloured.cpp
   parallel.cpp
   beam_tyre.cpp
   beam_tyre_state.cpp

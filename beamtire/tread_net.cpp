@@ -78,17 +78,7 @@ TreadNet::TreadNet(int n_circ, int n_lat, LateralModes::Method lateral)
     : nc_(n_circ), nl_(n_lat), modes_(std::max(n_lat, 1), lateral) {
   if (n_circ < 3 || n_lat < 1) throw std::invalid_argument("tread net: need N_c >= 3, N_l >= 1");
   const auto n = static_cast<std::size_t>(n_lat);
-  b_.resize(n);
-  diag_.resize(n);
-  cp_.resize(n);
-  dp_.resize(n);
-  x_.resize(n);
-  g_.resize(n);
-  dg_.resize(n);
-  res_.resize(n);
-  xt_.resize(n);
-  trial_.resize(n);
-  fixed_.resize(n);
+  col_.resize(n);
   strip_.resize(static_cast<std::size_t>(n_circ) * n);
   tri_c_.resize(static_cast<std::size_t>(n_circ));
   tri_d_.resize(static_cast<std::size_t>(n_circ));
@@ -135,7 +125,7 @@ double TreadNet::solve_free_run(const DirectionStiffness& s, int i0, int L, cons
   const int nl = nl_;
   auto col = [&](int k) { return ((i0 + k) % nc_ + nc_) % nc_; };
   for (int k = 0; k < L; ++k)
-    strip_rhs(s, k, L, col(k), left, right, spec, x_.data(),
+    strip_rhs(s, k, L, col(k), left, right, spec, col_.x.data(),
               strip_.data() + static_cast<std::size_t>(k) * nl);
   // One tridiagonal system along the run per mode.
   for (int m = 0; m < nl; ++m) {
@@ -162,7 +152,7 @@ double TreadNet::solve_free_run(const DirectionStiffness& s, int i0, int L, cons
   double change = 0.0;
   for (int k = 0; k < L; ++k) {
     change = std::max(change, strip_back(col(k), strip_.data() + static_cast<std::size_t>(k) * nl,
-                                         x_.data(), spec, u, changed));
+                                         col_.x.data(), spec, u, changed));
   }
   return change;
 }
@@ -206,7 +196,7 @@ double TreadNet::apply_row(const DirectionStiffness& s, const double* u, const d
 
 double TreadNet::relax_column(const DirectionStiffness& s, int i, const double* up,
                               const double* un, const NodeSpec& spec, double* u_all, double omega,
-                              bool& changed) {
+                              bool& changed, ColumnScratch& sc) const {
   const int base = i * nl_;
   double* u = u_all + base;
   const NodeType* type = spec.type + base;
@@ -214,39 +204,39 @@ double TreadNet::relax_column(const DirectionStiffness& s, int i, const double* 
   bool constrained = false;
   for (int j = 0; j < nl_; ++j) {
     const double circ = (up ? up[j] : 0.0) + (un ? un[j] : 0.0);
-    b_[j] = (spec.rhs ? spec.rhs[base + j] : 0.0) + s.k_c * circ;
+    sc.b[j] = (spec.rhs ? spec.rhs[base + j] : 0.0) + s.k_c * circ;
     const int deg = (j > 0) + (j < nl_ - 1);
-    diag_[j] = s.k_0 + 2.0 * s.k_c + s.k_l * deg;
+    sc.diag[j] = s.k_0 + 2.0 * s.k_c + s.k_l * deg;
     constrained |= type[j] != NodeType::free;
   }
   const double kl = s.k_l;
   for (int j = 0; j < nl_; ++j) {
-    if (type[j] == NodeType::soil) return relax_soil_column(s, i, spec, u_all);
+    if (type[j] == NodeType::soil) return relax_soil_column(s, i, spec, u_all, sc);
   }
-  // Thomas algorithm on the column; rows with fixed_[j] set read x_j = value_j.
+  // Thomas algorithm on the column; rows with sc.fixed[j] set read x_j = value_j.
   auto solve_line = [&](bool any_fixed) {
     double cprev = 0.0, dprev = 0.0;
     for (int j = 0; j < nl_; ++j) {
-      const bool fx = any_fixed && fixed_[j];
+      const bool fx = any_fixed && sc.fixed[j];
       const double a = (fx || j == 0) ? 0.0 : -kl;
       const double c = (fx || j == nl_ - 1) ? 0.0 : -kl;
-      const double d = fx ? 1.0 : diag_[j];
-      const double r = fx ? value[j] : b_[j];
+      const double d = fx ? 1.0 : sc.diag[j];
+      const double r = fx ? value[j] : sc.b[j];
       const double m = d - a * cprev;
       cprev = c / m;
       dprev = (r - a * dprev) / m;
-      cp_[j] = cprev;
-      dp_[j] = dprev;
+      sc.cp[j] = cprev;
+      sc.dp[j] = dprev;
     }
-    x_[nl_ - 1] = dp_[nl_ - 1];
-    for (int j = nl_ - 2; j >= 0; --j) x_[j] = dp_[j] - cp_[j] * x_[j + 1];
+    sc.x[nl_ - 1] = sc.dp[nl_ - 1];
+    for (int j = nl_ - 2; j >= 0; --j) sc.x[j] = sc.dp[j] - sc.cp[j] * sc.x[j + 1];
   };
 
   double change = 0.0;
   if (!constrained) {
     solve_line(false);
     for (int j = 0; j < nl_; ++j) {
-      const double nu = u[j] + omega * (x_[j] - u[j]);
+      const double nu = u[j] + omega * (sc.x[j] - u[j]);
       change = std::max(change, std::abs(nu - u[j]));
       u[j] = nu;
     }
@@ -254,10 +244,10 @@ double TreadNet::relax_column(const DirectionStiffness& s, int i, const double* 
   }
   bool has_obstacle = false, all_held = true;
   for (int j = 0; j < nl_; ++j) {
-    fixed_[j] =
+    sc.fixed[j] =
         type[j] == NodeType::fixed || (type[j] == NodeType::obstacle && spec.active[base + j]);
     has_obstacle |= type[j] == NodeType::obstacle;
-    all_held &= fixed_[j] != 0;
+    all_held &= sc.fixed[j] != 0;
   }
   if (all_held) {
     // Every node held (the inside of a contact patch): only check that the ground
@@ -268,7 +258,7 @@ double TreadNet::relax_column(const DirectionStiffness& s, int i, const double* 
       double lat = 0.0;
       if (j > 0) lat += value[j - 1];
       if (j < nl_ - 1) lat += value[j + 1];
-      if (diag_[j] * value[j] - kl * lat - b_[j] > 0.0) release = true;
+      if (sc.diag[j] * value[j] - kl * lat - sc.b[j] > 0.0) release = true;
     }
     if (!release) {
       for (int j = 0; j < nl_; ++j) {
@@ -286,27 +276,27 @@ double TreadNet::relax_column(const DirectionStiffness& s, int i, const double* 
     bool moved = false;
     for (int j = 0; j < nl_; ++j) {
       if (type[j] != NodeType::obstacle) continue;
-      if (fixed_[j]) {
+      if (sc.fixed[j]) {
         double lat = 0.0;
-        if (j > 0) lat += x_[j - 1];
-        if (j < nl_ - 1) lat += x_[j + 1];
-        const double reaction = diag_[j] * x_[j] - kl * lat - b_[j];
+        if (j > 0) lat += sc.x[j - 1];
+        if (j < nl_ - 1) lat += sc.x[j + 1];
+        const double reaction = sc.diag[j] * sc.x[j] - kl * lat - sc.b[j];
         if (reaction > 0.0) {  // the ground would pull: release
-          fixed_[j] = 0;
+          sc.fixed[j] = 0;
           moved = true;
         }
-      } else if (x_[j] > value[j]) {  // passes through the ground: constrain
-        fixed_[j] = 1;
+      } else if (sc.x[j] > value[j]) {  // passes through the ground: constrain
+        sc.fixed[j] = 1;
         moved = true;
       }
     }
     if (!moved) break;
   }
   for (int j = 0; j < nl_; ++j) {
-    change = std::max(change, std::abs(x_[j] - u[j]));
-    u[j] = x_[j];
-    if (type[j] == NodeType::obstacle && spec.active[base + j] != fixed_[j]) {
-      spec.active[base + j] = fixed_[j];
+    change = std::max(change, std::abs(sc.x[j] - u[j]));
+    u[j] = sc.x[j];
+    if (type[j] == NodeType::obstacle && spec.active[base + j] != sc.fixed[j]) {
+      spec.active[base + j] = sc.fixed[j];
       changed = true;
     }
   }
@@ -314,8 +304,8 @@ double TreadNet::relax_column(const DirectionStiffness& s, int i, const double* 
 }
 
 double TreadNet::relax_soil_column(const DirectionStiffness& s, int i, const NodeSpec& spec,
-                                   double* u_all) {
-  // b_ and diag_ hold the column's right-hand side (neighbour pull + on-site force) and
+                                   double* u_all, ColumnScratch& sc) const {
+  // sc.b and sc.diag hold the column's right-hand side (neighbour pull + on-site force) and
   // diagonal (set by relax_column). The residual R(x) = T x + g(x) - b is the gradient
   // of a convex energy; Newton's step solves (T + diag g') dx = -R, halved until the
   // residual's max norm decreases (g is only piecewise smooth).
@@ -328,8 +318,8 @@ double TreadNet::relax_soil_column(const DirectionStiffness& s, int i, const Nod
     double rmax = 0.0;
     for (int j = 0; j < nl_; ++j) {
       if (type[j] == NodeType::fixed) {
-        res_[j] = 0.0;
-        dg_[j] = 0.0;
+        sc.res[j] = 0.0;
+        sc.dg[j] = 0.0;
         continue;
       }
       double lat = 0.0;
@@ -337,19 +327,19 @@ double TreadNet::relax_soil_column(const DirectionStiffness& s, int i, const Nod
       if (j < nl_ - 1) lat += x[j + 1];
       double g = 0.0, dg = 0.0;
       if (type[j] == NodeType::soil) g = spec.reaction->reaction(base + j, x[j], dg);
-      g_[j] = g;
-      if (with_slope) dg_[j] = dg;
-      res_[j] = diag_[j] * x[j] - kl * lat - b_[j] + g;
-      rmax = std::max(rmax, std::abs(res_[j]));
+      sc.g[j] = g;
+      if (with_slope) sc.dg[j] = dg;
+      sc.res[j] = sc.diag[j] * x[j] - kl * lat - sc.b[j] + g;
+      rmax = std::max(rmax, std::abs(sc.res[j]));
     }
     return rmax;
   };
-  for (int j = 0; j < nl_; ++j) x_[j] = type[j] == NodeType::fixed ? value[j] : u[j];
-  double r0 = residual(x_.data(), true);
+  for (int j = 0; j < nl_; ++j) sc.x[j] = type[j] == NodeType::fixed ? value[j] : u[j];
+  double r0 = residual(sc.x.data(), true);
   // Stop when a step would move no node by more than a small fraction of the solve's
   // tolerance scale: the residual over the smallest diagonal is that step's size.
-  double dmin = diag_[0];
-  for (int j = 1; j < nl_; ++j) dmin = std::min(dmin, diag_[j]);
+  double dmin = sc.diag[0];
+  for (int j = 1; j < nl_; ++j) dmin = std::min(dmin, sc.diag[j]);
   // Two Newton steps per visit: the outer sweeps revisit the column anyway, and near the
   // solution (warm start) one step is already quadratically accurate.
   for (int it = 0; it < 2 && r0 / dmin > 1e-16; ++it) {
@@ -359,38 +349,82 @@ double TreadNet::relax_soil_column(const DirectionStiffness& s, int i, const Nod
       const bool fx = type[j] == NodeType::fixed;
       const double a = (fx || j == 0) ? 0.0 : -kl;
       const double c = (fx || j == nl_ - 1) ? 0.0 : -kl;
-      const double d = fx ? 1.0 : diag_[j] + dg_[j];
-      const double r = fx ? 0.0 : -res_[j];
+      const double d = fx ? 1.0 : sc.diag[j] + sc.dg[j];
+      const double r = fx ? 0.0 : -sc.res[j];
       const double m = d - a * cprev;
       cprev = c / m;
       dprev = (r - a * dprev) / m;
-      cp_[j] = cprev;
-      dp_[j] = dprev;
+      sc.cp[j] = cprev;
+      sc.dp[j] = dprev;
     }
-    double* dx = xt_.data();  // reuse as the step, then as the trial point
-    dx[nl_ - 1] = dp_[nl_ - 1];
-    for (int j = nl_ - 2; j >= 0; --j) dx[j] = dp_[j] - cp_[j] * dx[j + 1];
+    double* dx = sc.xt.data();  // reuse as the step, then as the trial point
+    dx[nl_ - 1] = sc.dp[nl_ - 1];
+    for (int j = nl_ - 2; j >= 0; --j) dx[j] = sc.dp[j] - sc.cp[j] * dx[j + 1];
     double step = 0.0;
     for (int j = 0; j < nl_; ++j) step = std::max(step, std::abs(dx[j]));
-    std::vector<double>& trial = trial_;
+    std::vector<double>& trial = sc.trial;
     double lambda = 1.0, r1 = r0;
     for (int h = 0; h < 40; ++h) {
-      for (int j = 0; j < nl_; ++j) trial[j] = x_[j] + lambda * dx[j];
+      for (int j = 0; j < nl_; ++j) trial[j] = sc.x[j] + lambda * dx[j];
       r1 = residual(trial.data(), true);
       if (r1 < r0 || lambda * step < 1e-18) break;
       lambda *= 0.5;
     }
-    for (int j = 0; j < nl_; ++j) x_[j] = trial[j];
+    for (int j = 0; j < nl_; ++j) sc.x[j] = trial[j];
     r0 = r1;
     if (lambda * step < 1e-16 || r0 / dmin < 1e-16) break;
   }
   double change = 0.0;
   for (int j = 0; j < nl_; ++j) {
-    change = std::max(change, std::abs(x_[j] - u[j]));
-    u[j] = x_[j];
+    change = std::max(change, std::abs(sc.x[j] - u[j]));
+    u[j] = sc.x[j];
     // The soil's reaction is continuous in u (up to the viscous onset), so a flip of a
     // node's contact flag is no structural change: convergence is judged on |Δu| alone.
-    if (type[j] == NodeType::soil) spec.active[base + j] = g_[j] > 0.0;
+    if (type[j] == NodeType::soil) spec.active[base + j] = sc.g[j] > 0.0;
+  }
+  return change;
+}
+
+double TreadNet::sweep_lexicographic(const DirectionStiffness& s, const ColumnWindow& w,
+                                     const NodeSpec& spec, double* u, double omega, bool forward,
+                                     bool& changed) {
+  const bool ring = w.full_ring();
+  auto column = [&](int k, int m, bool& moved) {
+    const int len = w.length(k);
+    const int i = w.wrap(w.start(k) + m);
+    const double* up = (m > 0 || ring) ? u + w.wrap(i - 1) * nl_ : nullptr;
+    const double* un = (m < len - 1 || ring) ? u + w.wrap(i + 1) * nl_ : nullptr;
+    return relax_column(s, i, up, un, spec, u, omega, moved, col_);
+  };
+  // Columns m0 .. m1 (inclusive) of interval k form a free run.
+  auto run = [&](int k, int m0, int m1, bool& moved) {
+    const int len = w.length(k);
+    const int i0 = w.wrap(w.start(k) + m0), i1 = w.wrap(w.start(k) + m1);
+    const double* left = (m0 > 0 || ring) ? u + w.wrap(i0 - 1) * nl_ : nullptr;
+    const double* right = (m1 < len - 1 || ring) ? u + w.wrap(i1 + 1) * nl_ : nullptr;
+    return solve_free_run(s, i0, m1 - m0 + 1, left, right, spec, u, moved);
+  };
+  double change = 0.0;
+  for (int kk = 0; kk < w.intervals(); ++kk) {
+    const int k = forward ? kk : w.intervals() - 1 - kk;
+    const int len = w.length(k);
+    const bool use_runs = interval_uses_runs(w, k, spec);
+    int m = forward ? 0 : len - 1;
+    const int step = forward ? 1 : -1;
+    while (m >= 0 && m < len) {
+      const int i = w.wrap(w.start(k) + m);
+      if (use_runs && column_free(i, spec)) {
+        int m_end = m;
+        while (m_end + step >= 0 && m_end + step < len &&
+               column_free(w.wrap(w.start(k) + m_end + step), spec))
+          m_end += step;
+        change = std::max(change, run(k, std::min(m, m_end), std::max(m, m_end), changed));
+        m = m_end + step;
+      } else {
+        change = std::max(change, column(k, m, changed));
+        m += step;
+      }
+    }
   }
   return change;
 }
@@ -407,21 +441,7 @@ SolveStats TreadNet::solve(const DirectionStiffness& s, const ColumnWindow& w, c
   const double rho = 2.0 * s.k_c / (s.k_0 + 2.0 * s.k_c);
   const double omega = 2.0 / (1.0 + std::sqrt(std::max(0.0, 1.0 - rho * rho)));
   const bool ring = w.full_ring();
-  auto column = [&](int k, int m, bool& changed) {
-    const int len = w.length(k);
-    const int i = w.wrap(w.start(k) + m);
-    const double* up = (m > 0 || ring) ? u + w.wrap(i - 1) * nl_ : nullptr;
-    const double* un = (m < len - 1 || ring) ? u + w.wrap(i + 1) * nl_ : nullptr;
-    return relax_column(s, i, up, un, spec, u, omega, changed);
-  };
-  // Columns m0 .. m1 (inclusive) of interval k form a free run.
-  auto run = [&](int k, int m0, int m1, bool& changed) {
-    const int len = w.length(k);
-    const int i0 = w.wrap(w.start(k) + m0), i1 = w.wrap(w.start(k) + m1);
-    const double* left = (m0 > 0 || ring) ? u + w.wrap(i0 - 1) * nl_ : nullptr;
-    const double* right = (m1 < len - 1 || ring) ? u + w.wrap(i1 + 1) * nl_ : nullptr;
-    return solve_free_run(s, i0, m1 - m0 + 1, left, right, spec, u, changed);
-  };
+  const bool coloured = size() >= kColouredMinElements && spec.reaction == nullptr;
   // Held nodes take their values first, so that the free runs of the first sweep see
   // the right bounding columns.
   w.for_each_column([&](int i) {
@@ -434,34 +454,9 @@ SolveStats TreadNet::solve(const DirectionStiffness& s, const ColumnWindow& w, c
   });
   for (int sweep = 1; sweep <= max_sweeps; ++sweep) {
     bool changed = false;
-    double change = 0.0;
     const bool forward = sweep % 2 == 1;
-    for (int kk = 0; kk < w.intervals(); ++kk) {
-      const int k = forward ? kk : w.intervals() - 1 - kk;
-      const int len = w.length(k);
-      // A run covering a whole periodic ring has no bounding column: relax instead.
-      const bool use_runs = !(ring && len == nc_ && column_free(w.start(k), spec) && [&] {
-        for (int m = 0; m < len; ++m)
-          if (!column_free(w.wrap(w.start(k) + m), spec)) return false;
-        return true;
-      }());
-      int m = forward ? 0 : len - 1;
-      const int step = forward ? 1 : -1;
-      while (m >= 0 && m < len) {
-        const int i = w.wrap(w.start(k) + m);
-        if (use_runs && column_free(i, spec)) {
-          int m_end = m;
-          while (m_end + step >= 0 && m_end + step < len &&
-                 column_free(w.wrap(w.start(k) + m_end + step), spec))
-            m_end += step;
-          change = std::max(change, run(k, std::min(m, m_end), std::max(m, m_end), changed));
-          m = m_end + step;
-        } else {
-          change = std::max(change, column(k, m, changed));
-          m += step;
-        }
-      }
-    }
+    const double change = coloured ? sweep_coloured(s, w, spec, u, omega, forward, changed)
+                                   : sweep_lexicographic(s, w, spec, u, omega, forward, changed);
     st.sweeps = sweep;
     st.last_change_m = change;
     if (!std::isfinite(change)) break;

@@ -31,6 +31,7 @@
 #pragma once
 
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "beamtire/beam_params.h"
@@ -125,6 +126,11 @@ class TreadNet {
   // as in the serial run and the run's largest change is a max, so the result does not
   // depend on the thread count nor on this threshold.
   void set_parallel_min_elements(long n) { parallel_min_elements_ = n; }
+  // Nets of at least this many elements sweep in colours (tread_net_coloured.cpp): the
+  // held columns of one colour relaxed at once, in parallel when the net is also at
+  // least parallel_min_elements large. A property of the net, not of the thread count;
+  // compliant (soil) nodes keep the lexicographic sweep.
+  static constexpr long kColouredMinElements = 16384;
   long parallel_min_elements() const { return parallel_min_elements_; }
 
  private:
@@ -145,24 +151,55 @@ class TreadNet {
   std::vector<double> col_scratch_;  // threads x N_l: one column per thread
   long parallel_min_elements_ = 1L << 62;
 
-  // Returns the largest |Δu| in the column; sets changed when the active set moved.
+  // Scratch of one column relaxation (N_l each).
+  struct ColumnScratch {
+    std::vector<double> b, diag, cp, dp, x, g, dg, res, xt, trial;
+    std::vector<std::uint8_t> fixed;
+    void resize(std::size_t n) {
+      for (auto* v : {&b, &diag, &cp, &dp, &x, &g, &dg, &res, &xt, &trial}) v->resize(n);
+      fixed.resize(n);
+    }
+  };
+  // Returns the largest |Δu| in the column; sets changed when the active set moved. Writes
+  // column i and its scratch only (the coloured sweep runs it on several columns at once).
   double relax_column(const DirectionStiffness& s, int i, const double* up, const double* un,
-                      const NodeSpec& spec, double* u, double omega, bool& changed);
+                      const NodeSpec& spec, double* u, double omega, bool& changed,
+                      ColumnScratch& sc) const;
   // Exact solve of the free columns wrap(i0) .. wrap(i0 + L - 1) with the given
   // bounding columns (null = 0). Returns the largest |Δu|.
   double solve_free_run(const DirectionStiffness& s, int i0, int L, const double* left,
                         const double* right, const NodeSpec& spec, double* u, bool& changed);
   // A column holding soil nodes: damped Newton on T x + g(x) = b. Returns max |Δu|.
-  double relax_soil_column(const DirectionStiffness& s, int i, const NodeSpec& spec, double* u_all);
+  double relax_soil_column(const DirectionStiffness& s, int i, const NodeSpec& spec, double* u_all,
+                           ColumnScratch& sc) const;
   bool column_free(int i, const NodeSpec& spec) const;
+  // Whether interval k of the window is solved with free runs (false: a whole periodic
+  // ring without held nodes, relaxed column by column).
+  bool interval_uses_runs(const ColumnWindow& w, int k, const NodeSpec& spec) const;
+  // One sweep in window order (forward or backward); returns the largest |Δu|.
+  double sweep_lexicographic(const DirectionStiffness& s, const ColumnWindow& w,
+                             const NodeSpec& spec, double* u, double omega, bool forward,
+                             bool& changed);
+  // One coloured sweep (tread_net_coloured.cpp); returns the largest |Δu|.
+  double sweep_coloured(const DirectionStiffness& s, const ColumnWindow& w, const NodeSpec& spec,
+                        double* u, double omega, bool forward, bool& changed);
+  // The held columns of colour c, relaxed at once; returns the largest |Δu|.
+  double relax_colour(const DirectionStiffness& s, const ColumnWindow& w, int c,
+                      const NodeSpec& spec, double* u, double omega, bool& changed);
 
   int nc_, nl_;
   LateralModes modes_;                         // the open chain's lateral eigenbasis
   std::vector<double> strip_;                  // N: mode amplitudes of a run, strip_[k * N_l + n]
   std::vector<double> tri_c_, tri_d_, tri_r_;  // N_c: Thomas scratch along a run
-  // Column scratch (size N_l).
-  std::vector<double> b_, diag_, cp_, dp_, x_, g_, dg_, res_, xt_, trial_;
-  std::vector<std::uint8_t> fixed_;
+  ColumnScratch col_;                          // the serial sweeps' column scratch
+  std::vector<ColumnScratch> team_col_;        // one per thread of a colour (coloured sweep)
+  std::vector<double> team_change_;            // per thread of a colour: largest |Δu|, moved
+  std::vector<std::uint8_t> team_changed_;
+  struct FreeRun {
+    int k, m0, m1;  // interval, first and last position
+  };
+  std::vector<std::pair<int, int>> colour_[3];  // (interval, position) of each colour
+  std::vector<FreeRun> runs_;                   // the free runs of a coloured sweep
 };
 
 }  // namespace bt::beamtire

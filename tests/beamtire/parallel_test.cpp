@@ -179,10 +179,10 @@ void expect_bit_identical(const BeamTyreParams& p, Case c, bool expect_net_regio
 }
 
 TEST(BeamTyreParallel, OneTwoAndFourThreadsAreBitIdenticalAndEveryStageRunsInParallel) {
-  // The default threshold: every stage's element loops run in parallel (the free runs
-  // of this net, at most 192 x 24 elements, stay below it).
+  // The default threshold: every stage's element loops and the net solves' colours run
+  // in parallel (the free runs of this net, at most 192 x 24 elements, stay serial).
   const BeamTyreParams p = tyre_at(kNc, kNl, BeamTyreParams{}.parallel_min_elements);
-  for (Case c : {Case::drop, Case::pull, Case::obstacle}) expect_bit_identical(p, c, false);
+  for (Case c : {Case::drop, Case::pull, Case::obstacle}) expect_bit_identical(p, c, true);
   // Every free run in parallel: the radial and tangential solves too.
   const BeamTyreParams all = tyre_at(kNc, kNl, 0);
   for (Case c : {Case::drop, Case::pull, Case::obstacle}) expect_bit_identical(all, c, true);

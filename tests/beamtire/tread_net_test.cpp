@@ -2,11 +2,15 @@
 // force equations (3.6)/(3.12)/(3.18).
 #include <gtest/gtest.h>
 
+#include <omp.h>
+
 #include <Eigen/Dense>
 #include <cmath>
 #include <numbers>
+#include <string>
 #include <vector>
 
+#include "beamtire/parallel.h"
 #include "beamtire/tread_net.h"
 
 namespace bt::beamtire {
@@ -166,6 +170,76 @@ TEST(TreadNet, ObstacleProblemSatisfiesComplementarityAgainstDenseCheck) {
   }
   EXPECT_GT(held, 10);
   EXPECT_LT(held, 12 * nl);  // some obstacle nodes lift off (the bumps)
+}
+
+// (A u - f)_e with A assembled from the force laws element by element (u = 0 outside the
+// solved columns), for nets too large for dense_A.
+double max_residual(int nc, int nl, const DirectionStiffness& s, const Arrays& a) {
+  double r = 0.0;
+  auto at = [&](int i, int j) { return a.u[static_cast<std::size_t>(((i + nc) % nc) * nl + j)]; };
+  for (int i = 0; i < nc; ++i)
+    for (int j = 0; j < nl; ++j) {
+      double Au = (s.k_0 + 2.0 * s.k_c) * at(i, j) - s.k_c * (at(i - 1, j) + at(i + 1, j));
+      for (int dj : {-1, 1}) {
+        if (j + dj < 0 || j + dj >= nl) continue;
+        Au += s.k_l * (at(i, j) - at(i, j + dj));
+      }
+      r = std::max(r, std::abs(Au - a.f[static_cast<std::size_t>(i * nl + j)]));
+    }
+  return r;
+}
+
+// Nets of TreadNet::kColouredMinElements or more sweep in colours: the obstacle problem's
+// conditions (u <= g, f <= 0, f (g - u) = 0, A u = f) hold, and 1 and 2 threads give the
+// same bits with the colours relaxed in parallel; on a window of two patches and on an
+// odd periodic ring held everywhere (its last column is a colour of its own).
+TEST(TreadNet, ColouredSweepSolvesLargeObstacleProblemsThreadIndependently) {
+  const DirectionStiffness s{400.0, 250.0, 1000.0};
+  for (const int nc : {1440, 1441}) {
+    const int nl = 12;
+    ASSERT_GE(static_cast<long>(nc) * nl, TreadNet::kColouredMinElements);
+    const bool ring = nc % 2 == 1;
+    ColumnWindow w;
+    w.reset(nc);
+    std::vector<int> seeds = ring ? std::vector<int>{0} : std::vector<int>{300, 700};
+    w.build(seeds, ring ? nc : 120);
+    ASSERT_EQ(w.full_ring(), ring);
+    std::vector<Arrays> runs;
+    for (int threads : {1, 2}) {
+      SCOPED_TRACE(std::to_string(nc) + " columns, " + std::to_string(threads) + " threads");
+      omp_set_num_threads(threads);
+      TreadNet net(nc, nl);
+      net.set_parallel_min_elements(0);
+      Arrays a(nc * nl);
+      for (int i = 0; i < nc; ++i) {
+        const bool patch = ring || std::abs(i - 300) <= 60 || std::abs(i - 700) <= 60;
+        for (int j = 0; patch && j < nl; ++j) {
+          const int e = i * nl + j;
+          a.type[e] = NodeType::obstacle;
+          a.value[e] = -0.01 * (1.0 + 0.3 * j) + 0.004 * std::cos(1.7 * i);
+        }
+      }
+      const long r0 = parallel::regions_entered(parallel::Region::net_solve);
+      ASSERT_TRUE(net.solve(s, w, a.spec(), a.u.data(), a.f.data(), 1e-15, 100000).converged);
+      if (threads == 2) {
+        EXPECT_GE(parallel::regions_entered(parallel::Region::net_solve) - r0, 1);
+      }
+      EXPECT_LT(max_residual(nc, nl, s, a), 1e-9);
+      int held = 0;
+      for (int e = 0; e < nc * nl; ++e) {
+        EXPECT_LE(a.f[e], 1e-12);
+        if (a.type[e] != NodeType::obstacle) continue;
+        EXPECT_LE(a.u[e], a.value[e] + 1e-14);
+        EXPECT_NEAR(a.f[e] * (a.value[e] - a.u[e]), 0.0, 1e-12);
+        held += a.active[e];
+      }
+      EXPECT_GT(held, 0);
+      runs.push_back(std::move(a));
+    }
+    EXPECT_TRUE(runs[0].u == runs[1].u);
+    EXPECT_TRUE(runs[0].f == runs[1].f);
+  }
+  omp_set_num_threads(1);
 }
 
 TEST(ColumnWindow, MergesAndWrapsIntervals) {

@@ -1,0 +1,112 @@
+// The coloured sweep of TreadNet::solve (tread_net.h) on large nets: the columns with held
+// nodes are relaxed in colours by their position in the window interval (even, odd; on an
+// odd periodic ring the last column alone), every column of a colour at once, since it
+// reads only its neighbours, which have the other colour; the free runs (each bounded by
+// held columns) are then solved exactly, one after another. Backward sweeps take the
+// steps in reverse (runs, then the colours from the last), so the sweeps stay symmetric.
+// The split into colours depends on the window and the node conditions only, and each
+// column's relaxation on its neighbours only: the result is the same for every number of
+// threads.
+#include <algorithm>
+#include <cmath>
+
+#include "beamtire/parallel.h"
+#include "beamtire/tread_net.h"
+
+namespace bt::beamtire {
+
+namespace {
+constexpr long kPhaseBlock = 16;  // columns per block of a colour (fork only for several)
+}  // namespace
+
+bool TreadNet::interval_uses_runs(const ColumnWindow& w, int k, const NodeSpec& spec) const {
+  // A run covering a whole periodic ring has no bounding column: relax instead.
+  const int len = w.length(k);
+  if (!(w.full_ring() && len == nc_)) return true;
+  for (int m = 0; m < len; ++m)
+    if (!column_free(w.wrap(w.start(k) + m), spec)) return true;
+  return false;
+}
+
+double TreadNet::relax_colour(const DirectionStiffness& s, const ColumnWindow& w, int c,
+                              const NodeSpec& spec, double* u, double omega, bool& changed) {
+  const std::vector<std::pair<int, int>>& cols = colour_[c];
+  const long n = static_cast<long>(cols.size());
+  const bool par = parallel::use_team(size() >= parallel_min_elements_, n / kPhaseBlock);
+  const int threads = par ? omp_get_max_threads() : 1;
+  if (team_col_.size() < static_cast<std::size_t>(threads)) {
+    team_col_.resize(static_cast<std::size_t>(threads));
+    for (ColumnScratch& sc : team_col_) sc.resize(static_cast<std::size_t>(nl_));
+  }
+  team_change_.assign(static_cast<std::size_t>(threads), 0.0);
+  team_changed_.assign(static_cast<std::size_t>(threads), 0);
+  const bool ring = w.full_ring();
+  parallel::team(par, parallel::Region::net_solve, [&](const parallel::Team& t) {
+    ColumnScratch& sc = par ? team_col_[static_cast<std::size_t>(t.id)] : col_;
+    double change = 0.0;
+    bool moved = false;
+    for (long q = t.lo(n); q < t.hi(n); ++q) {
+      const auto [k, m] = cols[static_cast<std::size_t>(q)];
+      const int len = w.length(k);
+      const int i = w.wrap(w.start(k) + m);
+      const double* up = (m > 0 || ring) ? u + w.wrap(i - 1) * nl_ : nullptr;
+      const double* un = (m < len - 1 || ring) ? u + w.wrap(i + 1) * nl_ : nullptr;
+      change = std::max(change, relax_column(s, i, up, un, spec, u, omega, moved, sc));
+    }
+    team_change_[static_cast<std::size_t>(t.id)] = change;
+    team_changed_[static_cast<std::size_t>(t.id)] = moved;
+  });
+  // max and or: exact in any order.
+  double change = 0.0;
+  for (int k = 0; k < threads; ++k) {
+    change = std::max(change, team_change_[static_cast<std::size_t>(k)]);
+    if (team_changed_[static_cast<std::size_t>(k)]) changed = true;
+  }
+  return change;
+}
+
+double TreadNet::sweep_coloured(const DirectionStiffness& s, const ColumnWindow& w,
+                                const NodeSpec& spec, double* u, double omega, bool forward,
+                                bool& changed) {
+  const bool ring = w.full_ring();
+  for (auto& c : colour_) c.clear();
+  runs_.clear();
+  // The steps of this sweep, from the node conditions at its start.
+  for (int k = 0; k < w.intervals(); ++k) {
+    const int len = w.length(k);
+    const bool use_runs = interval_uses_runs(w, k, spec);
+    for (int m = 0; m < len;) {
+      if (use_runs && column_free(w.wrap(w.start(k) + m), spec)) {
+        int m_end = m;
+        while (m_end + 1 < len && column_free(w.wrap(w.start(k) + m_end + 1), spec)) ++m_end;
+        runs_.push_back({k, m, m_end});
+        m = m_end + 1;
+        continue;
+      }
+      const int c = ring && len % 2 == 1 && m == len - 1 ? 2 : m % 2;
+      colour_[c].push_back({k, m});
+      ++m;
+    }
+  }
+  auto runs = [&] {
+    double change = 0.0;
+    const long n = static_cast<long>(runs_.size());
+    for (long q = 0; q < n; ++q) {
+      const FreeRun& r = runs_[static_cast<std::size_t>(forward ? q : n - 1 - q)];
+      const int len = w.length(r.k);
+      const int i0 = w.wrap(w.start(r.k) + r.m0), i1 = w.wrap(w.start(r.k) + r.m1);
+      const double* left = (r.m0 > 0 || ring) ? u + w.wrap(i0 - 1) * nl_ : nullptr;
+      const double* right = (r.m1 < len - 1 || ring) ? u + w.wrap(i1 + 1) * nl_ : nullptr;
+      change =
+          std::max(change, solve_free_run(s, i0, r.m1 - r.m0 + 1, left, right, spec, u, changed));
+    }
+    return change;
+  };
+  double change = forward ? 0.0 : runs();
+  for (int cc = 0; cc < 3; ++cc)
+    change = std::max(change, relax_colour(s, w, forward ? cc : 2 - cc, spec, u, omega, changed));
+  if (forward) change = std::max(change, runs());
+  return change;
+}
+
+}  // namespace bt::beamtire
