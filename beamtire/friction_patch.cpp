@@ -3,6 +3,8 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
+#include "beamtire/parallel.h"
+
 namespace bt::beamtire {
 
 PatchFrame patch_frame(const TangentialSolve& s) {
@@ -51,7 +53,8 @@ Eigen::Vector4d loaded_radius_gradient(const TangentialSolve& s, const PatchFram
   return -g / f.load_N;
 }
 
-UniformResponse::UniformResponse(const BeamTyreParams& p) : nc_(p.n_circ), nl_(p.n_lat) {
+UniformResponse::UniformResponse(const BeamTyreParams& p)
+    : nc_(p.n_circ), nl_(p.n_lat), big_(p.element_count() >= p.parallel_min_elements) {
   for (int d = 0; d < 2; ++d) {
     k_[d] = direction(p.k, static_cast<Dir>(d));
     auto edge = [&](double k_link) {
@@ -73,9 +76,13 @@ void UniformResponse::compute(const TangentialSolve& s, Dir dir, const std::uint
   for (int k = 0; k < n; ++k) {
     if (in_set[k]) flag_[static_cast<std::size_t>(s.element(k).element)] = 1;
   }
-  for (int k = 0; k < n; ++k) {
+  // Per element independent (the flags are only read): in blocks over a team on large
+  // nets; the ring neighbours without a division.
+  const long blocks = (n + parallel::kSumChunk - 1) / parallel::kSumChunk;
+  parallel::for_each(n, parallel::use_team(big_, blocks), parallel::Region::friction, [&](long kl) {
+    const auto k = static_cast<int>(kl);
     const ContactElement& c = s.element(k);
-    const int ip = (c.i + 1) % nc_, im = (c.i + nc_ - 1) % nc_;
+    const int ip = c.i + 1 == nc_ ? 0 : c.i + 1, im = c.i == 0 ? nc_ - 1 : c.i - 1;
     // Own anchor plus links to free neighbours (free) and links to members (held).
     double free = k_[d].k_0, held = 0.0;
     auto link = [&](std::size_t nb, double k_link, double edge) {
@@ -91,7 +98,7 @@ void UniformResponse::compute(const TangentialSolve& s, Dir dir, const std::uint
     if (c.j < nl_ - 1) link(static_cast<std::size_t>(c.element + 1), k_[d].k_l, edge_l_[d]);
     rho[k] = in_set[k] ? free : 0.0;
     if (transmit) transmit[k] = in_set[k] ? 1.0 : free / (free + held);
-  }
+  });
   for (int k = 0; k < n; ++k) flag_[static_cast<std::size_t>(s.element(k).element)] = 0;
 }
 

@@ -47,6 +47,7 @@ class UniformResponse {
 
  private:
   int nc_, nl_;
+  bool big_;  // the net reaches BeamTyreParams::parallel_min_elements
   DirectionStiffness k_[2];
   double edge_c_[2], edge_l_[2];    // k_link (1 - lambda) per direction
   std::vector<std::uint8_t> flag_;  // per element, zero between calls

@@ -183,9 +183,10 @@ class TreadNet {
   // One coloured sweep (tread_net_coloured.cpp); returns the largest |Δu|.
   double sweep_coloured(const DirectionStiffness& s, const ColumnWindow& w, const NodeSpec& spec,
                         double* u, double omega, bool forward, bool& changed);
-  // The held columns of colour c, relaxed at once; returns the largest |Δu|.
-  double relax_colour(const DirectionStiffness& s, const ColumnWindow& w, int c,
-                      const NodeSpec& spec, double* u, double omega, bool& changed);
+  // The held columns of the three colours, each colour's at once (backward: the colours
+  // in reverse); returns the largest |Δu|.
+  double relax_colours(const DirectionStiffness& s, const ColumnWindow& w, const NodeSpec& spec,
+                       double* u, double omega, bool forward, bool& changed);
 
   int nc_, nl_;
   LateralModes modes_;                         // the open chain's lateral eigenbasis

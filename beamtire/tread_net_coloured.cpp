@@ -16,7 +16,7 @@
 namespace bt::beamtire {
 
 namespace {
-constexpr long kPhaseBlock = 16;  // columns per block of a colour (fork only for several)
+constexpr long kPhaseBlock = 16;  // held columns per block (fork only for several blocks)
 }  // namespace
 
 bool TreadNet::interval_uses_runs(const ColumnWindow& w, int k, const NodeSpec& spec) const {
@@ -28,10 +28,11 @@ bool TreadNet::interval_uses_runs(const ColumnWindow& w, int k, const NodeSpec& 
   return false;
 }
 
-double TreadNet::relax_colour(const DirectionStiffness& s, const ColumnWindow& w, int c,
-                              const NodeSpec& spec, double* u, double omega, bool& changed) {
-  const std::vector<std::pair<int, int>>& cols = colour_[c];
-  const long n = static_cast<long>(cols.size());
+double TreadNet::relax_colours(const DirectionStiffness& s, const ColumnWindow& w,
+                               const NodeSpec& spec, double* u, double omega, bool forward,
+                               bool& changed) {
+  long n = 0;
+  for (const auto& c : colour_) n += static_cast<long>(c.size());
   const bool par = parallel::use_team(size() >= parallel_min_elements_, n / kPhaseBlock);
   const int threads = par ? omp_get_max_threads() : 1;
   if (team_col_.size() < static_cast<std::size_t>(threads)) {
@@ -41,17 +42,23 @@ double TreadNet::relax_colour(const DirectionStiffness& s, const ColumnWindow& w
   team_change_.assign(static_cast<std::size_t>(threads), 0.0);
   team_changed_.assign(static_cast<std::size_t>(threads), 0);
   const bool ring = w.full_ring();
+  // One team for the three colours, a barrier between them (a colour reads the last).
   parallel::team(par, parallel::Region::net_solve, [&](const parallel::Team& t) {
     ColumnScratch& sc = par ? team_col_[static_cast<std::size_t>(t.id)] : col_;
     double change = 0.0;
     bool moved = false;
-    for (long q = t.lo(n); q < t.hi(n); ++q) {
-      const auto [k, m] = cols[static_cast<std::size_t>(q)];
-      const int len = w.length(k);
-      const int i = w.wrap(w.start(k) + m);
-      const double* up = (m > 0 || ring) ? u + w.wrap(i - 1) * nl_ : nullptr;
-      const double* un = (m < len - 1 || ring) ? u + w.wrap(i + 1) * nl_ : nullptr;
-      change = std::max(change, relax_column(s, i, up, un, spec, u, omega, moved, sc));
+    for (int cc = 0; cc < 3; ++cc) {
+      const std::vector<std::pair<int, int>>& cols = colour_[forward ? cc : 2 - cc];
+      const long nc = static_cast<long>(cols.size());
+      for (long q = t.lo(nc); q < t.hi(nc); ++q) {
+        const auto [k, m] = cols[static_cast<std::size_t>(q)];
+        const int len = w.length(k);
+        const int i = w.wrap(w.start(k) + m);
+        const double* up = (m > 0 || ring) ? u + w.wrap(i - 1) * nl_ : nullptr;
+        const double* un = (m < len - 1 || ring) ? u + w.wrap(i + 1) * nl_ : nullptr;
+        change = std::max(change, relax_column(s, i, up, un, spec, u, omega, moved, sc));
+      }
+      t.barrier();
     }
     team_change_[static_cast<std::size_t>(t.id)] = change;
     team_changed_[static_cast<std::size_t>(t.id)] = moved;
@@ -103,8 +110,7 @@ double TreadNet::sweep_coloured(const DirectionStiffness& s, const ColumnWindow&
     return change;
   };
   double change = forward ? 0.0 : runs();
-  for (int cc = 0; cc < 3; ++cc)
-    change = std::max(change, relax_colour(s, w, forward ? cc : 2 - cc, spec, u, omega, changed));
+  change = std::max(change, relax_colours(s, w, spec, u, omega, forward, changed));
   if (forward) change = std::max(change, runs());
   return change;
 }
