@@ -69,9 +69,11 @@ struct BeamTyreParams {
   int max_sweeps = 5000;       // safety cap of the line Gauss-Seidel iterations
   // Free runs of the net solve with at least this many elements (columns x N_l) are
   // solved in parallel (TreadNet::set_parallel_min_elements; the serial arithmetic, so
-  // results do not depend on it). From bench_beamtire's BM_FreeRun on the 2-core
-  // development machine (docs/benchmarks.md): 2 threads overtake 1 between 12k and
-  // 49k elements per run there; a dedicated machine pays off earlier.
+  // results do not depend on it), and a net of at least this many elements runs the
+  // other stages (rays, colours of the net solve, frames, friction elements, wrench,
+  // Jacobian) in teams of problem-sized blocks (beamtire/parallel.h). From bench_beamtire's
+  // BM_FreeRun on the 2-core development machine (docs/benchmarks.md): 2 threads overtake 1 between
+  // 12k and 49k elements per run there; a dedicated machine pays off earlier.
   long parallel_min_elements = 16384;
 
   // N_c N_l in 64 bits (the int product overflows for sizes a user can type).

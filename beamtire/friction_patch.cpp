@@ -79,26 +79,42 @@ void UniformResponse::compute(const TangentialSolve& s, Dir dir, const std::uint
   // Per element independent (the flags are only read): in blocks over a team on large
   // nets; the ring neighbours without a division.
   const long blocks = (n + parallel::kSumChunk - 1) / parallel::kSumChunk;
-  parallel::for_each(n, parallel::use_team(big_, blocks), parallel::Region::friction, [&](long kl) {
-    const auto k = static_cast<int>(kl);
-    const ContactElement& c = s.element(k);
-    const int ip = c.i + 1 == nc_ ? 0 : c.i + 1, im = c.i == 0 ? nc_ - 1 : c.i - 1;
-    // Own anchor plus links to free neighbours (free) and links to members (held).
-    double free = k_[d].k_0, held = 0.0;
-    auto link = [&](std::size_t nb, double k_link, double edge) {
-      if (flag_[nb]) {
-        held += k_link;
-      } else {
-        free += edge;
-      }
-    };
-    link(static_cast<std::size_t>(ip * nl_ + c.j), k_[d].k_c, edge_c_[d]);
-    link(static_cast<std::size_t>(im * nl_ + c.j), k_[d].k_c, edge_c_[d]);
-    if (c.j > 0) link(static_cast<std::size_t>(c.element - 1), k_[d].k_l, edge_l_[d]);
-    if (c.j < nl_ - 1) link(static_cast<std::size_t>(c.element + 1), k_[d].k_l, edge_l_[d]);
-    rho[k] = in_set[k] ? free : 0.0;
-    if (transmit) transmit[k] = in_set[k] ? 1.0 : free / (free + held);
-  });
+  const DirectionStiffness& kd = k_[d];
+  const double edge_c = edge_c_[d], edge_l = edge_l_[d];
+  const std::uint8_t* const flag = flag_.data();
+  parallel::team(parallel::use_team(big_, blocks), parallel::Region::friction,
+                 [&](const parallel::Team& t) {
+                   const int k1 = static_cast<int>(t.hi(n));
+                   for (int k = static_cast<int>(t.lo(n)); k < k1; ++k) {
+                     const ContactElement& c = s.element(k);
+                     const int ip = c.i + 1 == nc_ ? 0 : c.i + 1;
+                     const int im = c.i == 0 ? nc_ - 1 : c.i - 1;
+                     // Own anchor plus links to free neighbours (free) and to members (held).
+                     double free = kd.k_0, held = 0.0;
+                     if (flag[ip * nl_ + c.j])
+                       held += kd.k_c;
+                     else
+                       free += edge_c;
+                     if (flag[im * nl_ + c.j])
+                       held += kd.k_c;
+                     else
+                       free += edge_c;
+                     if (c.j > 0) {
+                       if (flag[c.element - 1])
+                         held += kd.k_l;
+                       else
+                         free += edge_l;
+                     }
+                     if (c.j < nl_ - 1) {
+                       if (flag[c.element + 1])
+                         held += kd.k_l;
+                       else
+                         free += edge_l;
+                     }
+                     rho[k] = in_set[k] ? free : 0.0;
+                     if (transmit) transmit[k] = in_set[k] ? 1.0 : free / (free + held);
+                   }
+                 });
   for (int k = 0; k < n; ++k) flag_[static_cast<std::size_t>(s.element(k).element)] = 0;
 }
 
