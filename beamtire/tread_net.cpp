@@ -7,6 +7,8 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "beamtire/parallel.h"
+
 namespace bt::beamtire {
 
 void ColumnWindow::reset(int n_circ) {
@@ -429,6 +431,43 @@ double TreadNet::sweep_lexicographic(const DirectionStiffness& s, const ColumnWi
   return change;
 }
 
+void TreadNet::reactions(const DirectionStiffness& s, const ColumnWindow& w, const NodeSpec& spec,
+                         const double* u, double* f) const {
+  const bool ring = w.full_ring();
+  // Per column independent (reads u, writes the column's f): the window's columns in
+  // blocks over a team on large nets; on soil serially (the soil's law is called).
+  const long n = w.columns();
+  const bool par = spec.reaction == nullptr &&
+                   parallel::use_team(size() >= parallel_min_elements_, n / kColumnBlock);
+  parallel::team(par, parallel::Region::net_solve, [&](const parallel::Team& t) {
+    const long q1 = t.hi(n);
+    long q = t.lo(n), before = 0;  // columns of the intervals before k
+    for (int k = 0; k < w.intervals() && q < q1; before += w.length(k), ++k) {
+      const int len = w.length(k);
+      for (; q < q1 && q - before < len; ++q) {
+        const int m = static_cast<int>(q - before);
+        const int i = w.wrap(w.start(k) + m);
+        const double* up = (m > 0 || ring) ? u + w.wrap(i - 1) * nl_ : nullptr;
+        const double* un = (m < len - 1 || ring) ? u + w.wrap(i + 1) * nl_ : nullptr;
+        const int base = i * nl_;
+        for (int j = 0; j < nl_; ++j) {
+          const NodeType tp = spec.type[base + j];
+          if (tp == NodeType::soil) {
+            double dg = 0.0;
+            f[base + j] = -spec.reaction->reaction(base + j, u[base + j], dg);
+            continue;
+          }
+          const bool held =
+              tp == NodeType::fixed || (tp == NodeType::obstacle && spec.active[base + j]);
+          f[base + j] =
+              held ? apply_row(s, u + base, up, un, j) - (spec.rhs ? spec.rhs[base + j] : 0.0)
+                   : 0.0;
+        }
+      }
+    }
+  });
+}
+
 SolveStats TreadNet::solve(const DirectionStiffness& s, const ColumnWindow& w, const NodeSpec& spec,
                            double* u, double* f, double tol_m, int max_sweeps) {
   SolveStats st;
@@ -440,7 +479,6 @@ SolveStats TreadNet::solve(const DirectionStiffness& s, const ColumnWindow& w, c
   // is rho = 2 k_c / (k_0 + 2 k_c).
   const double rho = 2.0 * s.k_c / (s.k_0 + 2.0 * s.k_c);
   const double omega = 2.0 / (1.0 + std::sqrt(std::max(0.0, 1.0 - rho * rho)));
-  const bool ring = w.full_ring();
   const bool coloured = size() >= kColouredMinElements && spec.reaction == nullptr;
   // Held nodes take their values first, so that the free runs of the first sweep see
   // the right bounding columns.
@@ -465,28 +503,7 @@ SolveStats TreadNet::solve(const DirectionStiffness& s, const ColumnWindow& w, c
       break;
     }
   }
-  // Reactions at constrained nodes.
-  for (int k = 0; k < w.intervals(); ++k) {
-    const int len = w.length(k);
-    for (int m = 0; m < len; ++m) {
-      const int i = w.wrap(w.start(k) + m);
-      const double* up = (m > 0 || ring) ? u + w.wrap(i - 1) * nl_ : nullptr;
-      const double* un = (m < len - 1 || ring) ? u + w.wrap(i + 1) * nl_ : nullptr;
-      const int base = i * nl_;
-      for (int j = 0; j < nl_; ++j) {
-        const NodeType t = spec.type[base + j];
-        if (t == NodeType::soil) {
-          double dg = 0.0;
-          f[base + j] = -spec.reaction->reaction(base + j, u[base + j], dg);
-          continue;
-        }
-        const bool held =
-            t == NodeType::fixed || (t == NodeType::obstacle && spec.active[base + j]);
-        f[base + j] =
-            held ? apply_row(s, u + base, up, un, j) - (spec.rhs ? spec.rhs[base + j] : 0.0) : 0.0;
-      }
-    }
-  }
+  reactions(s, w, spec, u, f);
   return st;
 }
 

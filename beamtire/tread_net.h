@@ -176,6 +176,10 @@ class TreadNet {
   // Whether interval k of the window is solved with free runs (false: a whole periodic
   // ring without held nodes, relaxed column by column).
   bool interval_uses_runs(const ColumnWindow& w, int k, const NodeSpec& spec) const;
+  // Reactions f at the fixed, active obstacle and soil nodes of the window (0 elsewhere).
+  void reactions(const DirectionStiffness& s, const ColumnWindow& w, const NodeSpec& spec,
+                 const double* u, double* f) const;
+  static constexpr long kColumnBlock = 16;  // columns per block of the parallel loops
   // One sweep in window order (forward or backward); returns the largest |Δu|.
   double sweep_lexicographic(const DirectionStiffness& s, const ColumnWindow& w,
                              const NodeSpec& spec, double* u, double omega, bool forward,

@@ -15,10 +15,6 @@
 
 namespace bt::beamtire {
 
-namespace {
-constexpr long kPhaseBlock = 16;  // held columns per block (fork only for several blocks)
-}  // namespace
-
 bool TreadNet::interval_uses_runs(const ColumnWindow& w, int k, const NodeSpec& spec) const {
   // A run covering a whole periodic ring has no bounding column: relax instead.
   const int len = w.length(k);
@@ -33,7 +29,7 @@ double TreadNet::relax_colours(const DirectionStiffness& s, const ColumnWindow& 
                                bool& changed) {
   long n = 0;
   for (const auto& c : colour_) n += static_cast<long>(c.size());
-  const bool par = parallel::use_team(size() >= parallel_min_elements_, n / kPhaseBlock);
+  const bool par = parallel::use_team(size() >= parallel_min_elements_, n / kColumnBlock);
   const int threads = par ? omp_get_max_threads() : 1;
   if (team_col_.size() < static_cast<std::size_t>(threads)) {
     team_col_.resize(static_cast<std::size_t>(threads));
