@@ -49,7 +49,7 @@ CandidateSet::CandidateSet(std::size_t n) {
   elem.reserve(n);
   t_m.reserve(n);
   normal_W.reserve(n);
-  // Ray batch: an eighth of the net (the patch rarely exceeds it), 64 to 4096 rays.
+  // Ray batch: an eighth of the net (the patch rarely exceeds it), 64 to 32768 rays.
   const std::size_t batch = std::clamp<std::size_t>(n / 8, 64, kRayBatch);
   rays.reserve(batch);
   hits.resize(batch);

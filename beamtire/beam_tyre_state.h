@@ -47,8 +47,9 @@ struct ElementFields {
 // The candidate search of one evaluation: elements whose ray meets the ground within
 // r_ref, with the hit distance and normal, and the ray batches that found them.
 struct CandidateSet {
-  // Rays are cast in batches of at most kRayBatch (capacity of rays).
-  static constexpr std::size_t kRayBatch = 4096;
+  // Rays are cast in batches of at most kRayBatch (capacity of rays); each batch is one
+  // parallel region of ray blocks on large nets, so large batches keep the forks few.
+  static constexpr std::size_t kRayBatch = 32768;
   explicit CandidateSet(std::size_t n);
   std::vector<int> elem;                  // element
   std::vector<double> t_m;                // (m) hit distance along the ray
