@@ -388,7 +388,8 @@ const BeamResult& BeamTyre::evaluate(const RimPose& pose, const contact::Ground&
   last_.res.tangential_solves = last_.res.tangential_reused = 0;
   if (law_) {
     const double tangential0_s = stages_[Stage::tangential];
-    tangential_->prepare(pose, dt_s);
+    // last_.pose, not the caller's: the law reads the pose again in jacobian() and commit().
+    tangential_->prepare(last_.pose, dt_s);
     law_->apply(*tangential_);
     for (int d = 0; d < 2; ++d) {
       if (tangential_->solved(d)) continue;
@@ -408,10 +409,19 @@ const BeamResult& BeamTyre::evaluate(const RimPose& pose, const contact::Ground&
   if (jac) {
     jacobian(pose, *jac);
     clock.lap(Stage::jacobian);
+    ++stages_.jacobians;
   }
   ++stages_.evaluations;
   last_.evaluated = true;
   return last_.res;
+}
+
+void BeamTyre::jacobian(BeamJacobian& jac) {
+  if (!last_.evaluated) throw std::logic_error("beam tyre: jacobian() before any evaluation");
+  StageClock clock(stages_);
+  jacobian(last_.pose, jac);
+  clock.lap(Stage::jacobian);
+  ++stages_.jacobians;
 }
 
 void BeamTyre::commit(const RimPose& pose, const contact::Ground& ground, double dt_s) {

@@ -146,8 +146,13 @@ class BeamTyre {
   // Equilibrium for a trial state; does not change committed state. dt_s = 0: static.
   const BeamResult& evaluate(const RimPose& pose, const contact::Ground& ground, double dt_s,
                              BeamJacobian* jac = nullptr);
-  // Accepts the step ending at `pose` (re-evaluates if it differs from the last
-  // evaluation) and commits damper and friction history.
+  // dQ/dq, dQ/dv at the state of the last evaluate() (its pose, contact set and
+  // friction state), without evaluating again: a Newton iteration asks for it only when
+  // it forms a new matrix. Throws std::logic_error before any evaluation.
+  void jacobian(BeamJacobian& jac);
+  // Accepts the step ending at `pose` and commits damper and friction history. When
+  // `pose` is the last evaluated one (the rig's Newton loop ends on the accepted state)
+  // the last evaluation is committed as it is; otherwise it re-evaluates first.
   void commit(const RimPose& pose, const contact::Ground& ground, double dt_s);
   const BeamResult& result() const { return last_.res; }
 

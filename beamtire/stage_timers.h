@@ -28,6 +28,7 @@ struct StageTimes {
   using Clock = std::chrono::steady_clock;
   std::array<double, static_cast<int>(Stage::count)> seconds{};  // (s) per stage
   long evaluations = 0;
+  long jacobians = 0;  // times the jacobian stage ran
 
   double& operator[](Stage s) { return seconds[static_cast<int>(s)]; }
   double operator[](Stage s) const { return seconds[static_cast<int>(s)]; }

@@ -337,16 +337,15 @@ RimState Rig::rim_state(double t, const Eigen::VectorXd& qf, const Eigen::Vector
   return r;
 }
 
-bool Rig::force(double t, const Eigen::VectorXd& qf, const Eigen::VectorXd& vf, Eigen::VectorXd& Q,
-                Eigen::MatrixXd* dQ_dq, Eigen::MatrixXd* dQ_dv) {
+void Rig::force(double t, const Eigen::VectorXd& qf, const Eigen::VectorXd& vf,
+                Eigen::VectorXd& Q) {
   rim_ = rim_state(t, qf, vf);
   StepContext ctx;
   ctx.t_s = t;
   ctx.dt_s = dt_s_;
   ctx.step = step_;
-  const bool want_jac = dQ_dq != nullptr && !p_.finite_difference_jacobian;
   const auto t0 = std::chrono::steady_clock::now();
-  tyre_.evaluate(rim_, ground_, ctx, out_, want_jac ? &jac_ : nullptr);
+  tyre_.evaluate(rim_, ground_, ctx, out_, nullptr);
   counters_.tyre_seconds +=
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   ++counters_.tyre_evaluations;
@@ -359,16 +358,36 @@ bool Rig::force(double t, const Eigen::VectorXd& qf, const Eigen::VectorXd& vf, 
   for (int i = 0; i < 4; ++i) {
     if (free_[i] >= 0) Q[free_[i]] = Qfull[i];
   }
-  if (!want_jac || !jac_.valid) return false;
+}
+
+bool Rig::jacobian(Eigen::MatrixXd& dQ_dq, Eigen::MatrixXd& dQ_dv) {
+  if (p_.finite_difference_jacobian) return false;
+  const auto t0 = std::chrono::steady_clock::now();
+  const bool valid = tyre_.jacobian(jac_) && jac_.valid;
+  counters_.tyre_seconds +=
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!valid) return false;
+  ++counters_.tyre_jacobians;
   for (int i = 0; i < 4; ++i) {
     if (free_[i] < 0) continue;
     for (int j = 0; j < 4; ++j) {
       if (free_[j] < 0) continue;
-      (*dQ_dq)(free_[i], free_[j]) = jac_.dQ_dq(i, j);
-      (*dQ_dv)(free_[i], free_[j]) = jac_.dQ_dv(i, j);
+      dQ_dq(free_[i], free_[j]) = jac_.dQ_dq(i, j);
+      dQ_dv(free_[i], free_[j]) = jac_.dQ_dv(i, j);
     }
   }
   return true;
+}
+
+void Rig::force_scale(Eigen::VectorXd& scale) {
+  // The largest force in the wheel's balance: the applied vertical load or the tyre's
+  // largest force component (the wheel load when z is prescribed); times the lever
+  // from hub to contact for the spin torque.
+  const double F_ref = std::max(std::abs(p_.mass_kg * p_.gravity_mps2 + p_.extra_load_N),
+                                out_.F_W.cwiseAbs().maxCoeff());
+  for (int i = 0; i < 4; ++i) {
+    if (free_[i] >= 0) scale[free_[i]] = i == 3 ? F_ref * out_.loaded_radius_m : F_ref;
+  }
 }
 
 double Rig::static_height() {
@@ -378,7 +397,7 @@ double Rig::static_height() {
   auto excess = [&](double z) {
     q[free_[2]] = z;
     set_step(0, 0.0);  // a static evaluation
-    force(0.0, q, v, Q, nullptr, nullptr);
+    force(0.0, q, v, Q);
     return out_.F_W.z() - W;
   };
   double hi = p_.q[2].initial;

@@ -69,9 +69,11 @@ inline constexpr std::array<const char*, 4> kCoordinateNames = {"x", "y", "z", "
 // Reads [rig] with defaults that depend on the scenario kind.
 RigParams read_rig(SectionReader& rig, ScenarioKind kind);
 
-// Accumulated wall time spent inside the tyre model (Newton and FD evaluations).
+// Tyre work of the rig's Newton iterations (evaluations, FD ones included; analytic
+// Jacobians) and the wall time spent inside the tyre model.
 struct RigCounters {
   long tyre_evaluations = 0;
+  long tyre_jacobians = 0;  // analytic Jacobians the tyre computed
   double tyre_seconds = 0.0;
 };
 
@@ -92,8 +94,12 @@ class Rig final : public integrators::NewmarkProblem {
   // if no such height exists.
   double static_height();
 
-  bool force(double t, const Eigen::VectorXd& qf, const Eigen::VectorXd& vf, Eigen::VectorXd& Q,
-             Eigen::MatrixXd* dQ_dq, Eigen::MatrixXd* dQ_dv) override;
+  void force(double t, const Eigen::VectorXd& qf, const Eigen::VectorXd& vf,
+             Eigen::VectorXd& Q) override;
+  // The tyre's Jacobian at the last force() call's state (false: finite differences,
+  // also when the scenario asks for them).
+  bool jacobian(Eigen::MatrixXd& dQ_dq, Eigen::MatrixXd& dQ_dv) override;
+  void force_scale(Eigen::VectorXd& scale) override;
 
   // Rim state built from free values and the motion laws at time t.
   RimState rim_state(double t, const Eigen::VectorXd& qf, const Eigen::VectorXd& vf) const;

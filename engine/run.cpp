@@ -112,7 +112,8 @@ toml::table newton_table(const Simulation& s) {
                      {"iterations_max_per_step", c.newton_iterations_max},
                      {"finite_difference_steps", c.fd_jacobian_steps},
                      {"not_converged_steps", c.newton_failures},
-                     {"tyre_evaluations", c.tyre_evaluations}};
+                     {"tyre_evaluations", c.tyre_evaluations},
+                     {"tyre_jacobians", c.tyre_jacobians}};
 }
 
 toml::table soil_table(const Simulation& s, const terrain::SoilGrid& soil, const RunRecord& r) {

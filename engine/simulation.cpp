@@ -203,6 +203,7 @@ std::vector<std::pair<std::string, double>> Simulation::tyre_stage_seconds() con
 SimulationCounters Simulation::counters() const {
   SimulationCounters c = counters_;
   c.tyre_evaluations = rig_->counters().tyre_evaluations;
+  c.tyre_jacobians = rig_->counters().tyre_jacobians;
   return c;
 }
 

@@ -59,6 +59,7 @@ struct SimulationCounters {
   long fd_jacobian_steps = 0;     // steps that used finite differences
   long newton_failures = 0;       // steps that did not converge (newton_failure = continue)
   long tyre_evaluations = 0;
+  long tyre_jacobians = 0;  // analytic tyre Jacobians (Newton matrices not from FD)
 };
 
 class Simulation {

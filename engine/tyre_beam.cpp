@@ -129,6 +129,15 @@ void BeamTyreModel::evaluate(const RimState& rim, const contact::Ground& ground,
   }
 }
 
+bool BeamTyreModel::jacobian(TyreJacobian& jac) {
+  beamtire::BeamJacobian bj;
+  tyre_.jacobian(bj);
+  jac.dQ_dq = bj.dQ_dq;
+  jac.dQ_dv = bj.dQ_dv;
+  jac.valid = true;
+  return true;
+}
+
 void BeamTyreModel::commit(const RimState& rim, const contact::Ground& ground,
                            const StepContext& ctx) {
   try {

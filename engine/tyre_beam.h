@@ -36,6 +36,8 @@ class BeamTyreModel final : public TyreModel, public ElementRows {
   std::string name() const override { return "beam"; }
   void evaluate(const RimState& rim, const contact::Ground& ground, const StepContext& ctx,
                 TyreOutput& out, TyreJacobian* jac) override;
+  // From the state of the last evaluate() (BeamTyre::jacobian).
+  bool jacobian(TyreJacobian& jac) override;
   void commit(const RimState& rim, const contact::Ground& ground, const StepContext& ctx) override;
   const ElementRows* element_rows() const override { return this; }
   std::vector<std::pair<std::string, double>> stage_seconds() const override;

@@ -106,9 +106,17 @@ class TyreModel {
 
   // Loads on the rim for the given state. May be called several times per step
   // (Newton iterations) with trial states: it must not change committed history.
-  // `jac` may be null; when non-null the model may fill it.
+  // `jac` may be null; when non-null the model may fill it (a one-off evaluation with
+  // its derivatives; Newton asks for them separately through jacobian()).
   virtual void evaluate(const RimState& rim, const contact::Ground& ground, const StepContext& ctx,
                         TyreOutput& out, TyreJacobian* jac) = 0;
+
+  // Derivatives at the state of the last evaluate(), without evaluating again. Returns
+  // false (and leaves jac invalid) for a model that cannot form them.
+  virtual bool jacobian(TyreJacobian& jac) {
+    jac = TyreJacobian{};
+    return false;
+  }
 
   // The step ending at `rim` was accepted: commit history (stick points, transient
   // slip states, damper states). Called once per step after the last evaluate().

@@ -16,6 +16,18 @@ SpringTyreParams read_spring_tyre(SectionReader& tyre) {
 void SpringTyre::evaluate(const RimState& rim, const contact::Ground& ground,
                           const StepContext& ctx, TyreOutput& out, TyreJacobian* jac) {
   (void)ctx;
+  // The derivatives cost a few multiplications: always formed, kept for jacobian().
+  evaluate_spring(rim, ground, out, last_jac_);
+  if (jac != nullptr) *jac = last_jac_;
+}
+
+bool SpringTyre::jacobian(TyreJacobian& jac) {
+  jac = last_jac_;
+  return jac.valid;
+}
+
+void SpringTyre::evaluate_spring(const RimState& rim, const contact::Ground& ground,
+                                 TyreOutput& out, TyreJacobian& jac) {
   const Eigen::Matrix3d R_WC = wheel_frame(rim.yaw_rad, rim.camber_rad);
   const Eigen::Vector3d x_C = R_WC.col(0), y_C = R_WC.col(1), z_C = R_WC.col(2);
   const double r0 = p_.unloaded_radius_m;
@@ -28,8 +40,8 @@ void SpringTyre::evaluate(const RimState& rim, const contact::Ground& ground,
 
   out = TyreOutput{};
   out.loaded_radius_m = r0;
-  if (jac != nullptr) *jac = TyreJacobian{};
-  if (jac != nullptr) jac->valid = true;
+  jac = TyreJacobian{};
+  jac.valid = true;
 
   // TYDEX W axes from the ground normal (level ground when out of contact).
   const Eigen::Vector3d n = hit.hit() ? hit.normal_W : Eigen::Vector3d::UnitZ();
@@ -67,15 +79,13 @@ void SpringTyre::evaluate(const RimState& rim, const contact::Ground& ground,
   // Force at the contact point, moved to the hub: M = (p_c - p) x F.
   out.M_W = (t * ray.dir_W).cross(out.F_W);
 
-  if (jac != nullptr) {
-    // Q = (F_x, F_y, F_z, T_spin), T_spin = M_W . y_C = -F_z t (n . x_C).
-    const double a = n.dot(x_C);
-    const double k = p_.stiffness_Npm, c = p_.damping_Nspm;
-    jac->dQ_dq.topLeftCorner<3, 3>() = -(k / closing) * n * n.transpose();
-    jac->dQ_dv.topLeftCorner<3, 3>() = -(c / closing) * n * n.transpose();
-    jac->dQ_dq.block<1, 3>(3, 0) = ((a / closing) * (k * t - Fz)) * n.transpose();
-    jac->dQ_dv.block<1, 3>(3, 0) = ((a * t * c) / closing) * n.transpose();
-  }
+  // Q = (F_x, F_y, F_z, T_spin), T_spin = M_W . y_C = -F_z t (n . x_C).
+  const double a = n.dot(x_C);
+  const double k = p_.stiffness_Npm, c = p_.damping_Nspm;
+  jac.dQ_dq.topLeftCorner<3, 3>() = -(k / closing) * n * n.transpose();
+  jac.dQ_dv.topLeftCorner<3, 3>() = -(c / closing) * n * n.transpose();
+  jac.dQ_dq.block<1, 3>(3, 0) = ((a / closing) * (k * t - Fz)) * n.transpose();
+  jac.dQ_dv.block<1, 3>(3, 0) = ((a * t * c) / closing) * n.transpose();
 }
 
 }  // namespace bt::engine

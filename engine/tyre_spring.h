@@ -30,10 +30,14 @@ class SpringTyre final : public TyreModel {
   std::string name() const override { return "spring"; }
   void evaluate(const RimState& rim, const contact::Ground& ground, const StepContext& ctx,
                 TyreOutput& out, TyreJacobian* jac) override;
+  bool jacobian(TyreJacobian& jac) override;
   const SpringTyreParams& params() const { return p_; }
 
  private:
+  void evaluate_spring(const RimState& rim, const contact::Ground& ground, TyreOutput& out,
+                       TyreJacobian& jac);
   SpringTyreParams p_;
+  TyreJacobian last_jac_;  // of the last evaluation
 };
 
 }  // namespace bt::engine

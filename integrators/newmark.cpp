@@ -24,8 +24,9 @@ NewmarkIntegrator::NewmarkIntegrator(const Eigen::MatrixXd& mass, const NewmarkP
   check_params(params_);
   if (M_.rows() != M_.cols()) throw std::invalid_argument("Newmark: mass matrix must be square");
   const Eigen::Index n = M_.rows();
-  for (Eigen::VectorXd* v : {&q_, &v_, &a_, &Q_, &q_pred_, &v_pred_, &a_try_, &q_try_, &v_try_, &R_,
-                             &Q_try_, &da_, &R_fd_, &Q_fd_, &q_fd_, &v_fd_}) {
+  for (Eigen::VectorXd* v :
+       {&q_, &v_, &a_, &Q_, &q_pred_, &v_pred_, &a_try_, &q_try_, &v_try_, &R_, &Q_try_, &da_,
+        &R_fd_, &Q_fd_, &q_fd_, &v_fd_, &scale_, &a_prev_, &R_old_}) {
     v->setZero(n);
   }
   K_.setZero(n, n);
@@ -43,27 +44,61 @@ void NewmarkIntegrator::initialize(NewmarkProblem& problem, double t0, const Eig
   q_ = q0;
   v_ = v0;
   have_prev_ = false;
-  problem.force(t_, q_, v_, Q_, nullptr, nullptr);
+  problem.force(t_, q_, v_, Q_);
   if (M_.rows() > 0) {
     lu_.compute(M_);
     a_ = lu_.solve(Q_);
   }
 }
 
-double NewmarkIntegrator::residual(NewmarkProblem& problem, double t, double dt, bool want_jacobian,
-                                   bool& have_jacobian) {
+double NewmarkIntegrator::residual(NewmarkProblem& problem, double t, double dt,
+                                   NewmarkStepReport& rep) {
   // In place (the helpers in the header return new vectors).
   q_try_ = q_pred_ + (params_.beta * dt * dt) * a_try_;
   v_try_ = v_pred_ + (params_.gamma * dt) * a_try_;
-  have_jacobian = problem.force(t, q_try_, v_try_, Q_try_, want_jacobian ? &K_ : nullptr,
-                                want_jacobian ? &C_ : nullptr) &&
-                  want_jacobian;
+  problem.force(t, q_try_, v_try_, Q_try_);
+  ++rep.evaluations;
   R_.noalias() = M_ * a_try_;
   R_ -= Q_try_;
   return R_.size() > 0 ? R_.lpNorm<Eigen::Infinity>() : 0.0;
 }
 
-void NewmarkIntegrator::fd_jacobian(NewmarkProblem& problem, double t, double dt) {
+bool NewmarkIntegrator::residual_converged(NewmarkProblem& problem) {
+  problem.force_scale(scale_);
+  for (Eigen::Index i = 0; i < R_.size(); ++i) {
+    // M a = R + Q: no temporary vector.
+    const double Ma = std::abs(R_[i] + Q_try_[i]);
+    const double s = std::max({scale_[i], Ma, std::abs(Q_try_[i])});
+    if (!(std::abs(R_[i]) <= newton_.residual_abs_tol + newton_.residual_rel_tol * s)) return false;
+  }
+  return true;
+}
+
+bool NewmarkIntegrator::linear_step_converged() const {
+  // Force change of the correction, Q(a + da) - Q(a) = (M - J) da to first order; the
+  // residual there is second order in da. scale_ is the last residual test's.
+  for (Eigen::Index i = 0; i < da_.size(); ++i) {
+    const double dQi = (M_.row(i) - J_.row(i)).dot(da_);
+    const double Ma = std::abs(R_[i] + Q_try_[i]);
+    const double s = std::max({scale_[i], Ma, std::abs(Q_try_[i])});
+    if (!(std::abs(dQi) <= newton_.residual_abs_tol + newton_.residual_rel_tol * s)) return false;
+  }
+  return true;
+}
+
+bool NewmarkIntegrator::increment_converged(double dt) const {
+  // A change da of the acceleration moves q by beta dt^2 da (v by gamma dt da, which
+  // over the step moves q by about gamma dt^2 da).
+  const double lever = std::max(params_.beta, params_.gamma) * dt * dt;
+  for (Eigen::Index i = 0; i < da_.size(); ++i) {
+    if (!(lever * std::abs(da_[i]) <= newton_.increment_rel_tol * (1.0 + std::abs(q_try_[i]))))
+      return false;
+  }
+  return true;
+}
+
+void NewmarkIntegrator::fd_jacobian(NewmarkProblem& problem, double t, double dt,
+                                    NewmarkStepReport& rep) {
   // Columns of J = dR/da by forward differences, perturbing one acceleration at a time
   // by an amount that moves q (or v when beta = 0) by fd_rel_step relative.
   const double bq = params_.beta * dt * dt;
@@ -75,9 +110,22 @@ void NewmarkIntegrator::fd_jacobian(NewmarkProblem& problem, double t, double dt
     v_fd_ = v_try_;
     q_fd_[j] += bq * h;
     v_fd_[j] += gv * h;
-    problem.force(t, q_fd_, v_fd_, Q_fd_, nullptr, nullptr);
+    problem.force(t, q_fd_, v_fd_, Q_fd_);
+    ++rep.evaluations;
     J_.col(j) = M_.col(j) - (Q_fd_ - Q_try_) / h;
   }
+}
+
+void NewmarkIntegrator::form_matrix(NewmarkProblem& problem, double t, double dt,
+                                    NewmarkStepReport& rep) {
+  ++rep.jacobians;
+  if (problem.jacobian(K_, C_)) {
+    J_ = M_ - (params_.beta * dt * dt) * K_ - (params_.gamma * dt) * C_;
+  } else {
+    fd_jacobian(problem, t, dt, rep);
+    rep.used_fd = true;
+  }
+  lu_.compute(J_);
 }
 
 NewmarkStepReport NewmarkIntegrator::step(NewmarkProblem& problem, double dt) {
@@ -85,13 +133,12 @@ NewmarkStepReport NewmarkIntegrator::step(NewmarkProblem& problem, double dt) {
   const double t_new = t_ + dt;
   if (M_.rows() == 0) {
     // Every coordinate prescribed: one evaluation so the problem sees the new time.
-    problem.force(t_new, q_, v_, Q_, nullptr, nullptr);
+    problem.force(t_new, q_, v_, Q_);
+    rep.evaluations = 1;
     t_ = t_new;
     rep.converged = true;
     return rep;
   }
-  const double bq = params_.beta * dt * dt;
-  const double gv = params_.gamma * dt;
   q_pred_ = q_ + dt * v_ + (dt * dt * (0.5 - params_.beta)) * a_;
   v_pred_ = v_ + (dt * (1.0 - params_.gamma)) * a_;
   // Starting guess: the acceleration extrapolated linearly from the last two steps.
@@ -101,53 +148,70 @@ NewmarkStepReport NewmarkIntegrator::step(NewmarkProblem& problem, double dt) {
     a_try_ = a_;
   }
 
-  bool have_jac = false;
-  double res = residual(problem, t_new, dt, true, have_jac);
-  auto tolerance = [&]() {
-    // M a = R + Q: no temporary vector.
-    const double scale =
-        std::max((R_ + Q_try_).lpNorm<Eigen::Infinity>(), Q_try_.lpNorm<Eigen::Infinity>());
-    return newton_.residual_abs_tol + newton_.residual_rel_tol * scale;
-  };
+  double res = residual(problem, t_new, dt, rep);
+  bool have_matrix = false;     // J_ and lu_ hold a matrix of this step
+  bool fresh = false;           // ... formed at the current iterate
+  bool last_is_iterate = true;  // the problem's last evaluation is at a_try_
   while (true) {
-    if (res <= tolerance()) {
+    if (residual_converged(problem)) {
       rep.converged = true;
       break;
     }
     if (rep.iterations >= newton_.max_iterations) break;
-    if (have_jac) {
-      J_ = M_ - bq * K_ - gv * C_;
-    } else {
-      fd_jacobian(problem, t_new, dt);
-      rep.used_fd = true;
+    if (!have_matrix) {
+      form_matrix(problem, t_new, dt, rep);
+      have_matrix = fresh = true;
+      last_is_iterate = !rep.used_fd;
     }
-    lu_.compute(J_);
     da_ = lu_.solve(R_);
     da_ = -da_;
     if (!da_.allFinite()) break;
+    if (increment_converged(dt) && std::isfinite(res)) {
+      rep.converged = true;
+      break;
+    }
+    if (fresh && last_is_iterate && linear_step_converged()) {
+      // The correction from a matrix formed at this iterate changes the force by less
+      // than the residual tolerance: take it without evaluating there (the problem's
+      // last evaluation stands for the accepted state, within that tolerance).
+      a_try_ += da_;
+      q_try_ = q_pred_ + (params_.beta * dt * dt) * a_try_;
+      v_try_ = v_pred_ + (params_.gamma * dt) * a_try_;
+      rep.converged = true;
+      rep.linear_accept = true;
+      ++rep.iterations;
+      break;
+    }
     ++rep.iterations;
     // Backtracking: the tyre force has kinks (contact onset, F_z = max(., 0)) where
     // a full Newton step can overshoot; halve until the residual decreases.
     double lambda = 1.0;
     const double res_old = res;
+    R_old_ = R_;
     a_try_ += da_;
-    res = residual(problem, t_new, dt, true, have_jac);
+    res = residual(problem, t_new, dt, rep);
     while (!(res < res_old) && lambda > 1.0 / 64.0) {
       lambda *= 0.5;
       a_try_ -= lambda * da_;
-      res = residual(problem, t_new, dt, true, have_jac);
+      res = residual(problem, t_new, dt, rep);
     }
-    // An update at round-off level of the state: nothing more to gain.
-    bool tiny = true;
-    for (Eigen::Index i = 0; i < da_.size(); ++i) {
-      const double dq = std::max(bq, gv * dt) * std::abs(lambda * da_[i]);
-      tiny = tiny && dq <= newton_.increment_rel_tol * (1.0 + std::abs(q_try_[i]));
-    }
-    if (tiny && std::isfinite(res)) {
-      rep.converged = true;
-      break;
+    last_is_iterate = true;
+    fresh = false;
+    if (!newton_.reuse_jacobian || !(res < res_old) || lambda < 1.0) {
+      have_matrix = false;  // the full step did not reduce R: a new matrix at the iterate
+    } else if (!(res <= 0.5 * res_old)) {
+      // Broyden's update: the secant of this iteration corrects the reused matrix at
+      // no evaluation (n is small: the refactorization is cheap).
+      const double dd = (lambda * da_).squaredNorm();
+      if (dd > 0.0) {
+        J_ += ((R_ - R_old_) - J_ * (lambda * da_)) * (lambda * da_).transpose() / dd;
+        lu_.compute(J_);
+      }
     }
   }
+  // Finite differences evaluated off the iterate last: evaluate at it once more so the
+  // problem's last evaluation is the accepted state.
+  if (!last_is_iterate) res = residual(problem, t_new, dt, rep);
   rep.residual = res;
   t_ = t_new;
   q_ = q_try_;

@@ -46,30 +46,59 @@ V newmark_correct_v(const V& v_pred, const V& a_new, double dt, const NewmarkPar
 class NewmarkProblem {
  public:
   virtual ~NewmarkProblem() = default;
-  // Writes Q(t, q, v). When dQ_dq and dQ_dv are non-null the problem may fill them
-  // (n x n) and return true; returning false asks the integrator for finite
-  // differences. Called several times per step with trial states.
-  virtual bool force(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
-                     Eigen::VectorXd& Q, Eigen::MatrixXd* dQ_dq, Eigen::MatrixXd* dQ_dv) = 0;
+  // Writes Q(t, q, v). Called one or more times per step with trial states. When a
+  // step is accepted, the last call was at the accepted state or, on a linear step
+  // (NewtonOptions), at a state whose force is within the residual tolerance of it: a
+  // problem with history commits what it evaluated last, without evaluating again.
+  virtual void force(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
+                     Eigen::VectorXd& Q) = 0;
+  // dQ/dq and dQ/dv (n x n) at the state of the last force() call. Returns false when
+  // the problem cannot form them: the integrator then uses finite differences.
+  // Called only when Newton needs a new matrix (see NewtonOptions).
+  virtual bool jacobian(Eigen::MatrixXd& dQ_dq, Eigen::MatrixXd& dQ_dv) {
+    (void)dQ_dq;
+    (void)dQ_dv;
+    return false;
+  }
+  // A reference magnitude per free coordinate (N, or N m for a rotation) for the
+  // residual test at the state of the last force() call, e.g. the wheel load; zeros
+  // leave the test relative to |M a| and |Q| alone.
+  virtual void force_scale(Eigen::VectorXd& scale) { scale.setZero(); }
 };
 
+// Convergence of a step, tested on the last evaluated iterate a with R = M a - Q:
+//  - residual: |R_i| <= abs_tol + rel_tol * max(s_i, |(M a)_i|, |Q_i|) for every i, with
+//    s the problem's force_scale() (the rig: the wheel load, times the loaded radius for
+//    the spin); the iterate is accepted as it is;
+//  - linear step: with a matrix J formed at a, the correction da = -J^-1 R changes the
+//    force by |((M - J) da)_i| within the same tolerance; a + da is accepted without
+//    evaluating there (its residual is second order in da, and the evaluation at a
+//    stands for it within the tolerance);
+//  - increment: the correction moves every q_i by at most increment_rel_tol (1 + |q_i|)
+//    (round-off: nothing more to gain); the iterate is accepted as it is.
+// The matrix is formed once per step, at the first iterate that fails the residual test,
+// and reused (with Broyden's secant update when an iteration does not halve the
+// residual); a new one is formed only when a full correction fails to reduce the
+// residual.
 struct NewtonOptions {
   int max_iterations = 30;
-  // Converged when |M a - Q|_inf <= abs_tol + rel_tol * max(|M a|_inf, |Q|_inf) ...
-  double residual_rel_tol = 1e-10;
+  double residual_rel_tol = 1e-6;
   double residual_abs_tol = 1e-9;  // (N or N m)
-  // ... or when the last position update is at round-off level:
-  // |dq_i| <= increment_rel_tol * (1 + |q_i|).
   double increment_rel_tol = 1e-13;
+  // Reuse the matrix within a step (above); false: a new matrix at every iteration.
+  bool reuse_jacobian = true;
   // Relative size of the finite-difference perturbation of q (and v).
   double fd_rel_step = 1e-7;
 };
 
 struct NewmarkStepReport {
-  int iterations = 0;     // Newton iterations (force evaluations excluding FD)
+  int iterations = 0;     // Newton iterations (corrections applied)
+  int evaluations = 0;    // force() calls, finite-difference ones included
+  int jacobians = 0;      // Newton matrices formed (analytic or finite differences)
   double residual = 0.0;  // final |M a - Q|_inf
   bool converged = false;
-  bool used_fd = false;  // the Jacobian came from finite differences
+  bool used_fd = false;        // the Jacobian came from finite differences
+  bool linear_accept = false;  // accepted on the linear step, not evaluated there
 };
 
 // Integrator for n free coordinates with a constant mass matrix. All buffers are sized
@@ -97,9 +126,13 @@ class NewmarkIntegrator {
 
  private:
   // Residual R(a) = M a - Q(q(a), v(a)) at the trial acceleration a_try_.
-  double residual(NewmarkProblem& problem, double t, double dt, bool want_jacobian,
-                  bool& have_jacobian);
-  void fd_jacobian(NewmarkProblem& problem, double t, double dt);
+  double residual(NewmarkProblem& problem, double t, double dt, NewmarkStepReport& rep);
+  // Forms and factors J = dR/da at a_try_ (the problem's last evaluation).
+  void form_matrix(NewmarkProblem& problem, double t, double dt, NewmarkStepReport& rep);
+  void fd_jacobian(NewmarkProblem& problem, double t, double dt, NewmarkStepReport& rep);
+  bool residual_converged(NewmarkProblem& problem);
+  bool increment_converged(double dt) const;
+  bool linear_step_converged() const;
 
   Eigen::MatrixXd M_;
   NewmarkParams params_;
@@ -110,7 +143,7 @@ class NewmarkIntegrator {
   bool have_prev_ = false;
   // Scratch (sized once).
   Eigen::VectorXd q_pred_, v_pred_, a_try_, q_try_, v_try_, R_, Q_try_, da_, R_fd_, Q_fd_, q_fd_,
-      v_fd_;
+      v_fd_, scale_, R_old_;
   Eigen::MatrixXd K_, C_, J_;
   Eigen::PartialPivLU<Eigen::MatrixXd> lu_;
 };

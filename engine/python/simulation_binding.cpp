@@ -290,6 +290,7 @@ void bind_simulation(py::module_& m) {
             d["finite_difference_steps"] = c.fd_jacobian_steps;
             d["not_converged_steps"] = c.newton_failures;
             d["tyre_evaluations"] = c.tyre_evaluations;
+            d["tyre_jacobians"] = c.tyre_jacobians;
             return d;
           },
           "Newton and tyre-evaluation counts so far (run.json newton)");

@@ -22,18 +22,18 @@ class VerticalRig final : public integrators::NewmarkProblem {
     p.p_W = Eigen::Vector3d(0.0, 0.0, z);
     return p;
   }
-  bool force(double, const Eigen::VectorXd& q, const Eigen::VectorXd&, Eigen::VectorXd& Q,
-             Eigen::MatrixXd* dQ_dq, Eigen::MatrixXd* dQ_dv) override {
-    BeamJacobian jac;
-    const BeamResult& r = tyre.evaluate(pose(q[0]), ground, dt_s, dQ_dq ? &jac : nullptr);
+  void force(double, const Eigen::VectorXd& q, const Eigen::VectorXd&,
+             Eigen::VectorXd& Q) override {
+    const BeamResult& r = tyre.evaluate(pose(q[0]), ground, dt_s);
     ++evaluations;
     Q[0] = r.F_W.z() - mass * kG;
-    if (dQ_dq) {
-      (*dQ_dq)(0, 0) = jac.dQ_dq(2, 2);
-      (*dQ_dv)(0, 0) = 0.0;
-      return true;
-    }
-    return false;
+  }
+  bool jacobian(Eigen::MatrixXd& dQ_dq, Eigen::MatrixXd& dQ_dv) override {
+    BeamJacobian jac;
+    tyre.jacobian(jac);
+    dQ_dq(0, 0) = jac.dQ_dq(2, 2);
+    dQ_dv(0, 0) = 0.0;
+    return true;
   }
   // Elastic energy of the net, 1/2 u^T A u = 1/2 sum over contact of f u.
   double elastic_energy() const {

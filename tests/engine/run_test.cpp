@@ -243,6 +243,28 @@ TEST(Run, BeamTyreStageTimesAreInRunJson) {
 // A run on deformable soil names the soil, its preset (or "custom" when a soil
 // parameter differs from the preset's) and its cell size, not just the undisturbed
 // surface, in the summary's first line and in run.json's "ground".
+// The thesis pull (examples/pull.toml, 0.2 s): at most 1.5 tyre evaluations per step
+// (the Newton loop accepts a step on its linear step without evaluating there, and
+// commit() does not evaluate again), and the Jacobian is computed only when Newton forms
+// a matrix: at most once per step and fewer times than the tyre is evaluated.
+TEST(Run, ThesisPullTakesAtMostOneAndAHalfEvaluationsPerStep) {
+  const fs::path file = fs::path(bt::test::source_dir()) / "examples" / "pull.toml";
+  ScenarioDocument doc = ScenarioDocument::from_file(file.string());
+  doc.apply_override("scenario.duration_s=0.2");
+  Simulation sim(doc);
+  const long evals0 = sim.counters().tyre_evaluations;  // settling / initial acceleration
+  while (!sim.done()) sim.step();
+  const SimulationCounters c = sim.counters();
+  const long steps = sim.step_index();
+  ASSERT_EQ(steps, 200);
+  EXPECT_EQ(c.newton_failures, 0);
+  const double evals_per_step = static_cast<double>(c.tyre_evaluations - evals0) / steps;
+  EXPECT_LE(evals_per_step, 1.5);
+  EXPECT_GT(c.tyre_jacobians, 0);
+  EXPECT_LE(c.tyre_jacobians, steps);
+  EXPECT_LT(c.tyre_jacobians, c.tyre_evaluations - evals0);
+}
+
 TEST(Run, SoilRunSaysSoilWithPresetAndCellSize) {
   const std::string base = R"(
 [scenario]

@@ -32,6 +32,22 @@ ScenarioDocument load(const std::string& name, const std::vector<std::string>& s
   return d;
 }
 
+// A wheel near the rigid limit on soil (K_r = 1e10 N/m^3, brush law) with the default
+// Newton settings: every one of the first 40 steps converges (the default
+// newton_failure = "error" would throw otherwise).
+TEST(SoilScenario, StiffWheelConvergesEveryStepWithDefaultNewton) {
+  ScenarioDocument doc =
+      load("soil_pull.toml", {"scenario.duration_s=0.04", "tyre.K_r_axial_Npm3=1e10",
+                              "tyre.K_r_lateral_Npm3=1e10", "friction.law=\"stick_slip\""});
+  Simulation sim(doc);
+  while (!sim.done()) {
+    ASSERT_NO_THROW(sim.step()) << "step " << sim.step_index() + 1;
+    ASSERT_TRUE(sim.last_report().converged) << "step " << sim.step_index();
+  }
+  EXPECT_EQ(sim.step_index(), 40);
+  EXPECT_EQ(sim.counters().newton_failures, 0);
+}
+
 TEST(SoilScenario, DropSettlesWithoutGrowingOscillationAndKeepsItsDent) {
   ScenarioDocument doc = load("soil_drop.toml");
   Simulation sim(doc);

@@ -18,14 +18,16 @@ class LinearOscillator : public NewmarkProblem {
  public:
   LinearOscillator(double k, double c, double f0, bool jacobian)
       : k_(k), c_(c), f0_(f0), jacobian_(jacobian) {}
-  bool force(double, const Eigen::VectorXd& q, const Eigen::VectorXd& v, Eigen::VectorXd& Q,
-             Eigen::MatrixXd* dQ_dq, Eigen::MatrixXd* dQ_dv) override {
+  void force(double, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
+             Eigen::VectorXd& Q) override {
     Q.resize(1);
     Q[0] = f0_ - k_ * q[0] - c_ * v[0];
     ++calls;
-    if (!jacobian_ || dQ_dq == nullptr) return false;
-    (*dQ_dq)(0, 0) = -k_;
-    (*dQ_dv)(0, 0) = -c_;
+  }
+  bool jacobian(Eigen::MatrixXd& dQ_dq, Eigen::MatrixXd& dQ_dv) override {
+    if (!jacobian_) return false;
+    dQ_dq(0, 0) = -k_;
+    dQ_dv(0, 0) = -c_;
     return true;
   }
   long calls = 0;
@@ -139,12 +141,11 @@ TEST(Newmark, FreeFallIsExact) {
 // finite differences must converge every step, and refinement must show order 2.
 class Duffing2 : public NewmarkProblem {
  public:
-  bool force(double, const Eigen::VectorXd& q, const Eigen::VectorXd& v, Eigen::VectorXd& Q,
-             Eigen::MatrixXd*, Eigen::MatrixXd*) override {
+  void force(double, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
+             Eigen::VectorXd& Q) override {
     Q.resize(2);
     Q[0] = -4.0 * q[0] - 10.0 * q[0] * q[0] * q[0] + 1.0 * (q[1] - q[0]) - 0.2 * v[0];
     Q[1] = -1.0 * (q[1] - q[0]) - 3.0 * q[1] * std::abs(q[1]);
-    return false;
   }
 };
 
@@ -173,6 +174,79 @@ TEST(Newmark, NonlinearWithFiniteDifferenceJacobianConvergesAtSecondOrder) {
   EXPECT_LE(it, 8);
 }
 
+// A hardening Duffing oscillator q'' = -k q - c q^3 with its exact Jacobian, on steps
+// large enough that Newton needs several iterations.
+class Duffing1 : public NewmarkProblem {
+ public:
+  void force(double, const Eigen::VectorXd& q, const Eigen::VectorXd&,
+             Eigen::VectorXd& Q) override {
+    Q.resize(1);
+    Q[0] = -k * q[0] - c * q[0] * q[0] * q[0];
+    last_q = q[0];
+    ++calls;
+  }
+  bool jacobian(Eigen::MatrixXd& dQ_dq, Eigen::MatrixXd& dQ_dv) override {
+    dQ_dq(0, 0) = -k - 3.0 * c * last_q * last_q;
+    dQ_dv(0, 0) = 0.0;
+    ++jacobians;
+    return true;
+  }
+  double k = 1.0, c = 400.0, last_q = 0.0;
+  long calls = 0, jacobians = 0;
+};
+
+// The matrix of a step's first iterate, reused with Broyden's update, converges
+// superlinearly: to |R| <= 1e-11 N within 6 iterations and one matrix per step; full
+// Newton (a matrix per iteration) quadratically, within 5; both give the same motion.
+TEST(Newmark, ReusedJacobianConvergesSuperlinearlyOnANonlinearOscillator) {
+  Eigen::MatrixXd M = Eigen::MatrixXd::Identity(1, 1);
+  auto run = [&](bool reuse, int max_iter, int max_jac) {
+    NewtonOptions opt;
+    opt.reuse_jacobian = reuse;
+    opt.residual_rel_tol = 0.0;
+    opt.residual_abs_tol = 1e-11;
+    opt.increment_rel_tol = 0.0;
+    Duffing1 d;
+    NewmarkIntegrator nm(M, {0.25, 0.5}, opt);
+    nm.initialize(d, 0.0, vec1(0.5), vec1(0.0));
+    for (int n = 0; n < 200; ++n) {
+      const long jac0 = d.jacobians;
+      const NewmarkStepReport r = nm.step(d, 0.02);
+      EXPECT_TRUE(r.converged) << n;
+      EXPECT_LE(r.iterations, max_iter) << n;
+      EXPECT_LE(d.jacobians - jac0, max_jac) << n;
+      EXPECT_EQ(r.jacobians, d.jacobians - jac0);
+      // The accepted state satisfies M a = Q: evaluated there, or (linear step) within
+      // the tolerance of the evaluation it stands for plus a second-order residual.
+      Eigen::VectorXd Q(1);
+      d.force(0.0, nm.q(), nm.v(), Q);
+      EXPECT_LE(std::abs(nm.a()[0] - Q[0]), 1e-9) << n;
+    }
+    return nm.q()[0];
+  };
+  const double q_reuse = run(true, 6, 1);
+  const double q_full = run(false, 5, 5);
+  EXPECT_NEAR(q_reuse, q_full, 1e-9);
+}
+
+// A linear problem: the first correction of a fresh matrix is exact, so a step takes at
+// most two evaluations (predictor, corrected state) and one matrix.
+TEST(Newmark, LinearProblemTakesOneCorrectionPerStep) {
+  LinearOscillator osc(1e4, 3.0, 2.0, true);
+  Eigen::MatrixXd M = Eigen::MatrixXd::Constant(1, 1, 2.0);
+  NewmarkIntegrator nm(M, {0.25, 0.5});
+  nm.initialize(osc, 0.0, vec1(0.01), vec1(0.0));
+  for (int n = 0; n < 100; ++n) {
+    const long before = osc.calls;
+    const NewmarkStepReport r = nm.step(osc, 1e-3);
+    ASSERT_TRUE(r.converged);
+    EXPECT_LE(osc.calls - before, 2) << n;
+    EXPECT_EQ(r.evaluations, osc.calls - before);
+    EXPECT_LE(r.jacobians, 1);
+    EXPECT_LE(r.iterations, 1);
+  }
+}
+
 TEST(Newmark, RejectsParametersOutsideTheirRanges) {
   EXPECT_THROW(check_params({-0.1, 0.5}), std::invalid_argument);
   EXPECT_THROW(check_params({0.6, 0.5}), std::invalid_argument);
@@ -185,13 +259,12 @@ TEST(Newmark, RejectsParametersOutsideTheirRanges) {
 // evaluated once at the new time (the tyre outputs depend on it).
 class Empty : public NewmarkProblem {
  public:
-  bool force(double t, const Eigen::VectorXd& q, const Eigen::VectorXd&, Eigen::VectorXd& Q,
-             Eigen::MatrixXd*, Eigen::MatrixXd*) override {
+  void force(double t, const Eigen::VectorXd& q, const Eigen::VectorXd&,
+             Eigen::VectorXd& Q) override {
     EXPECT_EQ(q.size(), 0);
     Q.resize(0);
     last_t = t;
     ++calls;
-    return false;
   }
   long calls = 0;
   double last_t = -1.0;
