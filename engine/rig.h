@@ -105,6 +105,11 @@ class Rig final : public integrators::NewmarkProblem {
   RimState rim_state(double t, const Eigen::VectorXd& qf, const Eigen::VectorXd& vf) const;
   // The state and tyre output of the last force() call (the accepted one after a step).
   const RimState& last_rim() const { return rim_; }
+  // Replaces the rim state (not the tyre output) by the accepted free state, after the
+  // tyre committed its last evaluation (a linear step accepted without evaluating).
+  void report_state(double t, const Eigen::VectorXd& qf, const Eigen::VectorXd& vf) {
+    rim_ = rim_state(t, qf, vf);
+  }
   const TyreOutput& last_output() const { return out_; }
   void set_step(long step, double dt_s) {
     step_ = step;

@@ -122,7 +122,11 @@ void Simulation::step() {
   ctx.t_s = static_cast<double>(next) * dt;
   ctx.dt_s = dt;
   ctx.step = next;
+  // The tyre commits the state it evaluated last (no new evaluation); after a linear
+  // step (NewtonOptions) the accepted state differs from it within the linear-step
+  // bound, and the rim state reported from here on is the accepted one.
   tyre_->commit(rig_->last_rim(), *ground_, ctx);
+  if (report_.linear_accept) rig_->report_state(ctx.t_s, newmark_->q(), newmark_->v());
   times_.commit_s += seconds_since(t0);
 
   step_ = next;

@@ -81,7 +81,9 @@ bool NewmarkIntegrator::linear_step_converged() const {
     const double dQi = (M_.row(i) - J_.row(i)).dot(da_);
     const double Ma = std::abs(R_[i] + Q_try_[i]);
     const double s = std::max({scale_[i], Ma, std::abs(Q_try_[i])});
-    if (!(std::abs(dQi) <= newton_.residual_abs_tol + newton_.residual_rel_tol * s)) return false;
+    const double bound = newton_.residual_abs_tol + newton_.residual_rel_tol * s;
+    if (!(std::abs(dQi) <= newton_.linear_step_factor * bound)) return false;
+    if (!(std::abs(R_[i]) <= 100.0 * bound)) return false;
   }
   return true;
 }
@@ -171,9 +173,9 @@ NewmarkStepReport NewmarkIntegrator::step(NewmarkProblem& problem, double dt) {
       break;
     }
     if (fresh && last_is_iterate && linear_step_converged()) {
-      // The correction from a matrix formed at this iterate changes the force by less
-      // than the residual tolerance: take it without evaluating there (the problem's
-      // last evaluation stands for the accepted state, within that tolerance).
+      // The correction from a matrix formed at this iterate changes the force by little
+      // (linear_step_converged): take it without evaluating there (the problem's last
+      // evaluation stands for the accepted state).
       a_try_ += da_;
       q_try_ = q_pred_ + (params_.beta * dt * dt) * a_try_;
       v_try_ = v_pred_ + (params_.gamma * dt) * a_try_;

@@ -48,8 +48,9 @@ class NewmarkProblem {
   virtual ~NewmarkProblem() = default;
   // Writes Q(t, q, v). Called one or more times per step with trial states. When a
   // step is accepted, the last call was at the accepted state or, on a linear step
-  // (NewtonOptions), at a state whose force is within the residual tolerance of it: a
-  // problem with history commits what it evaluated last, without evaluating again.
+  // (NewtonOptions), at a state whose force is within linear_step_factor times the
+  // residual bound of it: a problem with history commits what it evaluated last,
+  // without evaluating again.
   virtual void force(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
                      Eigen::VectorXd& Q) = 0;
   // dQ/dq and dQ/dv (n x n) at the state of the last force() call. Returns false when
@@ -70,10 +71,12 @@ class NewmarkProblem {
 //  - residual: |R_i| <= abs_tol + rel_tol * max(s_i, |(M a)_i|, |Q_i|) for every i, with
 //    s the problem's force_scale() (the rig: the wheel load, times the loaded radius for
 //    the spin); the iterate is accepted as it is;
-//  - linear step: with a matrix J formed at a, the correction da = -J^-1 R changes the
-//    force by |((M - J) da)_i| within the same tolerance; a + da is accepted without
-//    evaluating there (its residual is second order in da, and the evaluation at a
-//    stands for it within the tolerance);
+//  - linear step: |R_i| within 100 times that bound and, with a matrix J formed at a, the
+//    correction da = -J^-1 R changes the force by |((M - J) da)_i| within
+//    linear_step_factor times it (both: a kink between a and a + da, e.g. contact
+//    onset, is not in J and must not be stepped over unseen); a + da is
+//    accepted without evaluating there (its residual is second order in da, and the
+//    evaluation at a stands for it);
 //  - increment: the correction moves every q_i by at most increment_rel_tol (1 + |q_i|)
 //    (round-off: nothing more to gain); the iterate is accepted as it is.
 // The matrix is formed once per step, at the first iterate that fails the residual test,
@@ -82,9 +85,13 @@ class NewmarkProblem {
 // residual.
 struct NewtonOptions {
   int max_iterations = 30;
-  double residual_rel_tol = 1e-6;
+  double residual_rel_tol = 1e-10;
   double residual_abs_tol = 1e-9;  // (N or N m)
   double increment_rel_tol = 1e-13;
+  // The linear step's force change may be this many times the residual bound: the
+  // accepted state's own residual is second order; only the force the last evaluation
+  // reports for it (and commits) is off by that change.
+  double linear_step_factor = 10.0;
   // Reuse the matrix within a step (above); false: a new matrix at every iteration.
   bool reuse_jacobian = true;
   // Relative size of the finite-difference perturbation of q (and v).

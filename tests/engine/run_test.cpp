@@ -243,26 +243,45 @@ TEST(Run, BeamTyreStageTimesAreInRunJson) {
 // A run on deformable soil names the soil, its preset (or "custom" when a soil
 // parameter differs from the preset's) and its cell size, not just the undisturbed
 // surface, in the summary's first line and in run.json's "ground".
-// The thesis pull (examples/pull.toml, 0.2 s): at most 1.5 tyre evaluations per step
-// (the Newton loop accepts a step on its linear step without evaluating there, and
-// commit() does not evaluate again), and the Jacobian is computed only when Newton forms
-// a matrix: at most once per step and fewer times than the tyre is evaluated.
-TEST(Run, ThesisPullTakesAtMostOneAndAHalfEvaluationsPerStep) {
+// The thesis pull (examples/pull.toml, 0.2 s). Defaults: the Jacobian is computed only
+// when Newton forms a matrix (at most once per step, so fewer times than the tyre is
+// evaluated) and one correction per step suffices (at most two evaluations: predictor
+// and corrected state; commit() evaluates nothing). With newton_rel_tol = 1e-6 most
+// steps end on the linear step: at most 1.5 evaluations per step.
+struct PullCounts {
+  double evaluations_per_step = 0.0, jacobians_per_step = 0.0;
+  long failures = 0;
+};
+PullCounts pull_counts(const std::string& rel_tol) {
   const fs::path file = fs::path(bt::test::source_dir()) / "examples" / "pull.toml";
   ScenarioDocument doc = ScenarioDocument::from_file(file.string());
   doc.apply_override("scenario.duration_s=0.2");
+  if (!rel_tol.empty()) doc.apply_override("integrator.newton_rel_tol=" + rel_tol);
   Simulation sim(doc);
-  const long evals0 = sim.counters().tyre_evaluations;  // settling / initial acceleration
+  const long evals0 = sim.counters().tyre_evaluations;  // the initial acceleration
+  const long jac0 = sim.counters().tyre_jacobians;
   while (!sim.done()) sim.step();
   const SimulationCounters c = sim.counters();
-  const long steps = sim.step_index();
-  ASSERT_EQ(steps, 200);
-  EXPECT_EQ(c.newton_failures, 0);
-  const double evals_per_step = static_cast<double>(c.tyre_evaluations - evals0) / steps;
-  EXPECT_LE(evals_per_step, 1.5);
-  EXPECT_GT(c.tyre_jacobians, 0);
-  EXPECT_LE(c.tyre_jacobians, steps);
-  EXPECT_LT(c.tyre_jacobians, c.tyre_evaluations - evals0);
+  const auto steps = static_cast<double>(sim.step_index());
+  EXPECT_EQ(sim.step_index(), 200);
+  PullCounts p;
+  p.evaluations_per_step = static_cast<double>(c.tyre_evaluations - evals0) / steps;
+  p.jacobians_per_step = static_cast<double>(c.tyre_jacobians - jac0) / steps;
+  p.failures = c.newton_failures;
+  return p;
+}
+
+TEST(Run, ThesisPullEvaluatesTheJacobianOnlyWhenNewtonFormsAMatrix) {
+  const PullCounts d = pull_counts("");
+  EXPECT_EQ(d.failures, 0);
+  EXPECT_LE(d.evaluations_per_step, 2.0);
+  EXPECT_GT(d.jacobians_per_step, 0.0);
+  EXPECT_LE(d.jacobians_per_step, 1.0);
+  EXPECT_LT(d.jacobians_per_step, d.evaluations_per_step);
+  const PullCounts loose = pull_counts("1e-6");
+  EXPECT_EQ(loose.failures, 0);
+  EXPECT_LE(loose.evaluations_per_step, 1.5);
+  EXPECT_LE(loose.jacobians_per_step, 1.0);
 }
 
 TEST(Run, SoilRunSaysSoilWithPresetAndCellSize) {

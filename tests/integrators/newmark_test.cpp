@@ -159,7 +159,11 @@ Eigen::Vector2d duffing_end(double h, int* max_iter) {
   for (int n = 0; n < steps; ++n) {
     const NewmarkStepReport r = nm.step(d, h);
     EXPECT_TRUE(r.converged);
-    EXPECT_TRUE(r.used_fd);
+    // A matrix is formed only when the predictor fails the residual test.
+    if (r.jacobians > 0) {
+      EXPECT_TRUE(r.used_fd);
+    }
+    EXPECT_LE(r.jacobians, 1);
     *max_iter = std::max(*max_iter, r.iterations);
   }
   return nm.q();
