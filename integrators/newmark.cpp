@@ -44,6 +44,7 @@ void NewmarkIntegrator::initialize(NewmarkProblem& problem, double t0, const Eig
   q_ = q0;
   v_ = v0;
   have_prev_ = false;
+  old_matrix_dt_ = 0.0;
   problem.force(t_, q_, v_, Q_);
   if (M_.rows() > 0) {
     lu_.compute(M_);
@@ -65,11 +66,14 @@ double NewmarkIntegrator::residual(NewmarkProblem& problem, double t, double dt,
 
 bool NewmarkIntegrator::residual_converged(NewmarkProblem& problem) {
   problem.force_scale(scale_);
+  // The largest force in the balance, |M a|_inf and |Q|_inf (M a = R + Q), is a floor
+  // of every coordinate's scale.
+  const double floor =
+      std::max((R_ + Q_try_).lpNorm<Eigen::Infinity>(), Q_try_.lpNorm<Eigen::Infinity>());
   for (Eigen::Index i = 0; i < R_.size(); ++i) {
-    // M a = R + Q: no temporary vector.
-    const double Ma = std::abs(R_[i] + Q_try_[i]);
-    const double s = std::max({scale_[i], Ma, std::abs(Q_try_[i])});
-    if (!(std::abs(R_[i]) <= newton_.residual_abs_tol + newton_.residual_rel_tol * s)) return false;
+    scale_[i] = std::max(scale_[i], floor);
+    if (!(std::abs(R_[i]) <= newton_.residual_abs_tol + newton_.residual_rel_tol * scale_[i]))
+      return false;
   }
   return true;
 }
@@ -79,21 +83,20 @@ bool NewmarkIntegrator::linear_step_converged() const {
   // residual there is second order in da. scale_ is the last residual test's.
   for (Eigen::Index i = 0; i < da_.size(); ++i) {
     const double dQi = (M_.row(i) - J_.row(i)).dot(da_);
-    const double Ma = std::abs(R_[i] + Q_try_[i]);
-    const double s = std::max({scale_[i], Ma, std::abs(Q_try_[i])});
-    const double bound = newton_.residual_abs_tol + newton_.residual_rel_tol * s;
+    const double bound = newton_.residual_abs_tol + newton_.residual_rel_tol * scale_[i];
     if (!(std::abs(dQi) <= newton_.linear_step_factor * bound)) return false;
     if (!(std::abs(R_[i]) <= 100.0 * bound)) return false;
   }
   return true;
 }
 
-bool NewmarkIntegrator::increment_converged(double dt) const {
+bool NewmarkIntegrator::increment_converged(double dt, double factor) const {
   // A change da of the acceleration moves q by beta dt^2 da (v by gamma dt da, which
   // over the step moves q by about gamma dt^2 da).
   const double lever = std::max(params_.beta, params_.gamma) * dt * dt;
   for (Eigen::Index i = 0; i < da_.size(); ++i) {
-    if (!(lever * std::abs(da_[i]) <= newton_.increment_rel_tol * (1.0 + std::abs(q_try_[i]))))
+    if (!(lever * std::abs(da_[i]) <=
+          factor * newton_.increment_rel_tol * (1.0 + std::abs(q_try_[i]))))
       return false;
   }
   return true;
@@ -160,8 +163,19 @@ NewmarkStepReport NewmarkIntegrator::step(NewmarkProblem& problem, double dt) {
       break;
     }
     if (rep.iterations >= newton_.max_iterations) break;
+    if (!have_matrix && old_matrix_dt_ == dt) {
+      // Before paying for a new matrix: a correction at round-off level by the last
+      // step's matrix (within half the test, for its staleness) ends the step as it is.
+      da_ = lu_.solve(R_);
+      da_ = -da_;
+      if (da_.allFinite() && increment_converged(dt, 0.5)) {
+        rep.converged = true;
+        break;
+      }
+    }
     if (!have_matrix) {
       form_matrix(problem, t_new, dt, rep);
+      old_matrix_dt_ = dt;
       have_matrix = fresh = true;
       last_is_iterate = !rep.used_fd;
     }

@@ -68,9 +68,9 @@ class NewmarkProblem {
 };
 
 // Convergence of a step, tested on the last evaluated iterate a with R = M a - Q:
-//  - residual: |R_i| <= abs_tol + rel_tol * max(s_i, |(M a)_i|, |Q_i|) for every i, with
-//    s the problem's force_scale() (the rig: the wheel load, times the loaded radius for
-//    the spin); the iterate is accepted as it is;
+//  - residual: |R_i| <= abs_tol + rel_tol * max(s_i, |M a|_inf, |Q|_inf) for every i,
+//    with s the problem's force_scale() (the rig: the wheel load, times the loaded radius
+//    for the spin); the iterate is accepted as it is;
 //  - linear step: |R_i| within 100 times that bound and, with a matrix J formed at a, the
 //    correction da = -J^-1 R changes the force by |((M - J) da)_i| within
 //    linear_step_factor times it (both: a kink between a and a + da, e.g. contact
@@ -138,7 +138,7 @@ class NewmarkIntegrator {
   void form_matrix(NewmarkProblem& problem, double t, double dt, NewmarkStepReport& rep);
   void fd_jacobian(NewmarkProblem& problem, double t, double dt, NewmarkStepReport& rep);
   bool residual_converged(NewmarkProblem& problem);
-  bool increment_converged(double dt) const;
+  bool increment_converged(double dt, double factor = 1.0) const;
   bool linear_step_converged() const;
 
   Eigen::MatrixXd M_;
@@ -146,7 +146,8 @@ class NewmarkIntegrator {
   NewtonOptions newton_;
   double t_ = 0.0;
   Eigen::VectorXd q_, v_, a_, Q_;
-  Eigen::VectorXd a_prev_;  // acceleration of the step before (predictor)
+  Eigen::VectorXd a_prev_;      // acceleration of the step before (predictor)
+  double old_matrix_dt_ = 0.0;  // dt of the matrix lu_ holds from an earlier step (0: none)
   bool have_prev_ = false;
   // Scratch (sized once).
   Eigen::VectorXd q_pred_, v_pred_, a_try_, q_try_, v_try_, R_, Q_try_, da_, R_fd_, Q_fd_, q_fd_,
