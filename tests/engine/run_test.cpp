@@ -243,6 +243,47 @@ TEST(Run, BeamTyreStageTimesAreInRunJson) {
 // A run on deformable soil names the soil, its preset (or "custom" when a soil
 // parameter differs from the preset's) and its cell size, not just the undisturbed
 // surface, in the summary's first line and in run.json's "ground".
+// The thesis pull (examples/pull.toml, 0.2 s). Defaults: the Jacobian is computed only
+// when Newton forms a matrix (at most once per step, so fewer times than the tyre is
+// evaluated) and one correction per step suffices (at most two evaluations: predictor
+// and corrected state; commit() evaluates nothing). With newton_rel_tol = 1e-6 most
+// steps end on the linear step: at most 1.5 evaluations per step.
+struct PullCounts {
+  double evaluations_per_step = 0.0, jacobians_per_step = 0.0;
+  long failures = 0;
+};
+PullCounts pull_counts(const std::string& rel_tol) {
+  const fs::path file = fs::path(bt::test::source_dir()) / "examples" / "pull.toml";
+  ScenarioDocument doc = ScenarioDocument::from_file(file.string());
+  doc.apply_override("scenario.duration_s=0.2");
+  if (!rel_tol.empty()) doc.apply_override("integrator.newton_rel_tol=" + rel_tol);
+  Simulation sim(doc);
+  const long evals0 = sim.counters().tyre_evaluations;  // the initial acceleration
+  const long jac0 = sim.counters().tyre_jacobians;
+  while (!sim.done()) sim.step();
+  const SimulationCounters c = sim.counters();
+  const auto steps = static_cast<double>(sim.step_index());
+  EXPECT_EQ(sim.step_index(), 200);
+  PullCounts p;
+  p.evaluations_per_step = static_cast<double>(c.tyre_evaluations - evals0) / steps;
+  p.jacobians_per_step = static_cast<double>(c.tyre_jacobians - jac0) / steps;
+  p.failures = c.newton_failures;
+  return p;
+}
+
+TEST(Run, ThesisPullEvaluatesTheJacobianOnlyWhenNewtonFormsAMatrix) {
+  const PullCounts d = pull_counts("");
+  EXPECT_EQ(d.failures, 0);
+  EXPECT_LE(d.evaluations_per_step, 2.0);
+  EXPECT_GT(d.jacobians_per_step, 0.0);
+  EXPECT_LE(d.jacobians_per_step, 1.0);
+  EXPECT_LT(d.jacobians_per_step, d.evaluations_per_step);
+  const PullCounts loose = pull_counts("1e-6");
+  EXPECT_EQ(loose.failures, 0);
+  EXPECT_LE(loose.evaluations_per_step, 1.5);
+  EXPECT_LE(loose.jacobians_per_step, 1.0);
+}
+
 TEST(Run, SoilRunSaysSoilWithPresetAndCellSize) {
   const std::string base = R"(
 [scenario]
