@@ -5,7 +5,7 @@ add_library(bt_beamtire STATIC
   beam_params.cpp
   lateral_modes.cpp
   tread_net.cpp
-  tread_net_parallel.cpp
+  tread_net_team.cpp
   tread_net_coloured.cpp
   parallel.cpp
   beam_tyre.cpp

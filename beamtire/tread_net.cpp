@@ -431,41 +431,46 @@ double TreadNet::sweep_lexicographic(const DirectionStiffness& s, const ColumnWi
   return change;
 }
 
-void TreadNet::reactions(const DirectionStiffness& s, const ColumnWindow& w, const NodeSpec& spec,
-                         const double* u, double* f) const {
+void TreadNet::reactions_share(const parallel::Team& t, const DirectionStiffness& s,
+                               const ColumnWindow& w, const NodeSpec& spec, const double* u,
+                               double* f) const {
   const bool ring = w.full_ring();
-  // Per column independent (reads u, writes the column's f): the window's columns in
-  // blocks over a team on large nets; on soil serially (the soil's law is called).
   const long n = w.columns();
-  const bool par = spec.reaction == nullptr &&
-                   parallel::use_team(size() >= parallel_min_elements_, n / kColumnBlock);
-  parallel::team(par, parallel::Region::net_solve, [&](const parallel::Team& t) {
-    const long q1 = t.hi(n);
-    long q = t.lo(n), before = 0;  // columns of the intervals before k
-    for (int k = 0; k < w.intervals() && q < q1; before += w.length(k), ++k) {
-      const int len = w.length(k);
-      for (; q < q1 && q - before < len; ++q) {
-        const int m = static_cast<int>(q - before);
-        const int i = w.wrap(w.start(k) + m);
-        const double* up = (m > 0 || ring) ? u + w.wrap(i - 1) * nl_ : nullptr;
-        const double* un = (m < len - 1 || ring) ? u + w.wrap(i + 1) * nl_ : nullptr;
-        const int base = i * nl_;
-        for (int j = 0; j < nl_; ++j) {
-          const NodeType tp = spec.type[base + j];
-          if (tp == NodeType::soil) {
-            double dg = 0.0;
-            f[base + j] = -spec.reaction->reaction(base + j, u[base + j], dg);
-            continue;
-          }
-          const bool held =
-              tp == NodeType::fixed || (tp == NodeType::obstacle && spec.active[base + j]);
-          f[base + j] =
-              held ? apply_row(s, u + base, up, un, j) - (spec.rhs ? spec.rhs[base + j] : 0.0)
-                   : 0.0;
+  const long q1 = t.hi(n);
+  long q = t.lo(n), before = 0;  // columns of the intervals before k
+  for (int k = 0; k < w.intervals() && q < q1; before += w.length(k), ++k) {
+    const int len = w.length(k);
+    for (; q < q1 && q - before < len; ++q) {
+      const int m = static_cast<int>(q - before);
+      const int i = w.wrap(w.start(k) + m);
+      const double* up = (m > 0 || ring) ? u + w.wrap(i - 1) * nl_ : nullptr;
+      const double* un = (m < len - 1 || ring) ? u + w.wrap(i + 1) * nl_ : nullptr;
+      const int base = i * nl_;
+      for (int j = 0; j < nl_; ++j) {
+        const NodeType tp = spec.type[base + j];
+        if (tp == NodeType::soil) {
+          double dg = 0.0;
+          f[base + j] = -spec.reaction->reaction(base + j, u[base + j], dg);
+          continue;
         }
+        const bool held =
+            tp == NodeType::fixed || (tp == NodeType::obstacle && spec.active[base + j]);
+        f[base + j] =
+            held ? apply_row(s, u + base, up, un, j) - (spec.rhs ? spec.rhs[base + j] : 0.0)
+                 : 0.0;
       }
     }
-  });
+  }
+}
+
+void TreadNet::reactions(const DirectionStiffness& s, const ColumnWindow& w, const NodeSpec& spec,
+                         const double* u, double* f) const {
+  // Per column independent (reads u, writes the column's f): the window's columns in
+  // blocks over a team on large nets; on soil serially (the soil's law is called).
+  const bool par = spec.reaction == nullptr &&
+                   parallel::use_team(size() >= parallel_min_elements_, w.columns() / kColumnBlock);
+  parallel::team(par, parallel::Region::net_solve,
+                 [&](const parallel::Team& t) { reactions_share(t, s, w, spec, u, f); });
 }
 
 SolveStats TreadNet::solve(const DirectionStiffness& s, const ColumnWindow& w, const NodeSpec& spec,
@@ -490,6 +495,9 @@ SolveStats TreadNet::solve(const DirectionStiffness& s, const ColumnWindow& w, c
         u[base + j] = spec.value[base + j];
     }
   });
+  // Large coloured nets: the whole solve in one team (one fork per solve, not per sweep).
+  if (coloured && parallel::use_team(size() >= parallel_min_elements_, w.columns() / kColumnBlock))
+    return solve_in_team(s, w, spec, u, f, tol_m, max_sweeps, omega);
   for (int sweep = 1; sweep <= max_sweeps; ++sweep) {
     bool changed = false;
     const bool forward = sweep % 2 == 1;

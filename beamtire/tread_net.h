@@ -36,6 +36,7 @@
 
 #include "beamtire/beam_params.h"
 #include "beamtire/lateral_modes.h"
+#include "beamtire/parallel.h"
 
 namespace bt::beamtire {
 
@@ -143,10 +144,16 @@ class TreadNet {
   // joins the active set.
   double strip_back(int i, double* a, double* vcol, const NodeSpec& spec, double* u,
                     bool& changed) const;
-  // The parallel form of solve_free_run (tread_net_parallel.cpp), same arguments.
+  // The parallel form of solve_free_run (tread_net_team.cpp), same arguments.
   double solve_free_run_parallel(const DirectionStiffness& s, int i0, int L, const double* left,
                                  const double* right, const NodeSpec& spec, double* u,
                                  bool& changed);
+  // This thread's share of a free run's solve inside a team (every thread calls it; barriers
+  // between the column, mode and column phases and at the end). vcol: N_l scratch of
+  // this thread. Returns this thread's largest |Δu|.
+  double run_share(const parallel::Team& t, const DirectionStiffness& s, int i0, int L,
+                   const double* left, const double* right, const NodeSpec& spec, double* u,
+                   double* vcol, bool& changed);
   std::vector<double> strip_c_;      // N: Thomas factors per mode of a parallel run
   std::vector<double> col_scratch_;  // threads x N_l: one column per thread
   long parallel_min_elements_ = 1L << 62;
@@ -179,6 +186,15 @@ class TreadNet {
   // Reactions f at the fixed, active obstacle and soil nodes of the window (0 elsewhere).
   void reactions(const DirectionStiffness& s, const ColumnWindow& w, const NodeSpec& spec,
                  const double* u, double* f) const;
+  // This thread's share of reactions (columns split over the team).
+  void reactions_share(const parallel::Team& t, const DirectionStiffness& s, const ColumnWindow& w,
+                       const NodeSpec& spec, const double* u, double* f) const;
+  // The coloured solve of a large net in one team (tread_net_team.cpp): every sweep's
+  // colours and free runs and the reactions, separated by barriers, the sweep's plan and
+  // convergence test on the leader. The same arithmetic as the sweeps one by one.
+  SolveStats solve_in_team(const DirectionStiffness& s, const ColumnWindow& w,
+                           const NodeSpec& spec, double* u, double* f, double tol_m,
+                           int max_sweeps, double omega);
   static constexpr long kColumnBlock = 16;  // columns per block of the parallel loops
   // One sweep in window order (forward or backward); returns the largest |Δu|.
   double sweep_lexicographic(const DirectionStiffness& s, const ColumnWindow& w,
@@ -191,6 +207,18 @@ class TreadNet {
   // in reverse); returns the largest |Δu|.
   double relax_colours(const DirectionStiffness& s, const ColumnWindow& w, const NodeSpec& spec,
                        double* u, double omega, bool forward, bool& changed);
+  // This thread's share of the three colours (a barrier after each); returns its largest |Δu|.
+  double colours_share(const parallel::Team& t, const DirectionStiffness& s, const ColumnWindow& w,
+                       const NodeSpec& spec, double* u, double omega, bool forward,
+                       ColumnScratch& sc, bool& moved);
+  // This thread's share of the coloured sweep's free runs, in sweep order: runs of at least
+  // parallel_min_elements by the whole team, smaller ones by the leader (barrier at the end).
+  double runs_share(const parallel::Team& t, const DirectionStiffness& s, const ColumnWindow& w,
+                    const NodeSpec& spec, double* u, bool forward, double* vcol, bool& moved);
+  // colour_ and runs_ of one coloured sweep from the node conditions at its start.
+  void plan_coloured(const ColumnWindow& w, const NodeSpec& spec);
+  // Scratch for a team of `threads` (column scratch, Thomas factors, per-thread results).
+  void reserve_team(int threads);
 
   int nc_, nl_;
   LateralModes modes_;                         // the open chain's lateral eigenbasis

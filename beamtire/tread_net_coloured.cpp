@@ -24,6 +24,39 @@ bool TreadNet::interval_uses_runs(const ColumnWindow& w, int k, const NodeSpec& 
   return false;
 }
 
+double TreadNet::colours_share(const parallel::Team& t, const DirectionStiffness& s,
+                              const ColumnWindow& w, const NodeSpec& spec, double* u,
+                              double omega, bool forward, ColumnScratch& sc, bool& moved) {
+  const bool ring = w.full_ring();
+  double change = 0.0;
+  for (int cc = 0; cc < 3; ++cc) {
+    const std::vector<std::pair<int, int>>& cols = colour_[forward ? cc : 2 - cc];
+    const long nc = static_cast<long>(cols.size());
+    for (long q = t.lo(nc); q < t.hi(nc); ++q) {
+      const auto [k, m] = cols[static_cast<std::size_t>(q)];
+      const int len = w.length(k);
+      const int i = w.wrap(w.start(k) + m);
+      const double* up = (m > 0 || ring) ? u + w.wrap(i - 1) * nl_ : nullptr;
+      const double* un = (m < len - 1 || ring) ? u + w.wrap(i + 1) * nl_ : nullptr;
+      change = std::max(change, relax_column(s, i, up, un, spec, u, omega, moved, sc));
+    }
+    t.barrier();  // a colour reads the last
+  }
+  return change;
+}
+
+void TreadNet::reserve_team(int threads) {
+  if (team_col_.size() < static_cast<std::size_t>(threads)) {
+    team_col_.resize(static_cast<std::size_t>(threads));
+    for (ColumnScratch& sc : team_col_) sc.resize(static_cast<std::size_t>(nl_));
+  }
+  if (col_scratch_.size() < static_cast<std::size_t>(threads) * nl_)
+    col_scratch_.resize(static_cast<std::size_t>(threads) * nl_);
+  if (strip_c_.size() < strip_.size()) strip_c_.resize(strip_.size());
+  team_change_.assign(static_cast<std::size_t>(threads), 0.0);
+  team_changed_.assign(static_cast<std::size_t>(threads), 0);
+}
+
 double TreadNet::relax_colours(const DirectionStiffness& s, const ColumnWindow& w,
                                const NodeSpec& spec, double* u, double omega, bool forward,
                                bool& changed) {
@@ -31,31 +64,12 @@ double TreadNet::relax_colours(const DirectionStiffness& s, const ColumnWindow& 
   for (const auto& c : colour_) n += static_cast<long>(c.size());
   const bool par = parallel::use_team(size() >= parallel_min_elements_, n / kColumnBlock);
   const int threads = par ? omp_get_max_threads() : 1;
-  if (team_col_.size() < static_cast<std::size_t>(threads)) {
-    team_col_.resize(static_cast<std::size_t>(threads));
-    for (ColumnScratch& sc : team_col_) sc.resize(static_cast<std::size_t>(nl_));
-  }
-  team_change_.assign(static_cast<std::size_t>(threads), 0.0);
-  team_changed_.assign(static_cast<std::size_t>(threads), 0);
-  const bool ring = w.full_ring();
-  // One team for the three colours, a barrier between them (a colour reads the last).
+  reserve_team(threads);
+  // One team for the three colours, a barrier between them.
   parallel::team(par, parallel::Region::net_solve, [&](const parallel::Team& t) {
     ColumnScratch& sc = par ? team_col_[static_cast<std::size_t>(t.id)] : col_;
-    double change = 0.0;
     bool moved = false;
-    for (int cc = 0; cc < 3; ++cc) {
-      const std::vector<std::pair<int, int>>& cols = colour_[forward ? cc : 2 - cc];
-      const long nc = static_cast<long>(cols.size());
-      for (long q = t.lo(nc); q < t.hi(nc); ++q) {
-        const auto [k, m] = cols[static_cast<std::size_t>(q)];
-        const int len = w.length(k);
-        const int i = w.wrap(w.start(k) + m);
-        const double* up = (m > 0 || ring) ? u + w.wrap(i - 1) * nl_ : nullptr;
-        const double* un = (m < len - 1 || ring) ? u + w.wrap(i + 1) * nl_ : nullptr;
-        change = std::max(change, relax_column(s, i, up, un, spec, u, omega, moved, sc));
-      }
-      t.barrier();
-    }
+    const double change = colours_share(t, s, w, spec, u, omega, forward, sc, moved);
     team_change_[static_cast<std::size_t>(t.id)] = change;
     team_changed_[static_cast<std::size_t>(t.id)] = moved;
   });
@@ -68,13 +82,10 @@ double TreadNet::relax_colours(const DirectionStiffness& s, const ColumnWindow& 
   return change;
 }
 
-double TreadNet::sweep_coloured(const DirectionStiffness& s, const ColumnWindow& w,
-                                const NodeSpec& spec, double* u, double omega, bool forward,
-                                bool& changed) {
+void TreadNet::plan_coloured(const ColumnWindow& w, const NodeSpec& spec) {
   const bool ring = w.full_ring();
   for (auto& c : colour_) c.clear();
   runs_.clear();
-  // The steps of this sweep, from the node conditions at its start.
   for (int k = 0; k < w.intervals(); ++k) {
     const int len = w.length(k);
     const bool use_runs = interval_uses_runs(w, k, spec);
@@ -91,6 +102,14 @@ double TreadNet::sweep_coloured(const DirectionStiffness& s, const ColumnWindow&
       ++m;
     }
   }
+}
+
+double TreadNet::sweep_coloured(const DirectionStiffness& s, const ColumnWindow& w,
+                                const NodeSpec& spec, double* u, double omega, bool forward,
+                                bool& changed) {
+  const bool ring = w.full_ring();
+  // The steps of this sweep, from the node conditions at its start.
+  plan_coloured(w, spec);
   auto runs = [&] {
     double change = 0.0;
     const long n = static_cast<long>(runs_.size());

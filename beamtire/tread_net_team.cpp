@@ -1,0 +1,149 @@
+// The coloured solve of a large net in a single team (see TreadNet::solve_in_team): forking
+// a team costs a futex wake-up per sleeping thread, so one fork per solve instead of one per
+// sweep, per large free run and for the reactions. Each step does the operations of its
+// serial form on the same blocks, so the result does not depend on the thread count.
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "beamtire/parallel.h"
+#include "beamtire/tread_net.h"
+
+namespace bt::beamtire {
+
+double TreadNet::run_share(const parallel::Team& t, const DirectionStiffness& s, int i0, int L,
+                           const double* left, const double* right, const NodeSpec& spec,
+                           double* u, double* vcol, bool& changed) {
+  const int nl = nl_;
+  const int nc = nc_;
+  double* const strip = strip_.data();
+  double* const strip_c = strip_c_.data();
+  auto col = [&](int k) { return ((i0 + k) % nc + nc) % nc; };
+  // Mode amplitudes of the right-hand side, column by column.
+  for (long k = t.lo(L); k < t.hi(L); ++k)
+    strip_rhs(s, static_cast<int>(k), L, col(static_cast<int>(k)), left, right, spec, vcol,
+              strip + static_cast<std::size_t>(k) * nl);
+  t.barrier();
+  // One tridiagonal system along the run per mode; the elimination factors go to
+  // strip_c_, the eliminated right-hand side overwrites the amplitudes in place.
+  for (long m = t.lo(nl); m < t.hi(nl); ++m) {
+    const double d = s.k_0 + s.k_l * modes_.eigenvalue(static_cast<int>(m)) + 2.0 * s.k_c;
+    const double off = -s.k_c;
+    double cprev = 0.0, dprev = 0.0;
+    for (int k = 0; k < L; ++k) {
+      const std::size_t km = static_cast<std::size_t>(k) * nl + static_cast<std::size_t>(m);
+      const double r = strip[km];
+      const double a = k == 0 ? 0.0 : off;
+      const double piv = d - a * cprev;
+      cprev = (k == L - 1 ? 0.0 : off) / piv;
+      dprev = (r - a * dprev) / piv;
+      strip_c[km] = cprev;
+      strip[km] = dprev;
+    }
+    double x = strip[static_cast<std::size_t>(L - 1) * nl + static_cast<std::size_t>(m)];
+    for (int k = L - 2; k >= 0; --k) {
+      const std::size_t km = static_cast<std::size_t>(k) * nl + static_cast<std::size_t>(m);
+      x = strip[km] - strip_c[km] * x;
+      strip[km] = x;
+    }
+  }
+  t.barrier();
+  // Back to the elements (the same row-by-row accumulation as solve_free_run).
+  double change = 0.0;
+  for (long k = t.lo(L); k < t.hi(L); ++k)
+    change = std::max(change, strip_back(col(static_cast<int>(k)),
+                                         strip + static_cast<std::size_t>(k) * nl, vcol, spec, u,
+                                         changed));
+  t.barrier();  // the next run reuses the strip
+  return change;
+}
+
+double TreadNet::solve_free_run_parallel(const DirectionStiffness& s, int i0, int L,
+                                         const double* left, const double* right,
+                                         const NodeSpec& spec, double* u, bool& changed) {
+  const int threads = omp_get_max_threads();
+  reserve_team(threads);
+  parallel::team(true, parallel::Region::net_solve, [&](const parallel::Team& t) {
+    double* const vcol = col_scratch_.data() + static_cast<std::size_t>(t.id) * nl_;
+    bool moved = false;
+    team_change_[static_cast<std::size_t>(t.id)] =
+        run_share(t, s, i0, L, left, right, spec, u, vcol, moved);
+    team_changed_[static_cast<std::size_t>(t.id)] = moved;
+  });
+  double change = 0.0;  // max and or: exact in any order
+  for (int k = 0; k < threads; ++k) {
+    change = std::max(change, team_change_[static_cast<std::size_t>(k)]);
+    if (team_changed_[static_cast<std::size_t>(k)]) changed = true;
+  }
+  return change;
+}
+
+double TreadNet::runs_share(const parallel::Team& t, const DirectionStiffness& s,
+                            const ColumnWindow& w, const NodeSpec& spec, double* u, bool forward,
+                            double* vcol, bool& moved) {
+  const bool ring = w.full_ring();
+  double change = 0.0;
+  const long n = static_cast<long>(runs_.size());
+  for (long q = 0; q < n; ++q) {
+    const FreeRun& r = runs_[static_cast<std::size_t>(forward ? q : n - 1 - q)];
+    const int len = w.length(r.k);
+    const int L = r.m1 - r.m0 + 1;
+    const int i0 = w.wrap(w.start(r.k) + r.m0), i1 = w.wrap(w.start(r.k) + r.m1);
+    const double* left = (r.m0 > 0 || ring) ? u + w.wrap(i0 - 1) * nl_ : nullptr;
+    const double* right = (r.m1 < len - 1 || ring) ? u + w.wrap(i1 + 1) * nl_ : nullptr;
+    if (static_cast<long>(L) * nl_ >= parallel_min_elements_) {
+      t.barrier();  // the leader's small runs are done with the strip
+      change = std::max(change, run_share(t, s, i0, L, left, right, spec, u, vcol, moved));
+    } else if (t.leader()) {
+      // Inside the team solve_free_run takes its serial form.
+      change = std::max(change, solve_free_run(s, i0, L, left, right, spec, u, moved));
+    }
+  }
+  t.barrier();  // the colours read the runs' columns
+  return change;
+}
+
+SolveStats TreadNet::solve_in_team(const DirectionStiffness& s, const ColumnWindow& w,
+                                   const NodeSpec& spec, double* u, double* f, double tol_m,
+                                   int max_sweeps, double omega) {
+  SolveStats st;
+  const int threads = omp_get_max_threads();
+  reserve_team(threads);
+  parallel::team(true, parallel::Region::net_solve, [&](const parallel::Team& t) {
+    const std::size_t id = static_cast<std::size_t>(t.id);
+    ColumnScratch& sc = team_col_[id];
+    double* const vcol = col_scratch_.data() + id * static_cast<std::size_t>(nl_);
+    for (int sweep = 1; sweep <= max_sweeps; ++sweep) {
+      const bool forward = sweep % 2 == 1;
+      if (t.leader()) plan_coloured(w, spec);
+      t.barrier();
+      bool moved = false;
+      double change = forward ? 0.0 : runs_share(t, s, w, spec, u, forward, vcol, moved);
+      change = std::max(change, colours_share(t, s, w, spec, u, omega, forward, sc, moved));
+      if (forward) change = std::max(change, runs_share(t, s, w, spec, u, forward, vcol, moved));
+      team_change_[id] = change;
+      team_changed_[id] = moved;
+      t.barrier();
+      // Every thread reduces (max and or: exact) and so takes the same decision; the
+      // per-thread results are rewritten only after the next sweep's plan barrier.
+      double all = 0.0;
+      bool changed = false;
+      for (int k = 0; k < t.size; ++k) {
+        all = std::max(all, team_change_[static_cast<std::size_t>(k)]);
+        if (team_changed_[static_cast<std::size_t>(k)]) changed = true;
+      }
+      const bool done = !std::isfinite(all) || (all <= tol_m && !changed);
+      if (t.leader()) {
+        st.sweeps = sweep;
+        st.last_change_m = all;
+        st.converged = std::isfinite(all) && all <= tol_m && !changed;
+      }
+      if (done) break;
+    }
+    reactions_share(t, s, w, spec, u, f);
+  });
+  return st;
+}
+
+}  // namespace bt::beamtire
