@@ -456,8 +456,7 @@ void TreadNet::reactions_share(const parallel::Team& t, const DirectionStiffness
         const bool held =
             tp == NodeType::fixed || (tp == NodeType::obstacle && spec.active[base + j]);
         f[base + j] =
-            held ? apply_row(s, u + base, up, un, j) - (spec.rhs ? spec.rhs[base + j] : 0.0)
-                 : 0.0;
+            held ? apply_row(s, u + base, up, un, j) - (spec.rhs ? spec.rhs[base + j] : 0.0) : 0.0;
       }
     }
   }

@@ -192,9 +192,8 @@ class TreadNet {
   // The coloured solve of a large net in one team (tread_net_team.cpp): every sweep's
   // colours and free runs and the reactions, separated by barriers, the sweep's plan and
   // convergence test on the leader. The same arithmetic as the sweeps one by one.
-  SolveStats solve_in_team(const DirectionStiffness& s, const ColumnWindow& w,
-                           const NodeSpec& spec, double* u, double* f, double tol_m,
-                           int max_sweeps, double omega);
+  SolveStats solve_in_team(const DirectionStiffness& s, const ColumnWindow& w, const NodeSpec& spec,
+                           double* u, double* f, double tol_m, int max_sweeps, double omega);
   static constexpr long kColumnBlock = 16;  // columns per block of the parallel loops
   // One sweep in window order (forward or backward); returns the largest |Δu|.
   double sweep_lexicographic(const DirectionStiffness& s, const ColumnWindow& w,

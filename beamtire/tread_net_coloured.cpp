@@ -25,8 +25,8 @@ bool TreadNet::interval_uses_runs(const ColumnWindow& w, int k, const NodeSpec& 
 }
 
 double TreadNet::colours_share(const parallel::Team& t, const DirectionStiffness& s,
-                              const ColumnWindow& w, const NodeSpec& spec, double* u,
-                              double omega, bool forward, ColumnScratch& sc, bool& moved) {
+                               const ColumnWindow& w, const NodeSpec& spec, double* u, double omega,
+                               bool forward, ColumnScratch& sc, bool& moved) {
   const bool ring = w.full_ring();
   double change = 0.0;
   for (int cc = 0; cc < 3; ++cc) {

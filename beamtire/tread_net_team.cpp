@@ -13,8 +13,8 @@
 namespace bt::beamtire {
 
 double TreadNet::run_share(const parallel::Team& t, const DirectionStiffness& s, int i0, int L,
-                           const double* left, const double* right, const NodeSpec& spec,
-                           double* u, double* vcol, bool& changed) {
+                           const double* left, const double* right, const NodeSpec& spec, double* u,
+                           double* vcol, bool& changed) {
   const int nl = nl_;
   const int nc = nc_;
   double* const strip = strip_.data();
@@ -52,9 +52,9 @@ double TreadNet::run_share(const parallel::Team& t, const DirectionStiffness& s,
   // Back to the elements (the same row-by-row accumulation as solve_free_run).
   double change = 0.0;
   for (long k = t.lo(L); k < t.hi(L); ++k)
-    change = std::max(change, strip_back(col(static_cast<int>(k)),
-                                         strip + static_cast<std::size_t>(k) * nl, vcol, spec, u,
-                                         changed));
+    change = std::max(
+        change, strip_back(col(static_cast<int>(k)), strip + static_cast<std::size_t>(k) * nl, vcol,
+                           spec, u, changed));
   t.barrier();  // the next run reuses the strip
   return change;
 }

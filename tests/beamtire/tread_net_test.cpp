@@ -242,6 +242,55 @@ TEST(TreadNet, ColouredSweepSolvesLargeObstacleProblemsThreadIndependently) {
   omp_set_num_threads(1);
 }
 
+// A large coloured net solves in a single team: one parallel region per solve (not one per
+// sweep, per free run and for the reactions), with the free runs split over the team
+// (threshold 0) or by the leader alone (the default threshold), and the same bits as on
+// one thread; the obstacle conditions hold.
+TEST(TreadNet, LargeColouredSolveForksOneTeamPerSolve) {
+  const DirectionStiffness s{400.0, 250.0, 1000.0};
+  const int nc = 1440, nl = 12;
+  ColumnWindow w;
+  w.reset(nc);
+  std::vector<int> seeds{300, 700};
+  w.build(seeds, 120);
+  for (const long min_elements : {0L, 16384L}) {
+    std::vector<Arrays> runs;
+    for (int threads : {1, 2}) {
+      SCOPED_TRACE(std::to_string(min_elements) + ", " + std::to_string(threads) + " threads");
+      omp_set_num_threads(threads);
+      TreadNet net(nc, nl);
+      net.set_parallel_min_elements(min_elements);
+      Arrays a(nc * nl);
+      for (int i = 0; i < nc; ++i)
+        for (int j = 0; j < nl; ++j) {
+          const int e = i * nl + j;
+          a.rhs[e] = 1.0 + 0.1 * j;  // pushes the free runs outward against the held patches
+          if (std::abs(i - 300) > 40 && std::abs(i - 700) > 40) continue;
+          a.type[e] = NodeType::obstacle;
+          a.value[e] = -0.01 * (1.0 + 0.3 * j) + 0.004 * std::cos(1.7 * i);
+        }
+      const long r0 = parallel::regions_entered(parallel::Region::net_solve);
+      const SolveStats st = net.solve(s, w, a.spec(), a.u.data(), a.f.data(), 1e-15, 100000);
+      ASSERT_TRUE(st.converged);
+      EXPECT_GE(st.sweeps, 3);
+      EXPECT_EQ(parallel::regions_entered(parallel::Region::net_solve) - r0, threads == 2 ? 1 : 0);
+      int held = 0;
+      for (int e = 0; e < nc * nl; ++e) {
+        EXPECT_LE(a.f[e], 1e-12);
+        if (a.type[e] != NodeType::obstacle) continue;
+        EXPECT_LE(a.u[e], a.value[e] + 1e-14);
+        EXPECT_NEAR(a.f[e] * (a.value[e] - a.u[e]), 0.0, 1e-12);
+        held += a.active[e];
+      }
+      EXPECT_GT(held, 0);
+      runs.push_back(std::move(a));
+    }
+    EXPECT_TRUE(runs[0].u == runs[1].u);
+    EXPECT_TRUE(runs[0].f == runs[1].f);
+  }
+  omp_set_num_threads(1);
+}
+
 TEST(ColumnWindow, MergesAndWrapsIntervals) {
   ColumnWindow w;
   w.reset(20);
