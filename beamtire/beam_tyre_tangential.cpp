@@ -80,16 +80,22 @@ void BeamTyre::Tangential::solve(Dir dir, const TangentialMode* mode, const doub
   const StageTimes::Clock::time_point t0 = StageTimes::Clock::now();
   const int d = static_cast<int>(dir);
   BeamTyre& t = t_;
-  t.win_.seeds.clear();
-  for (const ContactElement& c : elems_) t.win_.seeds.push_back(c.i);
+  // The per-element loops write distinct elements: in blocks over a team on large nets.
+  const std::size_t n = elems_.size();
+  const long blocks = (static_cast<long>(n) + parallel::kSumChunk - 1) / parallel::kSumChunk;
+  const bool par = parallel::use_team(t.big(), blocks);
+  t.win_.seeds.resize(n);
+  parallel::for_each(static_cast<long>(n), par, parallel::Region::friction, [&](long k) {
+    t.win_.seeds[static_cast<std::size_t>(k)] = elems_[static_cast<std::size_t>(k)].i;
+  });
   t.win_.old[d] = t.win_.now[d];
   t.win_.now[d].build(t.win_.seeds, t.lay_.halo[d]);
   t.clear_stale(t.win_.old[d], t.win_.now[d], d);
   auto& type = t.el_.type_t;
   auto& val = t.el_.value_t;
   auto& rhs = t.el_.rhs_t;
-  const std::size_t n = elems_.size();
-  for (std::size_t k = 0; k < n; ++k) {
+  parallel::for_each(static_cast<long>(n), par, parallel::Region::friction, [&](long kl) {
+    const auto k = static_cast<std::size_t>(kl);
     const auto e = static_cast<std::size_t>(elems_[k].element);
     if (mode[k] == TangentialMode::displacement) {
       type[e] = NodeType::fixed;
@@ -97,7 +103,7 @@ void BeamTyre::Tangential::solve(Dir dir, const TangentialMode* mode, const doub
     } else {
       rhs[e] = value[k];
     }
-  }
+  });
   NodeSpec spec{type.data(), val.data(), rhs.data(), nullptr};
   // One displacement U prescribed on the whole contact set: the net is linear, so
   // the solution is U times the set's unit response. While the set (and so the
@@ -131,7 +137,8 @@ void BeamTyre::Tangential::solve(Dir dir, const TangentialMode* mode, const doub
       << st.sweeps << " sweeps (last change " << st.last_change_m << " m)";
     throw std::runtime_error(m.str());
   }
-  for (std::size_t k = 0; k < n; ++k) {
+  parallel::for_each(static_cast<long>(n), par, parallel::Region::friction, [&](long kl) {
+    const auto k = static_cast<std::size_t>(kl);
     const auto e = static_cast<std::size_t>(elems_[k].element);
     if (mode[k] == TangentialMode::force) t.el_.f[d][e] = value[k];
     force_[d][k] = t.el_.f[d][e];
@@ -141,7 +148,7 @@ void BeamTyre::Tangential::solve(Dir dir, const TangentialMode* mode, const doub
     type[e] = NodeType::free;
     val[e] = 0.0;
     rhs[e] = 0.0;
-  }
+  });
   solved_[d] = true;
   t.stages_[Stage::tangential] +=
       std::chrono::duration<double>(StageTimes::Clock::now() - t0).count();

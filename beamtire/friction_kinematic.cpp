@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "beamtire/parallel.h"
+
 namespace bt::beamtire {
 
 KinematicLaw::KinematicLaw(const FrictionParams& p, const BeamTyreParams& tyre, bool coulomb_cap)
@@ -12,6 +14,7 @@ KinematicLaw::KinematicLaw(const FrictionParams& p, const BeamTyreParams& tyre, 
       k_r_axial_(tyre.k.r_axial_Npm),
       s_tol_m_(tyre.solve_tol_m),
       cap_(coulomb_cap),
+      big_(tyre.element_count() >= tyre.parallel_min_elements),
       response_(tyre),
       w_(static_cast<std::size_t>(tyre.element_count())) {
   validate(p);
@@ -33,7 +36,7 @@ void KinematicLaw::apply(TangentialSolve& s) {
     return;
   }
   const auto nn = static_cast<std::size_t>(n);
-  const PatchFrame f = patch_frame(s);
+  const PatchFrame f = patch_frame(s, big_);
   const double r = p_.radius == RollingRadius::fixed
                        ? p_.rolling_radius_m
                        : std::max(f.loaded_radius_m, 1e-3 * s.r_ref_m());
@@ -88,7 +91,13 @@ void KinematicLaw::apply(TangentialSolve& s) {
   // uniform-response estimate on the stuck set.
   for (int d = 0; d < 2; ++d) {
     if (active_[d] && n_sliding_ == 0 && std::abs(U_[d]) > 1e4 * s_tol_m_) {
-      for (std::size_t k = 0; k < nn; ++k) w_.resp[d][k] = w_.force[d][k] / U_[d];
+      const double U = U_[d];
+      const long blocks = (n + parallel::kSumChunk - 1) / parallel::kSumChunk;
+      parallel::for_each(n, parallel::use_team(big_, blocks), parallel::Region::friction,
+                         [&](long k) {
+                           const auto kk = static_cast<std::size_t>(k);
+                           w_.resp[d][kk] = w_.force[d][kk] / U;
+                         });
     } else {
       response_.compute(s, static_cast<Dir>(d), w_.stuck.data(), w_.resp[d].data(),
                         w_.transmit[d].data());
@@ -123,7 +132,7 @@ void KinematicLaw::add_jacobian(const TangentialSolve& s, Eigen::Matrix4d& dQ_dq
   dQ_dv(3, 3) += GT * dU0_dw;
   if (p_.radius == RollingRadius::loaded) {
     // r = (hub - contact points) . n (patch_frame).
-    const Eigen::Vector4d dr_dq = loaded_radius_gradient(s, patch_frame(s));
+    const Eigen::Vector4d dr_dq = loaded_radius_gradient(s, patch_frame(s, big_));
     dQ_dq.block<3, 4>(0, 0) += (G[0] * dU0_dr + G[1] * dU1_dr) * dr_dq.transpose();
     dQ_dq.block<1, 4>(3, 0) += (GT * dU0_dr) * dr_dq.transpose();
   }

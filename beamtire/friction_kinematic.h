@@ -52,6 +52,7 @@ class KinematicLaw final : public TangentialLaw {
   double k_r_axial_;
   double s_tol_m_;  // (m) the net's solver tolerance
   bool cap_;
+  bool big_;  // the net reaches BeamTyreParams::parallel_min_elements
   UniformResponse response_;
   WheelSlip slip_;
   double U_[2] = {0.0, 0.0};

@@ -1,24 +1,44 @@
 #include "beamtire/friction_patch.h"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "beamtire/parallel.h"
 
 namespace bt::beamtire {
 
-PatchFrame patch_frame(const TangentialSolve& s) {
+PatchFrame patch_frame(const TangentialSolve& s, bool big) {
   PatchFrame f;
   const int n = s.count();
   f.y_C = s.element(0).e_z_W;
+  struct Sums {
+    Eigen::Vector3d n = Eigen::Vector3d::Zero(), p = Eigen::Vector3d::Zero();
+    double w = 0.0;
+  };
+  const long chunks = (n + parallel::kSumChunk - 1) / parallel::kSumChunk;
+  std::vector<Sums> part(static_cast<std::size_t>(chunks));
+  parallel::team(parallel::use_team(big, chunks), parallel::Region::friction,
+                 [&](const parallel::Team& t) {
+                   for (long q = t.lo(chunks); q < t.hi(chunks); ++q) {
+                     Sums& sq = part[static_cast<std::size_t>(q)];
+                     const long k1 = std::min<long>(n, (q + 1) * parallel::kSumChunk);
+                     for (long k = q * parallel::kSumChunk; k < k1; ++k) {
+                       const ContactElement& c = s.element(static_cast<int>(k));
+                       sq.n += c.normal_N * c.normal_W;
+                       sq.p += c.normal_N * c.p_W;
+                       sq.w += c.normal_N;
+                     }
+                   }
+                 });
   Eigen::Vector3d nsum = Eigen::Vector3d::Zero(), psum = Eigen::Vector3d::Zero();
   double w = 0.0;
   bool loaded = true;
-  for (int k = 0; k < n; ++k) {
-    const ContactElement& c = s.element(k);
-    nsum += c.normal_N * c.normal_W;
-    psum += c.normal_N * c.p_W;
-    w += c.normal_N;
+  for (const Sums& sq : part) {
+    nsum += sq.n;
+    psum += sq.p;
+    w += sq.w;
   }
   if (!(w > 0.0) || nsum.norm() < 1e-300) {
     // Touching with no load (grazing): plain averages.
@@ -73,19 +93,19 @@ void UniformResponse::compute(const TangentialSolve& s, Dir dir, const std::uint
                               double* rho, double* transmit) {
   const int d = static_cast<int>(dir);
   const int n = s.count();
-  for (int k = 0; k < n; ++k) {
-    if (in_set[k]) flag_[static_cast<std::size_t>(s.element(k).element)] = 1;
-  }
-  // Per element independent (the flags are only read): in blocks over a team on large
-  // nets; the ring neighbours without a division.
+  // Per element independent (the flags are set, read, then cleared, a barrier between):
+  // in blocks over a team on large nets; the ring neighbours without a division.
   const long blocks = (n + parallel::kSumChunk - 1) / parallel::kSumChunk;
   const DirectionStiffness& kd = k_[d];
   const double edge_c = edge_c_[d], edge_l = edge_l_[d];
-  const std::uint8_t* const flag = flag_.data();
+  std::uint8_t* const flag = flag_.data();
   parallel::team(parallel::use_team(big_, blocks), parallel::Region::friction,
                  [&](const parallel::Team& t) {
-                   const int k1 = static_cast<int>(t.hi(n));
-                   for (int k = static_cast<int>(t.lo(n)); k < k1; ++k) {
+                   const int k0 = static_cast<int>(t.lo(n)), k1 = static_cast<int>(t.hi(n));
+                   for (int k = k0; k < k1; ++k)
+                     if (in_set[k]) flag[s.element(k).element] = 1;
+                   t.barrier();
+                   for (int k = k0; k < k1; ++k) {
                      const ContactElement& c = s.element(k);
                      const int ip = c.i + 1 == nc_ ? 0 : c.i + 1;
                      const int im = c.i == 0 ? nc_ - 1 : c.i - 1;
@@ -114,8 +134,9 @@ void UniformResponse::compute(const TangentialSolve& s, Dir dir, const std::uint
                      rho[k] = in_set[k] ? free : 0.0;
                      if (transmit) transmit[k] = in_set[k] ? 1.0 : free / (free + held);
                    }
+                   t.barrier();
+                   for (int k = k0; k < k1; ++k) flag[s.element(k).element] = 0;
                  });
-  for (int k = 0; k < n; ++k) flag_[static_cast<std::size_t>(s.element(k).element)] = 0;
 }
 
 double lever_m(const TangentialSolve& s, const ContactElement& c) {

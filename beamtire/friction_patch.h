@@ -19,8 +19,10 @@ struct PatchFrame {
   double load_N = 0.0;                             // sum of the elements' normal forces
 };
 
-// s.count() must be > 0.
-PatchFrame patch_frame(const TangentialSolve& s);
+// s.count() must be > 0. The weighted sums run in chunks of parallel::kSumChunk elements
+// (each in element order, then the chunks in order), over a team when `big` (the net
+// reaches BeamTyreParams::parallel_min_elements): the same bits for any thread count.
+PatchFrame patch_frame(const TangentialSolve& s, bool big = false);
 // d(loaded_radius_m)/dq, q = (x, y, z, phi), for a Jacobian. On rigid ground the contact
 // points stay on the surface: (n_W, 0). On soil they move with the elements' u_r
 // (ContactElement::du_r_dq) and the weights with dN_dq; with the normal-weighted mean
