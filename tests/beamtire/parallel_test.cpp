@@ -17,6 +17,7 @@
 
 #include "beamtire/beam_tyre.h"
 #include "beamtire/friction_kinematic.h"
+#include "beamtire/friction_patch.h"
 #include "beamtire/lateral_modes.h"
 #include "beamtire/parallel.h"
 #include "contact/heightfield_ground.h"
@@ -278,6 +279,82 @@ TEST(BeamTyreParallel, TyresInsideAnOuterTeamMatchTheSameTyresOneAfterAnother) {
     EXPECT_TRUE(alone[w].wrench == nested[w].wrench);
     EXPECT_TRUE(alone[w].state == nested[w].state);
   }
+  omp_set_num_threads(1);
+}
+
+// A contact set handed to the friction law's helpers directly: full columns c0 .. c1 of the
+// net, every element loaded with 10 N on the level plane z = 0 under a hub at height h.
+class PatchSolve final : public TangentialSolve {
+ public:
+  PatchSolve(int nl, int c0, int c1, double h) : hub_(0.0, 0.0, h) {
+    for (int i = c0; i <= c1; ++i)
+      for (int j = 0; j < nl; ++j) {
+        ContactElement c;
+        c.element = i * nl + j;
+        c.i = i;
+        c.j = j;
+        c.normal_N = 10.0;
+        c.p_W = Eigen::Vector3d(0.001 * (i - c0), 0.01 * j, 0.0);
+        c.e_r_W = -Eigen::Vector3d::UnitZ();
+        c.e_theta_W = Eigen::Vector3d::UnitX();
+        c.e_z_W = Eigen::Vector3d::UnitY();
+        c.normal_W = Eigen::Vector3d::UnitZ();
+        c.v_W.setZero();
+        el_.push_back(c);
+      }
+  }
+  int count() const override { return static_cast<int>(el_.size()); }
+  const ContactElement& element(int k) const override { return el_[static_cast<std::size_t>(k)]; }
+  const Eigen::Vector3d& hub_p_W() const override { return hub_; }
+  const Eigen::Vector3d& hub_v_W() const override { return zero_; }
+  double omega_radps() const override { return 0.0; }
+  double dt_s() const override { return 0.0; }
+  double r_ref_m() const override { return 0.3; }
+  double committed_u(Dir, int) const override { return 0.0; }
+  void solve(Dir, const TangentialMode*, const double*, double*, double*) override {}
+  double force_N(Dir, int) const override { return 0.0; }
+  double u_m(Dir, int) const override { return 0.0; }
+
+ private:
+  std::vector<ContactElement> el_;
+  Eigen::Vector3d hub_, zero_ = Eigen::Vector3d::Zero();
+};
+
+// On a large net the patch frame's sums and the uniform response run in a team (their
+// friction regions are entered) and give the closed forms: the plane's normal, the hub
+// height as loaded radius, the summed load; rho = k_0 inside the patch and
+// k_0 + k_c (1 - lambda) on its two edge columns (cosh a = 1 + k_0 / (2 k_c), lambda = e^-a),
+// the same bits on 1 and 2 threads.
+TEST(BeamTyreParallel, PatchFrameAndUniformResponseRunInATeamWithTheClosedForms) {
+  const int nl = 12, c0 = 100, c1 = 499;
+  const BeamTyreParams p = tyre_at(1440, nl, BeamTyreParams{}.parallel_min_elements);
+  const PatchSolve s(nl, c0, c1, 0.29);
+  const int n = s.count();
+  const DirectionStiffness k = direction(p.k, Dir::theta);
+  const double a = std::acosh(1.0 + k.k_0 / (2.0 * k.k_c));
+  const double edge = k.k_0 + k.k_c * (1.0 - std::exp(-a));
+  std::vector<std::vector<double>> rho(2, std::vector<double>(static_cast<std::size_t>(n)));
+  const std::vector<std::uint8_t> all(static_cast<std::size_t>(n), 1);
+  for (int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    const long r0 = parallel::regions_entered(Region::friction);
+    const PatchFrame f = patch_frame(s, true);
+    UniformResponse resp(p);
+    auto& r = rho[static_cast<std::size_t>(threads - 1)];
+    resp.compute(s, Dir::theta, all.data(), r.data());
+    if (threads == 2) {
+      EXPECT_EQ(parallel::regions_entered(Region::friction) - r0, 2);
+    }
+    EXPECT_EQ(f.n_W, Eigen::Vector3d::UnitZ());
+    EXPECT_DOUBLE_EQ(f.loaded_radius_m, 0.29);
+    EXPECT_EQ(f.load_N, 10.0 * n);
+    for (int q = 0; q < n; ++q) {
+      const int i = s.element(q).i;
+      const double expect = (i == c0 || i == c1) ? edge : k.k_0;
+      EXPECT_NEAR(r[static_cast<std::size_t>(q)], expect, 1e-9 * expect) << q;
+    }
+  }
+  EXPECT_TRUE(rho[0] == rho[1]);
   omp_set_num_threads(1);
 }
 
