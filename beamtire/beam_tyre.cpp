@@ -61,7 +61,8 @@ std::size_t BeamTyre::state_bytes() const {
        sizeof(double);
   b += el_.type_r.capacity() + el_.active_r.capacity() + el_.contact.capacity();
   b += (cand_.of.capacity() + cand_.elem.capacity() + cand_.ray_e.capacity() +
-        win_.seeds.capacity() + win_.live_cols.capacity() + last_.contact_list.capacity()) *
+        cand_.cols.capacity() + win_.seeds.capacity() + win_.live_cols.capacity() +
+        last_.contact_list.capacity()) *
        sizeof(int);
   b += cand_.normal_W.capacity() * sizeof(Eigen::Vector3d) +
        cand_.rays.capacity() * sizeof(contact::Ray) +

@@ -28,8 +28,9 @@ void BeamTyre::find_candidates(const RimPose& pose, const contact::Ground& groun
   cand_.elem.clear();
   cand_.t_m.clear();
   cand_.normal_W.clear();
-  cand_.rays.clear();
+  if (soil_) cand_.rays.clear();  // rigid ground keeps it as a buffer
   cand_.ray_e.clear();
+  cand_.cols.clear();
   win_.seeds.clear();
   cand_.rays_cast = 0;
 
@@ -41,6 +42,7 @@ void BeamTyre::find_candidates(const RimPose& pose, const contact::Ground& groun
   const double r = soil_reach_m(), half_b = 0.5 * p_.width_m;
   const Eigen::Vector3d x_C = pose.R_WC.col(0), y_C = pose.R_WC.col(1), z_C = pose.R_WC.col(2);
   const double cp = last_.cphi, sp = last_.sphi;
+  cand_.fan = {pose.p_W, x_C, y_C, z_C, cp, sp, r};
   constexpr int kLeaf = 4;
   const int top = std::min(nc, 8);
   cand_.sector_stack.clear();
@@ -91,6 +93,16 @@ void BeamTyre::find_candidates(const RimPose& pose, const contact::Ground& groun
       cand_.sector_stack.push_back(m);
       continue;
     }
+    if (!soil_) {
+      // The rays themselves are made in the ray blocks (flush_rays).
+      for (int i = a; i < b; ++i) {
+        if (static_cast<long>(cand_.cols.size() + 1) * nl > static_cast<long>(cand_.hits.size()) &&
+            !cand_.cols.empty())
+          flush_rays(ground);
+        cand_.cols.push_back(i);
+      }
+      continue;
+    }
     for (int i = a; i < b; ++i) {
       const auto ii = static_cast<std::size_t>(i);
       const double c = lay_.cos0[ii] * cp - lay_.sin0[ii] * sp;
@@ -113,8 +125,9 @@ void BeamTyre::find_candidates(const RimPose& pose, const contact::Ground& groun
 }
 
 void BeamTyre::flush_rays(const contact::Ground& ground) {
-  if (cand_.rays.empty()) return;
-  const long n = static_cast<long>(cand_.rays.size());
+  const long n = soil_ ? static_cast<long>(cand_.rays.size())
+                       : static_cast<long>(cand_.cols.size()) * p_.n_lat;
+  if (n == 0) return;
   cand_.rays_cast += static_cast<int>(n);
   if (soil_) {
     ground.cast_rays(cand_.rays.data(), cand_.hits.data(), cand_.rays.size());
@@ -124,6 +137,10 @@ void BeamTyre::flush_rays(const contact::Ground& ground) {
     // offsets on the leader, then each block writes its candidates at its offset, in ray
     // order (the serial loop's order and numbers).
     const long blocks = (n + parallel::kRayBlock - 1) / parallel::kRayBlock;
+    if (cand_.rays.size() < static_cast<std::size_t>(n))
+      cand_.rays.resize(static_cast<std::size_t>(n));
+    if (cand_.hits.size() < static_cast<std::size_t>(n))
+      cand_.hits.resize(static_cast<std::size_t>(n));
     cand_.block_hits.assign(static_cast<std::size_t>(blocks) + 1, 0);  // last: the end
     bool bad = false;
     parallel::team(parallel::use_team(big(), blocks), parallel::Region::rays,
@@ -135,16 +152,30 @@ void BeamTyre::flush_rays(const contact::Ground& ground) {
                      if (bad) return;
                      for (long b = t.lo(blocks); b < t.hi(blocks); ++b) add_ray_block(b);
                    });
+    cand_.cols.clear();
     if (bad) throw std::runtime_error("beam tyre: ground returned an invalid ray hit distance");
+    return;
   }
   cand_.rays.clear();
   cand_.ray_e.clear();
 }
 
 void BeamTyre::cast_ray_block(const contact::Ground& ground, long b) {
-  const double r = soil_reach_m();  // as find_candidates
-  const long n = static_cast<long>(cand_.rays.size());
+  const CandidateSet::Fan& f = cand_.fan;
+  const double r = f.r_m;  // as find_candidates
+  const int nl = p_.n_lat;
+  const long n = static_cast<long>(cand_.cols.size()) * nl;
   const long k0 = b * parallel::kRayBlock, k1 = std::min(n, k0 + parallel::kRayBlock);
+  // The block's rays: column cols[k / N_l], layer k % N_l (find_candidates' fan).
+  for (long k = k0; k < k1; ++k) {
+    const auto ii = static_cast<std::size_t>(cand_.cols[static_cast<std::size_t>(k / nl)]);
+    const double c = lay_.cos0[ii] * f.cp - lay_.sin0[ii] * f.sp;
+    const double s = lay_.sin0[ii] * f.cp + lay_.cos0[ii] * f.sp;
+    contact::Ray& ray = cand_.rays[static_cast<std::size_t>(k)];
+    ray.origin_W = f.p_W + lay_.zlat[static_cast<std::size_t>(k % nl)] * f.y_C;
+    ray.dir_W = c * f.x_C - s * f.z_C;
+    ray.t_max_m = r;
+  }
   ground.cast_rays(cand_.rays.data() + k0, cand_.hits.data() + k0,
                    static_cast<std::size_t>(k1 - k0));
   int count = 0;
@@ -179,13 +210,13 @@ bool BeamTyre::place_ray_blocks() {
 void BeamTyre::add_ray_block(long b) {
   const double r = soil_reach_m();
   const int nl = p_.n_lat;
-  const long n = static_cast<long>(cand_.rays.size());
+  const long n = static_cast<long>(cand_.cols.size()) * nl;
   const long k0 = b * parallel::kRayBlock, k1 = std::min(n, k0 + parallel::kRayBlock);
   auto at = static_cast<std::size_t>(cand_.block_hits[static_cast<std::size_t>(b)]);
   for (long k = k0; k < k1; ++k) {
     const contact::RayHit& h = cand_.hits[static_cast<std::size_t>(k)];
     if (!(h.t_m < r)) continue;
-    const int e = cand_.ray_e[static_cast<std::size_t>(k)];
+    const int e = cand_.cols[static_cast<std::size_t>(k / nl)] * nl + static_cast<int>(k % nl);
     const auto ee = static_cast<std::size_t>(e);
     cand_.of[ee] = static_cast<int>(at);
     cand_.elem[at] = e;

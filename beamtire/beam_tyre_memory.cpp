@@ -57,7 +57,7 @@ BeamMemoryEstimate beam_tyre_memory(const BeamMemoryOptions& opt) {
   m.per_layer_B = kD + 10 * kD + kFlag + kD;
   m.per_mode_B = kD;
   m.fixed_B = static_cast<double>(CandidateSet::kRayBatch) *
-              (sizeof(contact::Ray) + sizeof(contact::RayHit) + kI);
+              (sizeof(contact::Ray) + sizeof(contact::RayHit) + 2 * kI);
   return m;
 }
 

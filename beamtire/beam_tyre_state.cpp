@@ -54,6 +54,7 @@ CandidateSet::CandidateSet(std::size_t n) {
   rays.reserve(batch);
   hits.resize(batch);
   ray_e.reserve(batch);
+  cols.reserve(batch);
   sector_stack.reserve(256);
 }
 

@@ -58,7 +58,14 @@ struct CandidateSet {
   std::vector<int> of;  // per element: index into elem/t_m/normal_W or -1 (reset after use)
   std::vector<contact::Ray> rays;  // the batch being filled
   std::vector<contact::RayHit> hits;
-  std::vector<int> ray_e;       // element of each ray of the batch
+  std::vector<int> ray_e;  // element of each ray of the batch (soil)
+  // Rigid ground: the batch's columns (N_l rays each, made inside the ray blocks' team
+  // from the pose below); `rays` is then a buffer of at least the batch's size.
+  std::vector<int> cols;
+  struct Fan {
+    Eigen::Vector3d p_W, x_C, y_C, z_C;
+    double cp = 1.0, sp = 0.0, r_m = 0.0;
+  } fan;
   std::vector<int> block_hits;  // per ray block: hits, then the block's first candidate
   int rays_cast = 0;
   std::vector<int> sector_stack;  // column ranges still to cull

@@ -222,25 +222,28 @@ TEST(BeamTyreParallel, ParallelAndSerialSolvesReachTheSameEquilibrium) {
 // h / sin psi < r_ref for the hub height h, all N_l of its elements.
 TEST(BeamTyreParallel, ParallelRayCastFindsExactlyTheElementsWhoseRayMeetsThePlane) {
   const BeamTyreParams p = tyre_at(kNc, kNl, BeamTyreParams{}.parallel_min_elements);
-  const double h = p.r_ref_m - 0.010;
-  int columns = 0;
-  for (int i = 0; i < kNc; ++i) {
-    const double s = std::sin(2.0 * std::numbers::pi * i / kNc);
-    if (s > 0.0 && h / s < p.r_ref_m) ++columns;
-  }
-  const contact::PlaneGround level(Eigen::Vector3d::UnitZ(), 0.0);
-  for (int threads : {1, 2}) {
-    omp_set_num_threads(threads);
-    BeamTyre tyre(p);
-    RimPose pose;
-    pose.p_W = Eigen::Vector3d(0.0, 0.0, h);
-    const long r0 = parallel::regions_entered(Region::rays);
-    const BeamResult& r = tyre.evaluate(pose, level, 0.0);
-    if (threads == 2) {
-      EXPECT_GE(parallel::regions_entered(Region::rays) - r0, 1);
+  // A shallow patch (one ray batch) and a hub at 0.8 r_ref: a fifth of the ring
+  // in contact, over several batches of N / 8 rays.
+  for (const double h : {p.r_ref_m - 0.010, 0.8 * p.r_ref_m}) {
+    int columns = 0;
+    for (int i = 0; i < kNc; ++i) {
+      const double s = std::sin(2.0 * std::numbers::pi * i / kNc);
+      if (s > 0.0 && h / s < p.r_ref_m) ++columns;
     }
-    EXPECT_EQ(r.candidates, columns * kNl) << threads << " threads";
-    EXPECT_LE(r.candidates, r.rays);
+    const contact::PlaneGround level(Eigen::Vector3d::UnitZ(), 0.0);
+    for (int threads : {1, 2}) {
+      omp_set_num_threads(threads);
+      BeamTyre tyre(p);
+      RimPose pose;
+      pose.p_W = Eigen::Vector3d(0.0, 0.0, h);
+      const long r0 = parallel::regions_entered(Region::rays);
+      const BeamResult& r = tyre.evaluate(pose, level, 0.0);
+      if (threads == 2) {
+        EXPECT_GE(parallel::regions_entered(Region::rays) - r0, 1);
+      }
+      EXPECT_EQ(r.candidates, columns * kNl) << threads << " threads, h " << h;
+      EXPECT_LE(r.candidates, r.rays);
+    }
   }
   omp_set_num_threads(1);
 }
