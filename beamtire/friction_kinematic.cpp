@@ -89,6 +89,8 @@ void KinematicLaw::apply(TangentialSolve& s) {
   // dF_k/dU per direction: exact (F/U, the net is linear) while every element sticks and
   // U is well above the solver tolerance (F/U amplifies its error), otherwise the
   // uniform-response estimate on the stuck set.
+  double* estimate[2] = {nullptr, nullptr};
+  double* transmit[2] = {nullptr, nullptr};
   for (int d = 0; d < 2; ++d) {
     if (active_[d] && n_sliding_ == 0 && std::abs(U_[d]) > 1e4 * s_tol_m_) {
       const double U = U_[d];
@@ -99,10 +101,12 @@ void KinematicLaw::apply(TangentialSolve& s) {
                            w_.resp[d][kk] = w_.force[d][kk] / U;
                          });
     } else {
-      response_.compute(s, static_cast<Dir>(d), w_.stuck.data(), w_.resp[d].data(),
-                        w_.transmit[d].data());
+      estimate[d] = w_.resp[d].data();
+      transmit[d] = w_.transmit[d].data();
     }
   }
+  // Both directions' estimates in one pass over the contact set.
+  if (estimate[0] || estimate[1]) response_.compute_both(s, w_.stuck.data(), estimate, transmit);
 }
 
 void KinematicLaw::add_jacobian(const TangentialSolve& s, Eigen::Matrix4d& dQ_dq,

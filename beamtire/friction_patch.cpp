@@ -91,13 +91,19 @@ UniformResponse::UniformResponse(const BeamTyreParams& p)
 
 void UniformResponse::compute(const TangentialSolve& s, Dir dir, const std::uint8_t* in_set,
                               double* rho, double* transmit) {
-  const int d = static_cast<int>(dir);
+  double* r[2] = {nullptr, nullptr};
+  double* t[2] = {nullptr, nullptr};
+  r[static_cast<int>(dir)] = rho;
+  t[static_cast<int>(dir)] = transmit;
+  compute_both(s, in_set, r, t);
+}
+
+void UniformResponse::compute_both(const TangentialSolve& s, const std::uint8_t* in_set,
+                                   double* const rho[2], double* const transmit[2]) {
   const int n = s.count();
   // Per element independent (the flags are set, read, then cleared, a barrier between):
   // in blocks over a team on large nets; the ring neighbours without a division.
   const long blocks = (n + parallel::kSumChunk - 1) / parallel::kSumChunk;
-  const DirectionStiffness& kd = k_[d];
-  const double edge_c = edge_c_[d], edge_l = edge_l_[d];
   std::uint8_t* const flag = flag_.data();
   parallel::team(parallel::use_team(big_, blocks), parallel::Region::friction,
                  [&](const parallel::Team& t) {
@@ -109,30 +115,26 @@ void UniformResponse::compute(const TangentialSolve& s, Dir dir, const std::uint
                      const ContactElement& c = s.element(k);
                      const int ip = c.i + 1 == nc_ ? 0 : c.i + 1;
                      const int im = c.i == 0 ? nc_ - 1 : c.i - 1;
-                     // Own anchor plus links to free neighbours (free) and to members (held).
-                     double free = kd.k_0, held = 0.0;
-                     if (flag[ip * nl_ + c.j])
-                       held += kd.k_c;
-                     else
-                       free += edge_c;
-                     if (flag[im * nl_ + c.j])
-                       held += kd.k_c;
-                     else
-                       free += edge_c;
-                     if (c.j > 0) {
-                       if (flag[c.element - 1])
-                         held += kd.k_l;
-                       else
-                         free += edge_l;
+                     // Neighbour membership: 1 member, 0 free, -1 none (the tread's edge).
+                     const int nb[4] = {flag[ip * nl_ + c.j], flag[im * nl_ + c.j],
+                                        c.j > 0 ? flag[c.element - 1] : -1,
+                                        c.j < nl_ - 1 ? flag[c.element + 1] : -1};
+                     for (int d = 0; d < 2; ++d) {
+                       if (!rho[d]) continue;
+                       const DirectionStiffness& kd = k_[d];
+                       // Own anchor plus links to free neighbours (free) and to members (held).
+                       double free = kd.k_0, held = 0.0;
+                       for (int q = 0; q < 4; ++q) {
+                         if (nb[q] < 0) continue;
+                         const double k_link = q < 2 ? kd.k_c : kd.k_l;
+                         if (nb[q])
+                           held += k_link;
+                         else
+                           free += q < 2 ? edge_c_[d] : edge_l_[d];
+                       }
+                       rho[d][k] = in_set[k] ? free : 0.0;
+                       if (transmit[d]) transmit[d][k] = in_set[k] ? 1.0 : free / (free + held);
                      }
-                     if (c.j < nl_ - 1) {
-                       if (flag[c.element + 1])
-                         held += kd.k_l;
-                       else
-                         free += edge_l;
-                     }
-                     rho[k] = in_set[k] ? free : 0.0;
-                     if (transmit) transmit[k] = in_set[k] ? 1.0 : free / (free + held);
                    }
                    t.barrier();
                    for (int k = k0; k < k1; ++k) flag[s.element(k).element] = 0;

@@ -46,6 +46,10 @@ class UniformResponse {
   // ground under the members it pulls (1 for members).
   void compute(const TangentialSolve& s, Dir d, const std::uint8_t* in_set, double* rho,
                double* transmit = nullptr);
+  // Both directions for the same set in one pass over the contact elements (the same
+  // numbers as two compute calls); rho[d] null: direction d skipped.
+  void compute_both(const TangentialSolve& s, const std::uint8_t* in_set, double* const rho[2],
+                    double* const transmit[2]);
 
  private:
   int nc_, nl_;

@@ -109,9 +109,9 @@ void StickSlipLaw::apply(TangentialSolve& s) {
       if (active_[d]) solve_dir(s, d);
     }
   }
-  for (int d = 0; d < 2; ++d)
-    response_.compute(s, static_cast<Dir>(d), w_.stuck.data(), w_.resp[d].data(),
-                      w_.transmit[d].data());
+  double* const rho[2] = {w_.resp[0].data(), w_.resp[1].data()};
+  double* const transmit[2] = {w_.transmit[0].data(), w_.transmit[1].data()};
+  response_.compute_both(s, w_.stuck.data(), rho, transmit);
 }
 
 void StickSlipLaw::commit(TangentialSolve& s) {

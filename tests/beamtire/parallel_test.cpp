@@ -358,6 +358,23 @@ TEST(BeamTyreParallel, PatchFrameAndUniformResponseRunInATeamWithTheClosedForms)
     }
   }
   EXPECT_TRUE(rho[0] == rho[1]);
+  // Both directions in one pass: the numbers of one call per direction, for a set with
+  // members and non-members (every third element).
+  omp_set_num_threads(2);
+  std::vector<std::uint8_t> some(static_cast<std::size_t>(n));
+  for (int q = 0; q < n; ++q) some[static_cast<std::size_t>(q)] = q % 3 != 0;
+  UniformResponse resp(p);
+  std::vector<double> one[2][2], both[2][2];  // [dir][rho, transmit]
+  for (auto* v : {&one, &both})
+    for (auto& dv : *v)
+      for (auto& x : dv) x.assign(static_cast<std::size_t>(n), -1.0);
+  for (int d = 0; d < 2; ++d)
+    resp.compute(s, static_cast<Dir>(d), some.data(), one[d][0].data(), one[d][1].data());
+  double* const r2[2] = {both[0][0].data(), both[1][0].data()};
+  double* const t2[2] = {both[0][1].data(), both[1][1].data()};
+  resp.compute_both(s, some.data(), r2, t2);
+  for (int d = 0; d < 2; ++d)
+    for (int v = 0; v < 2; ++v) EXPECT_TRUE(one[d][v] == both[d][v]) << d << " " << v;
   omp_set_num_threads(1);
 }
 
