@@ -14,11 +14,10 @@ if [ ! -f build/CMakeCache.txt ]; then
 fi
 cmake --build build -j2 --target bench_elements
 mkdir -p benchmarks/results
-# Idle OpenMP threads sleep instead of spinning: on a shared machine a spinning thread
-# that loses its core stalls every barrier for a scheduler time slice (measured here:
-# 2-thread pull at 69k elements 2.3 s spinning vs 0.13 s passive). Override by setting
-# OMP_WAIT_POLICY=active for a dedicated machine.
-export OMP_WAIT_POLICY="${OMP_WAIT_POLICY:-passive}"
+# OMP_WAIT_POLICY is left as the caller sets it (the table records it). Unset (the
+# runtime's default: spin a while, then sleep) or active suits an idle machine; passive
+# makes every fork and barrier a wake-up of a sleeping thread, which costs 2-thread runs
+# of 17k-69k elements 2-5x (docs/benchmarks.md#wait-policy).
 ./build/bin/bench_elements --benchmark_format=console --benchmark_counters_tabular=true \
   --benchmark_out=benchmarks/results/elements.json --benchmark_out_format=json "$@"
 # Debian's python3 (python3-matplotlib), not a python3 earlier on PATH.
