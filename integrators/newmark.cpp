@@ -45,6 +45,7 @@ void NewmarkIntegrator::initialize(NewmarkProblem& problem, double t0, const Eig
   v_ = v0;
   have_prev_ = false;
   old_matrix_dt_ = 0.0;
+  old_matrix_fd_ = false;
   problem.force(t_, q_, v_, Q_);
   if (M_.rows() > 0) {
     lu_.compute(M_);
@@ -126,9 +127,11 @@ void NewmarkIntegrator::form_matrix(NewmarkProblem& problem, double t, double dt
   ++rep.jacobians;
   if (problem.jacobian(K_, C_)) {
     J_ = M_ - (params_.beta * dt * dt) * K_ - (params_.gamma * dt) * C_;
+    old_matrix_fd_ = false;
   } else {
     fd_jacobian(problem, t, dt, rep);
     rep.used_fd = true;
+    old_matrix_fd_ = true;
   }
   lu_.compute(J_);
 }
@@ -157,6 +160,8 @@ NewmarkStepReport NewmarkIntegrator::step(NewmarkProblem& problem, double dt) {
   bool have_matrix = false;     // J_ and lu_ hold a matrix of this step
   bool fresh = false;           // ... formed at the current iterate
   bool last_is_iterate = true;  // the problem's last evaluation is at a_try_
+  bool stale = false;           // J_ and lu_ hold the last step's matrix, used for this one
+  bool stale_tried = false;
   while (true) {
     if (residual_converged(problem)) {
       rep.converged = true;
@@ -172,17 +177,24 @@ NewmarkStepReport NewmarkIntegrator::step(NewmarkProblem& problem, double dt) {
         rep.converged = true;
         break;
       }
+      // A finite-difference matrix costs n evaluations (and one more at the accepted
+      // iterate): first try a correction by the last step's.
+      if (newton_.reuse_jacobian && old_matrix_fd_ && !stale_tried && da_.allFinite()) {
+        have_matrix = stale = stale_tried = true;
+        fresh = false;
+      }
     }
     if (!have_matrix) {
       form_matrix(problem, t_new, dt, rep);
       old_matrix_dt_ = dt;
       have_matrix = fresh = true;
+      stale = false;
       last_is_iterate = !rep.used_fd;
     }
     da_ = lu_.solve(R_);
     da_ = -da_;
     if (!da_.allFinite()) break;
-    if (increment_converged(dt) && std::isfinite(res)) {
+    if (increment_converged(dt, stale ? 0.5 : 1.0) && std::isfinite(res)) {
       rep.converged = true;
       break;
     }
@@ -213,8 +225,11 @@ NewmarkStepReport NewmarkIntegrator::step(NewmarkProblem& problem, double dt) {
     }
     last_is_iterate = true;
     fresh = false;
-    if (!newton_.reuse_jacobian || !(res < res_old) || lambda < 1.0) {
-      have_matrix = false;  // the full step did not reduce R: a new matrix at the iterate
+    if (!newton_.reuse_jacobian || !(res < res_old) || lambda < 1.0 ||
+        (stale && !(res <= 0.5 * res_old))) {
+      // The full step did not reduce R (or the last step's matrix did not halve it): a
+      // new matrix at the iterate.
+      have_matrix = false;
     } else if (!(res <= 0.5 * res_old)) {
       // Broyden's update: the secant of this iteration corrects the reused matrix at
       // no evaluation (n is small: the refactorization is cheap).

@@ -82,7 +82,9 @@ class NewmarkProblem {
 // The matrix is formed once per step, at the first iterate that fails the residual test,
 // and reused (with Broyden's secant update when an iteration does not halve the
 // residual); a new one is formed only when a full correction fails to reduce the
-// residual.
+// residual. A finite-difference matrix (n evaluations, and one more at the accepted
+// iterate) is first reused from the last step of the same dt: a new one is formed only
+// when its full correction does not halve the residual.
 struct NewtonOptions {
   int max_iterations = 30;
   double residual_rel_tol = 1e-10;
@@ -148,6 +150,7 @@ class NewmarkIntegrator {
   Eigen::VectorXd q_, v_, a_, Q_;
   Eigen::VectorXd a_prev_;      // acceleration of the step before (predictor)
   double old_matrix_dt_ = 0.0;  // dt of the matrix lu_ holds from an earlier step (0: none)
+  bool old_matrix_fd_ = false;  // ... and it came from finite differences
   bool have_prev_ = false;
   // Scratch (sized once).
   Eigen::VectorXd q_pred_, v_pred_, a_try_, q_try_, v_try_, R_, Q_try_, da_, R_fd_, Q_fd_, q_fd_,

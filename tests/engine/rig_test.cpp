@@ -261,7 +261,10 @@ TEST(Rig, TowedWheelSpinsUpToRollingSpeedWithTheRightSigns) {
     // Trapezoidal error ~ (dt / tau)^2 / 12 relative.
     ASSERT_NEAR(nm.v()[0], v / r * (1.0 - std::exp(-t / tau)), 1e-4 * v / r) << t;
   }
-  EXPECT_GT(fd_steps, 100);
+  // The tyre gives no Jacobian: the matrix comes from finite differences, formed on the
+  // first step and reused (the problem is linear, so it stays exact).
+  EXPECT_GE(fd_steps, 1);
+  EXPECT_EQ(rig.counters().tyre_jacobians, 0);
   // Rolling: the braking force has vanished.
   EXPECT_NEAR(rig.last_output().F_W.x(), 0.0, 1e-3);
 }

@@ -284,6 +284,27 @@ TEST(Run, ThesisPullEvaluatesTheJacobianOnlyWhenNewtonFormsAMatrix) {
   EXPECT_LE(loose.jacobians_per_step, 1.0);
 }
 
+// The Magic Formula pull (examples/mf_pull.toml, 0.5 s): the tyre has no analytic
+// Jacobian, so Newton's matrix comes from finite differences (two columns, then one
+// more evaluation at the accepted iterate); reused from the last step, a step takes the
+// predictor and about one correction: at most 2.5 evaluations per step.
+TEST(Run, MagicFormulaPullReusesTheFiniteDifferenceMatrix) {
+  const fs::path dir = fs::path(bt::test::source_dir()) / "examples";
+  ScenarioDocument doc = ScenarioDocument::from_file((dir / "mf_pull.toml").string());
+  doc.apply_override("scenario.duration_s=0.5");
+  SimulationOptions opt;
+  opt.scenario_dir = dir.string();  // the property file is beside it
+  Simulation sim(doc, opt);
+  const long evals0 = sim.counters().tyre_evaluations;  // the initial acceleration
+  while (!sim.done()) sim.step();
+  const SimulationCounters c = sim.counters();
+  ASSERT_EQ(sim.step_index(), 500);
+  EXPECT_EQ(c.newton_failures, 0);
+  EXPECT_EQ(c.tyre_jacobians, 0);
+  EXPECT_GT(c.fd_jacobian_steps, 0);
+  EXPECT_LE(static_cast<double>(c.tyre_evaluations - evals0) / 500.0, 2.5);
+}
+
 TEST(Run, SoilRunSaysSoilWithPresetAndCellSize) {
   const std::string base = R"(
 [scenario]

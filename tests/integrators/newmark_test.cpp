@@ -178,6 +178,59 @@ TEST(Newmark, NonlinearWithFiniteDifferenceJacobianConvergesAtSecondOrder) {
   EXPECT_LE(it, 8);
 }
 
+// The Duffing pair on finite differences, counting evaluations and remembering the
+// state of the last one (the state a problem with history would commit).
+class CountedDuffing2 : public Duffing2 {
+ public:
+  void force(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
+             Eigen::VectorXd& Q) override {
+    Duffing2::force(t, q, v, Q);
+    last_q = q;
+    ++calls;
+  }
+  Eigen::VectorXd last_q;
+  long calls = 0;
+};
+
+// A finite-difference matrix costs n evaluations plus one at the accepted iterate, so
+// Newton corrects first with the last step's matrix: over 1000 steps of 1 ms the pair
+// takes about two evaluations per step (predictor and one correction; a new matrix
+// every step would cost four, at most ten steps form one), the accepted state satisfies M a = Q
+// within the residual test and is the state evaluated last, and the motion is that of full Newton.
+TEST(Newmark, FiniteDifferenceMatrixIsReusedAcrossSteps) {
+  Eigen::MatrixXd M(2, 2);
+  M << 1.0, 0.0, 0.0, 0.5;
+  auto run = [&](bool reuse, double* evaluations_per_step) {
+    NewtonOptions opt;
+    opt.reuse_jacobian = reuse;
+    CountedDuffing2 d;
+    NewmarkIntegrator nm(M, {0.25, 0.5}, opt);
+    nm.initialize(d, 0.0, Eigen::Vector2d(0.5, -0.2), Eigen::Vector2d(0.0, 1.0));
+    const long calls0 = d.calls;
+    long fd_steps = 0;
+    for (int n = 0; n < 1000; ++n) {
+      const NewmarkStepReport r = nm.step(d, 1e-3);
+      EXPECT_TRUE(r.converged) << n;
+      if (r.used_fd) ++fd_steps;
+      EXPECT_EQ(d.last_q, nm.q()) << n;
+      Eigen::VectorXd Q(2);
+      d.Duffing2::force(nm.t(), nm.q(), nm.v(), Q);
+      EXPECT_LE((M * nm.a() - Q).lpNorm<Eigen::Infinity>(), 1e-8) << n;
+    }
+    *evaluations_per_step = static_cast<double>(d.calls - calls0) / 1000.0;
+    if (reuse) {
+      EXPECT_LT(fd_steps, 10);
+    }
+    return Eigen::Vector2d(nm.q());
+  };
+  double reused = 0.0, full = 0.0;
+  const Eigen::Vector2d q_reused = run(true, &reused);
+  const Eigen::Vector2d q_full = run(false, &full);
+  EXPECT_LE(reused, 2.01);  // the first step forms the matrix
+  EXPECT_GT(full, reused);
+  EXPECT_LE((q_reused - q_full).lpNorm<Eigen::Infinity>(), 1e-9);
+}
+
 // A hardening Duffing oscillator q'' = -k q - c q^3 with its exact Jacobian, on steps
 // large enough that Newton needs several iterations.
 class Duffing1 : public NewmarkProblem {
