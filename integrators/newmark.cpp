@@ -226,8 +226,8 @@ NewmarkStepReport NewmarkIntegrator::step(NewmarkProblem& problem, double dt) {
     last_is_iterate = true;
     fresh = false;
     if (!newton_.reuse_jacobian || !(res < res_old) || lambda < 1.0 ||
-        (stale && !(res <= 0.5 * res_old))) {
-      // The full step did not reduce R (or the last step's matrix did not halve it): a
+        (stale && !(res <= 0.1 * res_old))) {
+      // The full step did not reduce R (or the last step's matrix did not cut it tenfold): a
       // new matrix at the iterate.
       have_matrix = false;
     } else if (!(res <= 0.5 * res_old)) {

@@ -84,7 +84,8 @@ class NewmarkProblem {
 // residual); a new one is formed only when a full correction fails to reduce the
 // residual. A finite-difference matrix (n evaluations, and one more at the accepted
 // iterate) is first reused from the last step of the same dt: a new one is formed only
-// when its full correction does not halve the residual.
+// when its full correction does not cut the residual tenfold (slower, a fresh
+// matrix pays for itself).
 struct NewtonOptions {
   int max_iterations = 30;
   double residual_rel_tol = 1e-10;
