@@ -189,6 +189,20 @@ double max_residual(int nc, int nl, const DirectionStiffness& s, const Arrays& a
   return r;
 }
 
+// The obstacle problem's sign and complementarity conditions: f <= 0 everywhere, and at
+// obstacle nodes u <= g and f (g - u) = 0, with at least one node held.
+void expect_obstacle_conditions(int n, const Arrays& a) {
+  int held = 0;
+  for (int e = 0; e < n; ++e) {
+    EXPECT_LE(a.f[e], 1e-12);
+    if (a.type[e] != NodeType::obstacle) continue;
+    EXPECT_LE(a.u[e], a.value[e] + 1e-14);
+    EXPECT_NEAR(a.f[e] * (a.value[e] - a.u[e]), 0.0, 1e-12);
+    held += a.active[e];
+  }
+  EXPECT_GT(held, 0);
+}
+
 // Nets of TreadNet::kColouredMinElements or more sweep in colours: the obstacle problem's
 // conditions (u <= g, f <= 0, f (g - u) = 0, A u = f) hold, and 1 and 2 threads give the
 // same bits with the colours relaxed in parallel; on a window of two patches and on an
@@ -225,15 +239,7 @@ TEST(TreadNet, ColouredSweepSolvesLargeObstacleProblemsThreadIndependently) {
         EXPECT_GE(parallel::regions_entered(parallel::Region::net_solve) - r0, 1);
       }
       EXPECT_LT(max_residual(nc, nl, s, a), 1e-9);
-      int held = 0;
-      for (int e = 0; e < nc * nl; ++e) {
-        EXPECT_LE(a.f[e], 1e-12);
-        if (a.type[e] != NodeType::obstacle) continue;
-        EXPECT_LE(a.u[e], a.value[e] + 1e-14);
-        EXPECT_NEAR(a.f[e] * (a.value[e] - a.u[e]), 0.0, 1e-12);
-        held += a.active[e];
-      }
-      EXPECT_GT(held, 0);
+      expect_obstacle_conditions(nc * nl, a);
       runs.push_back(std::move(a));
     }
     EXPECT_TRUE(runs[0].u == runs[1].u);
@@ -274,15 +280,7 @@ TEST(TreadNet, LargeColouredSolveForksOneTeamPerSolve) {
       ASSERT_TRUE(st.converged);
       EXPECT_GE(st.sweeps, 3);
       EXPECT_EQ(parallel::regions_entered(parallel::Region::net_solve) - r0, threads == 2 ? 1 : 0);
-      int held = 0;
-      for (int e = 0; e < nc * nl; ++e) {
-        EXPECT_LE(a.f[e], 1e-12);
-        if (a.type[e] != NodeType::obstacle) continue;
-        EXPECT_LE(a.u[e], a.value[e] + 1e-14);
-        EXPECT_NEAR(a.f[e] * (a.value[e] - a.u[e]), 0.0, 1e-12);
-        held += a.active[e];
-      }
-      EXPECT_GT(held, 0);
+      expect_obstacle_conditions(nc * nl, a);
       runs.push_back(std::move(a));
     }
     EXPECT_TRUE(runs[0].u == runs[1].u);
