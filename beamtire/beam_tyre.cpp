@@ -219,21 +219,16 @@ void BeamTyre::contact_frames() {
   cf_.e_r.resize(static_cast<std::size_t>(n));
   cf_.e_theta.resize(static_cast<std::size_t>(n));
   cf_.normal_N.resize(static_cast<std::size_t>(n));
-  // frame_W with the pose's axes read once: e_r, e_theta depend on the column only.
+  // The pose's axes read once: e_r, e_theta depend on the column only.
   const Eigen::Vector3d x_C = last_.pose.R_WC.col(0), z_C = last_.pose.R_WC.col(2);
-  const double cp = last_.cphi, sp = last_.sphi;
   const int nl = p_.n_lat;
   const long blocks = (n + parallel::kSumChunk - 1) / parallel::kSumChunk;
   parallel::for_each(n, parallel::use_team(big(), blocks), parallel::Region::frames, [&](long k) {
     const auto kk = static_cast<std::size_t>(k);
     const int e = last_.contact_list[kk];
     const auto ee = static_cast<std::size_t>(e);
-    const auto i = static_cast<std::size_t>(e / nl);
-    const double c = lay_.cos0[i] * cp - lay_.sin0[i] * sp;
-    const double s = lay_.sin0[i] * cp + lay_.cos0[i] * sp;
     Eigen::Vector3d& er = cf_.e_r[kk];
-    er = c * x_C - s * z_C;
-    cf_.e_theta[kk] = -s * x_C - c * z_C;
+    column_axes(static_cast<std::size_t>(e / nl), x_C, z_C, er, cf_.e_theta[kk]);
     const Eigen::Vector3d& nrm = cand_.normal_W[static_cast<std::size_t>(cand_.of[ee])];
     cf_.normal_N[kk] = normal_reaction(el_.f[2][ee], nrm.dot(er));
   });

@@ -194,12 +194,18 @@ class BeamTyre {
   double radial_beam_force_N(int e) const;
   // Element unit vectors (world) and deformed tip position for the last pose.
   void frame_W(int e, Eigen::Vector3d& e_r, Eigen::Vector3d& e_theta, Eigen::Vector3d& e_z) const {
-    const auto i = static_cast<std::size_t>(e / p_.n_lat);
+    column_axes(static_cast<std::size_t>(e / p_.n_lat), last_.pose.R_WC.col(0),
+                last_.pose.R_WC.col(2), e_r, e_theta);
+    e_z = last_.pose.R_WC.col(1);
+  }
+  // e_r and e_theta (world) of column i at the last spin angle, for the rim axes x_C, z_C
+  // (a loop over many elements passes the axes read once).
+  void column_axes(std::size_t i, const Eigen::Vector3d& x_C, const Eigen::Vector3d& z_C,
+                   Eigen::Vector3d& e_r, Eigen::Vector3d& e_theta) const {
     const double c = lay_.cos0[i] * last_.cphi - lay_.sin0[i] * last_.sphi;
     const double s = lay_.sin0[i] * last_.cphi + lay_.cos0[i] * last_.sphi;
-    e_r = c * last_.pose.R_WC.col(0) - s * last_.pose.R_WC.col(2);
-    e_theta = -s * last_.pose.R_WC.col(0) - c * last_.pose.R_WC.col(2);
-    e_z = last_.pose.R_WC.col(1);
+    e_r = c * x_C - s * z_C;
+    e_theta = -s * x_C - c * z_C;
   }
   Eigen::Vector3d tip_W(int e) const;
   const RimPose& last_pose() const { return last_.pose; }
