@@ -415,6 +415,17 @@ const BeamResult& BeamTyre::evaluate(const RimPose& pose, const contact::Ground&
     }
     soil_->begin(dt_s);
   }
+  // One team for every stage of a large tyre's evaluation (parallel.h: each stage's blocks
+  // handed to the crew, the bookkeeping between them on its leader).
+  parallel::evaluation(parallel::use_team(big(), 2),
+                       [&] { evaluate_stages(pose, ground, dt_s, jac, clock); });
+  ++stages_.evaluations;
+  last_.evaluated = true;
+  return last_.res;
+}
+
+void BeamTyre::evaluate_stages(const RimPose& pose, const contact::Ground& ground, double dt_s,
+                               BeamJacobian* jac, StageClock& clock) {
   find_candidates(pose, ground);
   clock.lap(Stage::rays);
   solve_radial(dt_s);
@@ -445,15 +456,12 @@ const BeamResult& BeamTyre::evaluate(const RimPose& pose, const contact::Ground&
     clock.lap(Stage::jacobian);
     ++stages_.jacobians;
   }
-  ++stages_.evaluations;
-  last_.evaluated = true;
-  return last_.res;
 }
 
 void BeamTyre::jacobian(BeamJacobian& jac) {
   if (!last_.evaluated) throw std::logic_error("beam tyre: jacobian() before any evaluation");
   StageClock clock(stages_);
-  jacobian(last_.pose, jac);
+  parallel::evaluation(parallel::use_team(big(), 2), [&] { jacobian(last_.pose, jac); });
   clock.lap(Stage::jacobian);
   ++stages_.jacobians;
 }

@@ -247,6 +247,10 @@ class BeamTyre {
   // wrench and the normal-load-weighted sums.
   void sum_patch(const RimPose& pose, const Eigen::Vector3d& cop, const Eigen::Vector3d& nsum,
                  double wsum);
+  // The stages of evaluate() after its pose checks (inside the evaluation's team on a
+  // large tyre), each timed on `clock`.
+  void evaluate_stages(const RimPose& pose, const contact::Ground& ground, double dt_s,
+                       BeamJacobian* jac, StageClock& clock);
   void jacobian(const RimPose& pose, BeamJacobian& jac);
   // b_e = dd_e/dq (jac_.b) of contact element k (of the contact list): how its ray's
   // penetration moves with the hub.

@@ -166,15 +166,24 @@ double BeamTyre::Tangential::uniform_displacement(const TangentialMode* mode,
 void BeamTyre::Tangential::scale_last_solution(int d, double c, double U) {
   BeamTyre& t = t_;
   const int nlat = t.p_.n_lat;
-  t.win_.now[d].for_each_column([&](int i) {
-    const auto base = static_cast<std::size_t>(i) * static_cast<std::size_t>(nlat);
-    for (std::size_t j = 0; j < static_cast<std::size_t>(nlat); ++j) {
-      t.el_.u[d][base + j] *= c;
-      t.el_.f[d][base + j] *= c;
-    }
+  const ColumnWindow& w = t.win_.now[d];
+  const long cols = w.columns(), n = static_cast<long>(elems_.size());
+  // Per column independent: the window's columns split over a team on large nets, then
+  // (after a barrier) the contact set.
+  const bool par = parallel::use_team(t.big(), cols / kScaleColumnBlock);
+  parallel::team(par, parallel::Region::net_solve, [&](const parallel::Team& tm) {
+    w.for_columns(tm.lo(cols), tm.hi(cols), [&](int i) {
+      const auto base = static_cast<std::size_t>(i) * static_cast<std::size_t>(nlat);
+      for (std::size_t j = 0; j < static_cast<std::size_t>(nlat); ++j) {
+        t.el_.u[d][base + j] *= c;
+        t.el_.f[d][base + j] *= c;
+      }
+    });
+    tm.barrier();
+    // Exact on the contact set itself.
+    for (long k = tm.lo(n); k < tm.hi(n); ++k)
+      t.el_.u[d][static_cast<std::size_t>(elems_[static_cast<std::size_t>(k)].element)] = U;
   });
-  // Exact on the contact set itself.
-  for (const ContactElement& el : elems_) t.el_.u[d][static_cast<std::size_t>(el.element)] = U;
 }
 
 }  // namespace bt::beamtire

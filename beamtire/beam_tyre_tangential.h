@@ -72,6 +72,7 @@ class BeamTyre::Tangential final : public TangentialSolve {
   double uniform_displacement(const TangentialMode* mode, const double* value) const;
   // Scales the last solution of direction d by c (see solve()); exact U on the set.
   void scale_last_solution(int d, double c, double U);
+  static constexpr long kScaleColumnBlock = 16;  // window columns per block of the scaling
 };
 
 }  // namespace bt::beamtire

@@ -10,15 +10,18 @@
 
 #include <omp.h>
 
+#include <exception>
+
 namespace bt::beamtire::parallel {
 
 // Contact elements per chunk of the wrench and Jacobian sums: each chunk is summed in
 // element order, the chunk sums then in chunk order. Below one chunk the sums are the
-// plain serial loops.
-inline constexpr int kSumChunk = 512;
+// plain serial loops. Small enough that two threads get even shares of a 17k-element
+// tyre's patch (about 1,400 contact elements: 12 chunks, not 3).
+inline constexpr int kSumChunk = 128;
 // Rays per block of the parallel ray cast (each block cast and sorted into candidates
 // in ray order).
-inline constexpr int kRayBlock = 512;
+inline constexpr int kRayBlock = 128;
 
 // What a parallel region works on: one kind per stage of an evaluation.
 enum class Region : int {
@@ -31,18 +34,38 @@ enum class Region : int {
   count
 };
 
-// Called inside every parallel region of the tyre (acts on thread 0 only): counts the
-// regions that ran with a team of two or more threads.
+// Counts one stage region of kind r that ran with a team of two or more threads: a fork
+// of its own, or a stage handed to the evaluation's team (Crew).
 void note_region(Region r);
 // Regions of kind r entered with >= 2 threads since the program started (all tyres).
 long regions_entered(Region r);
+// Counts one OpenMP parallel region forked by the tyre (any team size).
+void note_fork();
+// OpenMP parallel regions the tyre forked since the program started: an evaluation
+// forks at most one (evaluation() below), a stage outside it one per team.
+long regions_forked();
 
-// Whether a stage forks a team: the tyre is at least parallel_min_elements large
-// (`big`), the stage has more than one block, more than one thread is available and the
-// caller is not already inside a parallel region (inside an outer team the stage runs
-// its blocks serially, in the same order: forking there would only oversubscribe).
+class Crew;
+namespace detail {
+// The crew whose leader is this thread, while it runs the evaluation's serial code
+// between stages (null on the crew's other threads and inside a stage).
+inline thread_local Crew* t_crew = nullptr;
+}  // namespace detail
+
+// Whether team(true, ...) would run on two or more threads: inside an evaluation's
+// region on its leader between stages, or outside any parallel region with more than one
+// thread available (inside an outer team, or inside a stage, everything runs serially).
+inline bool team_available() {
+  if (detail::t_crew) return true;  // a crew has two or more threads (evaluation())
+  return !omp_in_parallel() && omp_get_max_threads() > 1;
+}
+
+// Whether a stage runs its blocks over a team: the tyre is at least
+// parallel_min_elements large (`big`), the stage has more than one block and a team is
+// available (team_available). Inside an outer team the stage runs its blocks serially, in
+// the same order: forking there would only oversubscribe.
 inline bool use_team(bool big, long blocks) {
-  return big && blocks > 1 && !omp_in_parallel() && omp_get_max_threads() > 1;
+  return big && blocks > 1 && team_available();
 }
 
 // One thread of a team (size 1: the calling thread alone).
@@ -59,20 +82,90 @@ struct Team {
   }
 };
 
+// The team of one evaluation (evaluation()): its leader runs the evaluation's serial
+// code; each stage's team() hands the stage to the other threads, which wait at a barrier
+// between stages. A stage costs two barriers instead of a fork and a join.
+class Crew {
+ public:
+  int size() const { return size_; }
+  void set_size(int n) { size_ = n; }
+
+  // f(Team) on every thread of the crew; called by the leader between stages. A stage
+  // must not throw between its own barriers (the stages report errors through flags
+  // after the team); an exception at its end is rethrown here on the leader.
+  template <class F>
+  void run(F& f) {
+    call_ = [](void* fn, const Team& t) { (*static_cast<F*>(fn))(t); };
+    fn_ = &f;
+    detail::t_crew = nullptr;  // helpers called inside the stage run serially
+#pragma omp barrier
+    work(Team{0, size_});
+#pragma omp barrier
+    detail::t_crew = this;
+    if (error_) {
+      std::exception_ptr e = error_;
+      error_ = nullptr;
+      std::rethrow_exception(e);
+    }
+  }
+  // The other threads: every stage the leader hands out, until finish().
+  void serve(int id) {
+    for (;;) {
+#pragma omp barrier
+      if (!call_) return;
+      work(Team{id, size_});
+#pragma omp barrier
+    }
+  }
+  // The leader, at the end of the evaluation: releases the other threads.
+  void finish() {
+    call_ = nullptr;
+#pragma omp barrier
+  }
+
+ private:
+  void work(const Team& t) {
+    try {
+      call_(fn_, t);
+    } catch (...) {
+#pragma omp critical(bt_beamtire_crew)
+      if (!error_) error_ = std::current_exception();
+    }
+  }
+  int size_ = 1;
+  void (*call_)(void*, const Team&) = nullptr;
+  void* fn_ = nullptr;
+  std::exception_ptr error_;
+};
+
+// The threads of the team that team(true, ...) runs on (scratch per thread is sized by it).
+inline int team_threads() {
+  return detail::t_crew ? detail::t_crew->size() : omp_get_max_threads();
+}
+
 // Runs f(Team) on every thread of one team when `parallel`, else once on the calling
 // thread without entering an OpenMP region (whose fork costs about a microsecond even
-// with one thread, more than a small patch's whole stage). f splits its loops with
-// Team::lo / hi over problem-sized blocks and combines block results on the leader
-// after a barrier, so both paths compute the same numbers.
+// with one thread, more than a small patch's whole stage). Inside an evaluation (its
+// leader between stages) the team is the evaluation's crew, without a fork. f splits its
+// loops with Team::lo / hi over problem-sized blocks and combines block results on the
+// leader after a barrier, so both paths compute the same numbers.
 template <class F>
 void team(bool parallel, Region r, F&& f) {
   if (!parallel) {
     f(Team{});
     return;
   }
+  if (Crew* c = detail::t_crew) {
+    note_region(r);
+    c->run(f);
+    return;
+  }
 #pragma omp parallel
   {
-    note_region(r);
+    if (omp_get_thread_num() == 0) {
+      note_fork();
+      if (omp_get_num_threads() > 1) note_region(r);
+    }
     f(Team{omp_get_thread_num(), omp_get_num_threads()});
   }
 }
@@ -84,6 +177,44 @@ void for_each(long n, bool parallel, Region r, F&& f) {
     const long k1 = t.hi(n);
     for (long k = t.lo(n); k < k1; ++k) f(k);
   });
+}
+
+// body() with one team for all its stages when `parallel` (the tyre is big, a team is
+// available and this thread is not inside another parallel region): one OpenMP region,
+// body on its leader, every team() inside body handed to the crew. An exception from
+// body releases the crew and is rethrown after the region. A region that gets a team of
+// one runs body like the serial path.
+template <class F>
+void evaluation(bool parallel, F&& body) {
+  if (!parallel || detail::t_crew || omp_in_parallel()) {
+    body();
+    return;
+  }
+  std::exception_ptr error;
+  Crew crew;
+#pragma omp parallel
+  {
+    const int id = omp_get_thread_num();
+    if (id == 0) {
+      note_fork();
+      crew.set_size(omp_get_num_threads());
+    }
+#pragma omp barrier
+    if (id == 0) {
+      // A team of one has no crew: body takes the serial path.
+      if (crew.size() > 1) detail::t_crew = &crew;
+      try {
+        body();
+      } catch (...) {
+        error = std::current_exception();
+      }
+      detail::t_crew = nullptr;
+      if (crew.size() > 1) crew.finish();
+    } else {
+      crew.serve(id);
+    }
+  }
+  if (error) std::rethrow_exception(error);
 }
 
 }  // namespace bt::beamtire::parallel

@@ -121,8 +121,7 @@ double TreadNet::solve_free_run(const DirectionStiffness& s, int i0, int L, cons
                                 bool& changed) {
   // Inside an outer team (several tyres evaluated at once) the serial form: the same
   // numbers without a nested fork.
-  if (static_cast<long>(L) * nl_ >= parallel_min_elements_ && !omp_in_parallel() &&
-      omp_get_max_threads() > 1)
+  if (static_cast<long>(L) * nl_ >= parallel_min_elements_ && parallel::team_available())
     return solve_free_run_parallel(s, i0, L, left, right, spec, u, changed);
   const int nl = nl_;
   auto col = [&](int k) { return ((i0 + k) % nc_ + nc_) % nc_; };

@@ -72,6 +72,15 @@ class ColumnWindow {
     for (int k = 0; k < intervals(); ++k)
       for (int m = 0; m < len_[k]; ++m) f(wrap(start_[k] + m));
   }
+  // f(i) for the window's columns q0 .. q1 - 1 of for_each_column's order (one thread's
+  // share of the columns).
+  template <class F>
+  void for_columns(long q0, long q1, F&& f) const {
+    long before = 0;  // columns of the intervals before k
+    for (int k = 0; k < intervals() && q0 < q1; before += len_[k], ++k)
+      for (; q0 < q1 && q0 - before < len_[k]; ++q0)
+        f(wrap(start_[k] + static_cast<int>(q0 - before)));
+  }
   int wrap(int i) const {
     i %= n_circ_;
     return i < 0 ? i + n_circ_ : i;
@@ -195,6 +204,10 @@ class TreadNet {
   SolveStats solve_in_team(const DirectionStiffness& s, const ColumnWindow& w, const NodeSpec& spec,
                            double* u, double* f, double tol_m, int max_sweeps, double omega);
   static constexpr long kColumnBlock = 16;  // columns per block of the parallel loops
+  // Inside the coloured solve's team a free run of at least this many columns is split
+  // over the team whatever its element count (the team is there already: three barriers
+  // instead of a fork), so a patch's halo runs do not leave the other threads waiting.
+  static constexpr int kTeamRunMinColumns = 32;
   // One sweep in window order (forward or backward); returns the largest |Δu|.
   double sweep_lexicographic(const DirectionStiffness& s, const ColumnWindow& w,
                              const NodeSpec& spec, double* u, double omega, bool forward,

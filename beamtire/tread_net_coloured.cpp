@@ -63,7 +63,7 @@ double TreadNet::relax_colours(const DirectionStiffness& s, const ColumnWindow& 
   long n = 0;
   for (const auto& c : colour_) n += static_cast<long>(c.size());
   const bool par = parallel::use_team(size() >= parallel_min_elements_, n / kColumnBlock);
-  const int threads = par ? omp_get_max_threads() : 1;
+  const int threads = par ? parallel::team_threads() : 1;
   reserve_team(threads);
   // One team for the three colours, a barrier between them.
   parallel::team(par, parallel::Region::net_solve, [&](const parallel::Team& t) {

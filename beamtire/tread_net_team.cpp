@@ -62,7 +62,7 @@ double TreadNet::run_share(const parallel::Team& t, const DirectionStiffness& s,
 double TreadNet::solve_free_run_parallel(const DirectionStiffness& s, int i0, int L,
                                          const double* left, const double* right,
                                          const NodeSpec& spec, double* u, bool& changed) {
-  const int threads = omp_get_max_threads();
+  const int threads = parallel::team_threads();
   reserve_team(threads);
   parallel::team(true, parallel::Region::net_solve, [&](const parallel::Team& t) {
     double* const vcol = col_scratch_.data() + static_cast<std::size_t>(t.id) * nl_;
@@ -92,7 +92,7 @@ double TreadNet::runs_share(const parallel::Team& t, const DirectionStiffness& s
     const int i0 = w.wrap(w.start(r.k) + r.m0), i1 = w.wrap(w.start(r.k) + r.m1);
     const double* left = (r.m0 > 0 || ring) ? u + w.wrap(i0 - 1) * nl_ : nullptr;
     const double* right = (r.m1 < len - 1 || ring) ? u + w.wrap(i1 + 1) * nl_ : nullptr;
-    if (static_cast<long>(L) * nl_ >= parallel_min_elements_) {
+    if (L >= kTeamRunMinColumns || static_cast<long>(L) * nl_ >= parallel_min_elements_) {
       t.barrier();  // the leader's small runs are done with the strip
       change = std::max(change, run_share(t, s, i0, L, left, right, spec, u, vcol, moved));
     } else if (t.leader()) {
@@ -108,7 +108,7 @@ SolveStats TreadNet::solve_in_team(const DirectionStiffness& s, const ColumnWind
                                    const NodeSpec& spec, double* u, double* f, double tol_m,
                                    int max_sweeps, double omega) {
   SolveStats st;
-  const int threads = omp_get_max_threads();
+  const int threads = parallel::team_threads();
   reserve_team(threads);
   parallel::team(true, parallel::Region::net_solve, [&](const parallel::Team& t) {
     const std::size_t id = static_cast<std::size_t>(t.id);
