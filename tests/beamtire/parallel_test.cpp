@@ -9,9 +9,11 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <numbers>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -63,7 +65,8 @@ struct Trace {
   std::vector<double> wrench;  // F_W, M_W, dQ/dq per evaluation
   std::vector<double> state;   // u and net forces of every element after the last step
   int contact = 0;
-  int sweeps = 0;  // radial sweeps, summed over the evaluations
+  int sweeps = 0;                            // radial sweeps, summed over the evaluations
+  long forks_min = 1L << 62, forks_max = 0;  // OpenMP regions forked per evaluation
 };
 
 // Six steps of case c; threads as set by the caller.
@@ -98,7 +101,11 @@ Trace run_case(Case c, const BeamTyreParams& p) {
       pose.phi_rad += pose.omega_radps * dt;
     }
     BeamJacobian jac;
+    const long f0 = parallel::regions_forked();
     const BeamResult& r = tyre.evaluate(pose, *g, dt, &jac);
+    const long forks = parallel::regions_forked() - f0;
+    tr.forks_min = std::min(tr.forks_min, forks);
+    tr.forks_max = std::max(tr.forks_max, forks);
     for (int k = 0; k < 3; ++k) {
       tr.wrench.push_back(r.F_W[k]);
       tr.wrench.push_back(r.M_W[k]);
@@ -162,12 +169,14 @@ Regions regions_now() {
 constexpr int kParallelEvaluations = 5;
 
 // Runs case c on 1, 2 and 4 threads: bit-identical results, and with 2 and 4 threads every
-// stage's parallel region ran (with a team of >= 2) at every evaluation. The friction
-// stage runs only with a law (pull, obstacle).
+// stage's parallel region ran (with a team of >= 2) at every evaluation, each evaluation
+// (its Jacobian included) inside exactly one OpenMP region. The friction stage runs only
+// with a law (pull, obstacle).
 void expect_bit_identical(const BeamTyreParams& p, Case c, bool expect_net_regions) {
   SCOPED_TRACE(name(c));
   const Trace one = run(c, p, 1);
   EXPECT_GT(one.contact, 2 * parallel::kSumChunk);
+  EXPECT_EQ(one.forks_max, 0) << "one thread forked a region";
   for (int threads : {2, 4}) {
     SCOPED_TRACE(std::to_string(threads) + " threads");
     const Regions r0 = regions_now();
@@ -181,6 +190,8 @@ void expect_bit_identical(const BeamTyreParams& p, Case c, bool expect_net_regio
     if (expect_net_regions) {
       EXPECT_GE(r1.net() - r0.net(), kParallelEvaluations) << "the parallel net solve did not run";
     }
+    EXPECT_EQ(many.forks_min, 1) << "an evaluation ran without its parallel region";
+    EXPECT_EQ(many.forks_max, 1) << "an evaluation forked more than one parallel region";
     ASSERT_EQ(one.wrench.size(), many.wrench.size());
     EXPECT_TRUE(one.wrench == many.wrench) << "wrench or Jacobian differ from 1 thread";
     EXPECT_TRUE(one.state == many.state) << "element state differs from 1 thread";
@@ -282,8 +293,9 @@ TEST(BeamTyreParallel, TyresInsideAnOuterTeamMatchTheSameTyresOneAfterAnother) {
   }
   const Regions r2 = regions_now();
   ASSERT_GE(outer_threads, 2);
-  // Inside the outer team no stage forked a team of its own.
+  // Inside the outer team no stage forked a team of its own, nor did any evaluation.
   for (int k = 0; k < static_cast<int>(Region::count); ++k) EXPECT_EQ(r2.count[k], r1.count[k]);
+  for (std::size_t w = 0; w < 4; ++w) EXPECT_EQ(nested[w].forks_max, 0) << "tyre " << w;
   for (std::size_t w = 0; w < 4; ++w) {
     SCOPED_TRACE("tyre " + std::to_string(w));
     EXPECT_GT(alone[w].contact, 2 * parallel::kSumChunk);
@@ -291,6 +303,50 @@ TEST(BeamTyreParallel, TyresInsideAnOuterTeamMatchTheSameTyresOneAfterAnother) {
     EXPECT_TRUE(alone[w].state == nested[w].state);
   }
   omp_set_num_threads(1);
+}
+
+// An evaluation that fails inside its parallel region (the radial solve capped at one
+// sweep does not converge) releases its team and reports the error like the serial path;
+// the same tyre then evaluates normally, bit-identical to a fresh one, and its lazy
+// Jacobian enters at most one region of its own.
+TEST(BeamTyreParallel, AnErrorInsideTheEvaluationsRegionIsRethrownAfterIt) {
+  BeamTyreParams capped = tyre_at(kNc, kNl, BeamTyreParams{}.parallel_min_elements);
+  capped.max_sweeps = 1;
+  const contact::PlaneGround level(Eigen::Vector3d::UnitZ(), 0.0);
+  RimPose pose;
+  pose.p_W = Eigen::Vector3d(0.0, 0.0, capped.r_ref_m - 0.010);
+  std::string serial_error;
+  for (int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    BeamTyre tyre(capped);
+    const long f0 = parallel::regions_forked();
+    try {
+      tyre.evaluate(pose, level, 1e-3);
+      ADD_FAILURE() << "a one-sweep radial solve converged";
+    } catch (const std::runtime_error& e) {
+      if (threads == 1) serial_error = e.what();
+      EXPECT_EQ(e.what(), serial_error);
+    }
+    EXPECT_EQ(parallel::regions_forked() - f0, threads == 1 ? 0 : 1);
+  }
+  EXPECT_NE(serial_error.find("did not converge"), std::string::npos) << serial_error;
+  // After the error the team is usable again.
+  const BeamTyreParams p = tyre_at(kNc, kNl, BeamTyreParams{}.parallel_min_elements);
+  omp_set_num_threads(2);
+  BeamTyre tyre(p);
+  const long f1 = parallel::regions_forked();
+  const BeamResult r = tyre.evaluate(pose, level, 1e-3);
+  EXPECT_EQ(parallel::regions_forked() - f1, 1);
+  BeamJacobian lazy;
+  tyre.jacobian(lazy);
+  EXPECT_LE(parallel::regions_forked() - f1, 2);
+  omp_set_num_threads(1);
+  BeamTyre fresh(p);
+  BeamJacobian jac1;
+  const BeamResult r1 = fresh.evaluate(pose, level, 1e-3, &jac1);
+  EXPECT_TRUE(r.F_W == r1.F_W);
+  EXPECT_TRUE(r.M_W == r1.M_W);
+  EXPECT_TRUE(lazy.dQ_dq == jac1.dQ_dq);
 }
 
 // A contact set handed to the friction law's helpers directly: full columns c0 .. c1 of the
