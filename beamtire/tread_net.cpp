@@ -461,6 +461,15 @@ void TreadNet::reactions_share(const parallel::Team& t, const DirectionStiffness
   }
 }
 
+void TreadNet::set_held(int i, const NodeSpec& spec, double* u) const {
+  const int base = i * nl_;
+  for (int j = 0; j < nl_; ++j) {
+    const NodeType t = spec.type[base + j];
+    if (t == NodeType::fixed || (t == NodeType::obstacle && spec.active[base + j]))
+      u[base + j] = spec.value[base + j];
+  }
+}
+
 void TreadNet::reactions(const DirectionStiffness& s, const ColumnWindow& w, const NodeSpec& spec,
                          const double* u, double* f) const {
   // Per column independent (reads u, writes the column's f): the window's columns in
@@ -483,19 +492,12 @@ SolveStats TreadNet::solve(const DirectionStiffness& s, const ColumnWindow& w, c
   const double rho = 2.0 * s.k_c / (s.k_0 + 2.0 * s.k_c);
   const double omega = 2.0 / (1.0 + std::sqrt(std::max(0.0, 1.0 - rho * rho)));
   const bool coloured = size() >= kColouredMinElements && spec.reaction == nullptr;
-  // Held nodes take their values first, so that the free runs of the first sweep see
-  // the right bounding columns.
-  w.for_each_column([&](int i) {
-    const int base = i * nl_;
-    for (int j = 0; j < nl_; ++j) {
-      const NodeType t = spec.type[base + j];
-      if (t == NodeType::fixed || (t == NodeType::obstacle && spec.active[base + j]))
-        u[base + j] = spec.value[base + j];
-    }
-  });
   // Large coloured nets: the whole solve in one team (one fork per solve, not per sweep).
   if (coloured && parallel::use_team(size() >= parallel_min_elements_, w.columns() / kColumnBlock))
     return solve_in_team(s, w, spec, u, f, tol_m, max_sweeps, omega);
+  // Held nodes take their values first, so that the free runs of the first sweep see
+  // the right bounding columns.
+  w.for_each_column([&](int i) { set_held(i, spec, u); });
   for (int sweep = 1; sweep <= max_sweeps; ++sweep) {
     bool changed = false;
     const bool forward = sweep % 2 == 1;

@@ -192,6 +192,8 @@ class TreadNet {
   // Whether interval k of the window is solved with free runs (false: a whole periodic
   // ring without held nodes, relaxed column by column).
   bool interval_uses_runs(const ColumnWindow& w, int k, const NodeSpec& spec) const;
+  // Column i's fixed and active obstacle nodes take their prescribed values.
+  void set_held(int i, const NodeSpec& spec, double* u) const;
   // Reactions f at the fixed, active obstacle and soil nodes of the window (0 elsewhere).
   void reactions(const DirectionStiffness& s, const ColumnWindow& w, const NodeSpec& spec,
                  const double* u, double* f) const;

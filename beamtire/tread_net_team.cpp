@@ -114,6 +114,10 @@ SolveStats TreadNet::solve_in_team(const DirectionStiffness& s, const ColumnWind
     const std::size_t id = static_cast<std::size_t>(t.id);
     ColumnScratch& sc = team_col_[id];
     double* const vcol = col_scratch_.data() + id * static_cast<std::size_t>(nl_);
+    // The held nodes' values (solve()), this thread's columns; the first plan's barrier
+    // orders them before any sweep.
+    const long cols = w.columns();
+    w.for_columns(t.lo(cols), t.hi(cols), [&](int i) { set_held(i, spec, u); });
     for (int sweep = 1; sweep <= max_sweeps; ++sweep) {
       const bool forward = sweep % 2 == 1;
       if (t.leader()) plan_coloured(w, spec);
