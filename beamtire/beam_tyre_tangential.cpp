@@ -85,17 +85,14 @@ void BeamTyre::Tangential::solve(Dir dir, const TangentialMode* mode, const doub
   const long blocks = (static_cast<long>(n) + parallel::kSumChunk - 1) / parallel::kSumChunk;
   const bool par = parallel::use_team(t.big(), blocks);
   t.win_.seeds.resize(n);
-  parallel::for_each(static_cast<long>(n), par, parallel::Region::friction, [&](long k) {
-    t.win_.seeds[static_cast<std::size_t>(k)] = elems_[static_cast<std::size_t>(k)].i;
-  });
-  t.win_.old[d] = t.win_.now[d];
-  t.win_.now[d].build(t.win_.seeds, t.lay_.halo[d]);
-  t.clear_stale(t.win_.old[d], t.win_.now[d], d);
   auto& type = t.el_.type_t;
   auto& val = t.el_.value_t;
   auto& rhs = t.el_.rhs_t;
+  // The window's seeds and the node conditions in one pass (the conditions do not touch
+  // the u and f that clear_stale resets).
   parallel::for_each(static_cast<long>(n), par, parallel::Region::friction, [&](long kl) {
     const auto k = static_cast<std::size_t>(kl);
+    t.win_.seeds[k] = elems_[k].i;
     const auto e = static_cast<std::size_t>(elems_[k].element);
     if (mode[k] == TangentialMode::displacement) {
       type[e] = NodeType::fixed;
@@ -104,6 +101,9 @@ void BeamTyre::Tangential::solve(Dir dir, const TangentialMode* mode, const doub
       rhs[e] = value[k];
     }
   });
+  t.win_.old[d] = t.win_.now[d];
+  t.win_.now[d].build(t.win_.seeds, t.lay_.halo[d]);
+  t.clear_stale(t.win_.old[d], t.win_.now[d], d);
   NodeSpec spec{type.data(), val.data(), rhs.data(), nullptr};
   // One displacement U prescribed on the whole contact set: the net is linear, so
   // the solution is U times the set's unit response. While the set (and so the
