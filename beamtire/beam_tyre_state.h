@@ -49,7 +49,7 @@ struct ElementFields {
 // r_ref, with the hit distance and normal, and the ray batches that found them.
 struct CandidateSet {
   // Rays are cast in batches of at most kRayBatch (capacity of rays); each batch is one
-  // parallel region of ray blocks on large nets, so large batches keep the forks few.
+  // team stage of ray blocks on large nets, so large batches keep the stages few.
   static constexpr std::size_t kRayBatch = 32768;
   explicit CandidateSet(std::size_t n);
   std::vector<int> elem;                  // element

@@ -492,7 +492,7 @@ SolveStats TreadNet::solve(const DirectionStiffness& s, const ColumnWindow& w, c
   const double rho = 2.0 * s.k_c / (s.k_0 + 2.0 * s.k_c);
   const double omega = 2.0 / (1.0 + std::sqrt(std::max(0.0, 1.0 - rho * rho)));
   const bool coloured = size() >= kColouredMinElements && spec.reaction == nullptr;
-  // Large coloured nets: the whole solve in one team (one fork per solve, not per sweep).
+  // Large coloured nets: the whole solve in one team stage (not one per sweep).
   if (coloured && parallel::use_team(size() >= parallel_min_elements_, w.columns() / kColumnBlock))
     return solve_in_team(s, w, spec, u, f, tol_m, max_sweeps, omega);
   // Held nodes take their values first, so that the free runs of the first sweep see

@@ -1,7 +1,8 @@
-// The coloured solve of a large net in a single team (see TreadNet::solve_in_team): forking
-// a team costs a futex wake-up per sleeping thread, so one fork per solve instead of one per
-// sweep, per large free run and for the reactions. Each step does the operations of its
-// serial form on the same blocks, so the result does not depend on the thread count.
+// The coloured solve of a large net in a single team stage (see TreadNet::solve_in_team):
+// one stage per solve (inside a tyre's evaluation handed to its crew, otherwise one fork)
+// instead of one per sweep, per large free run and for the reactions. Each step does the
+// operations of its serial form on the same blocks, so the result does not depend on the
+// thread count.
 #include <omp.h>
 
 #include <algorithm>
