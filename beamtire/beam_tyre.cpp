@@ -415,10 +415,11 @@ const BeamResult& BeamTyre::evaluate(const RimPose& pose, const contact::Ground&
     }
     soil_->begin(dt_s);
   }
-  // One team for every stage of a large tyre's evaluation (parallel.h: each stage's blocks
-  // handed to the crew, the bookkeeping between them on its leader).
-  parallel::evaluation(parallel::use_team(big(), 2),
-                       [&] { evaluate_stages(pose, ground, dt_s, jac, clock); });
+  // One team for every stage of a large tyre's evaluation on rigid ground (parallel.h: each
+  // stage's blocks handed to the crew, the bookkeeping between them on its leader). On soil
+  // each stage forks its own team: the soil's ray batch is cast by the ground's own
+  // parallel loop, which would run on one thread inside the evaluation's region.
+  parallel::evaluation(one_region(), [&] { evaluate_stages(pose, ground, dt_s, jac, clock); });
   ++stages_.evaluations;
   last_.evaluated = true;
   return last_.res;
@@ -461,7 +462,7 @@ void BeamTyre::evaluate_stages(const RimPose& pose, const contact::Ground& groun
 void BeamTyre::jacobian(BeamJacobian& jac) {
   if (!last_.evaluated) throw std::logic_error("beam tyre: jacobian() before any evaluation");
   StageClock clock(stages_);
-  parallel::evaluation(parallel::use_team(big(), 2), [&] { jacobian(last_.pose, jac); });
+  parallel::evaluation(one_region(), [&] { jacobian(last_.pose, jac); });
   clock.lap(Stage::jacobian);
   ++stages_.jacobians;
 }

@@ -235,6 +235,9 @@ class BeamTyre {
   void combine_patch_extent();
   // The net is large enough for the parallel stages (BeamTyreParams::parallel_min_elements).
   bool big() const { return lay_.n >= p_.parallel_min_elements; }
+  // An evaluation runs its stages in one parallel region (parallel::evaluation): a large
+  // tyre on rigid ground with a team available.
+  bool one_region() const { return !soil_ && parallel::use_team(big(), 2); }
   // Adds contact element e's ground force and moment about the hub, and its weight in
   // the centre of pressure and mean normal.
   // (Inlined: called per contact element in the hot loops.)
