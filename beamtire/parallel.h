@@ -52,11 +52,11 @@ namespace detail {
 inline thread_local Crew* t_crew = nullptr;
 }  // namespace detail
 
-// Whether team(true, ...) would run on two or more threads: inside an evaluation's
-// region on its leader between stages, or outside any parallel region with more than one
-// thread available (inside an outer team, or inside a stage, everything runs serially).
+// Whether a stage may run through team(true, ...): on an evaluation's leader between
+// stages (the crew's threads), or outside any parallel region with more than one thread
+// available (inside an outer team, or inside a stage, everything runs serially).
 inline bool team_available() {
-  if (detail::t_crew) return true;  // a crew has two or more threads (evaluation())
+  if (detail::t_crew) return true;  // (a crew of one runs its stages serially)
   return !omp_in_parallel() && omp_get_max_threads() > 1;
 }
 
@@ -156,7 +156,7 @@ void team(bool parallel, Region r, F&& f) {
     return;
   }
   if (Crew* c = detail::t_crew) {
-    note_region(r);
+    if (c->size() > 1) note_region(r);
     c->run(f);
     return;
   }
@@ -183,7 +183,7 @@ void for_each(long n, bool parallel, Region r, F&& f) {
 // available and this thread is not inside another parallel region): one OpenMP region,
 // body on its leader, every team() inside body handed to the crew. An exception from
 // body releases the crew and is rethrown after the region. A region that gets a team of
-// one runs body like the serial path.
+// one runs body's stages serially, in the same blocks.
 template <class F>
 void evaluation(bool parallel, F&& body) {
   if (!parallel || detail::t_crew || omp_in_parallel()) {
@@ -201,15 +201,16 @@ void evaluation(bool parallel, F&& body) {
     }
 #pragma omp barrier
     if (id == 0) {
-      // A team of one has no crew: body takes the serial path.
-      if (crew.size() > 1) detail::t_crew = &crew;
+      // A team of one (the runtime may give one) is a crew of one: its stages run
+      // serially, without forking regions of their own.
+      detail::t_crew = &crew;
       try {
         body();
       } catch (...) {
         error = std::current_exception();
       }
       detail::t_crew = nullptr;
-      if (crew.size() > 1) crew.finish();
+      crew.finish();
     } else {
       crew.serve(id);
     }
