@@ -235,6 +235,9 @@ class BeamTyre {
   void combine_patch_extent();
   // The net is large enough for the parallel stages (BeamTyreParams::parallel_min_elements).
   bool big() const { return lay_.n >= p_.parallel_min_elements; }
+  // An evaluation runs its stages in one parallel region (parallel::evaluation): a large
+  // tyre on rigid ground with a team available.
+  bool one_region() const { return !soil_ && parallel::use_team(big(), 2); }
   // Adds contact element e's ground force and moment about the hub, and its weight in
   // the centre of pressure and mean normal.
   // (Inlined: called per contact element in the hot loops.)
@@ -247,6 +250,10 @@ class BeamTyre {
   // wrench and the normal-load-weighted sums.
   void sum_patch(const RimPose& pose, const Eigen::Vector3d& cop, const Eigen::Vector3d& nsum,
                  double wsum);
+  // The stages of evaluate() after its pose checks (inside the evaluation's team on a
+  // large tyre), each timed on `clock`.
+  void evaluate_stages(const RimPose& pose, const contact::Ground& ground, double dt_s,
+                       BeamJacobian* jac, StageClock& clock);
   void jacobian(const RimPose& pose, BeamJacobian& jac);
   // b_e = dd_e/dq (jac_.b) of contact element k (of the contact list): how its ray's
   // penetration moves with the hub.

@@ -85,17 +85,14 @@ void BeamTyre::Tangential::solve(Dir dir, const TangentialMode* mode, const doub
   const long blocks = (static_cast<long>(n) + parallel::kSumChunk - 1) / parallel::kSumChunk;
   const bool par = parallel::use_team(t.big(), blocks);
   t.win_.seeds.resize(n);
-  parallel::for_each(static_cast<long>(n), par, parallel::Region::friction, [&](long k) {
-    t.win_.seeds[static_cast<std::size_t>(k)] = elems_[static_cast<std::size_t>(k)].i;
-  });
-  t.win_.old[d] = t.win_.now[d];
-  t.win_.now[d].build(t.win_.seeds, t.lay_.halo[d]);
-  t.clear_stale(t.win_.old[d], t.win_.now[d], d);
   auto& type = t.el_.type_t;
   auto& val = t.el_.value_t;
   auto& rhs = t.el_.rhs_t;
+  // The window's seeds and the node conditions in one pass (the conditions do not touch
+  // the u and f that clear_stale resets).
   parallel::for_each(static_cast<long>(n), par, parallel::Region::friction, [&](long kl) {
     const auto k = static_cast<std::size_t>(kl);
+    t.win_.seeds[k] = elems_[k].i;
     const auto e = static_cast<std::size_t>(elems_[k].element);
     if (mode[k] == TangentialMode::displacement) {
       type[e] = NodeType::fixed;
@@ -104,6 +101,9 @@ void BeamTyre::Tangential::solve(Dir dir, const TangentialMode* mode, const doub
       rhs[e] = value[k];
     }
   });
+  t.win_.old[d] = t.win_.now[d];
+  t.win_.now[d].build(t.win_.seeds, t.lay_.halo[d]);
+  t.clear_stale(t.win_.old[d], t.win_.now[d], d);
   NodeSpec spec{type.data(), val.data(), rhs.data(), nullptr};
   // One displacement U prescribed on the whole contact set: the net is linear, so
   // the solution is U times the set's unit response. While the set (and so the
@@ -166,15 +166,24 @@ double BeamTyre::Tangential::uniform_displacement(const TangentialMode* mode,
 void BeamTyre::Tangential::scale_last_solution(int d, double c, double U) {
   BeamTyre& t = t_;
   const int nlat = t.p_.n_lat;
-  t.win_.now[d].for_each_column([&](int i) {
-    const auto base = static_cast<std::size_t>(i) * static_cast<std::size_t>(nlat);
-    for (std::size_t j = 0; j < static_cast<std::size_t>(nlat); ++j) {
-      t.el_.u[d][base + j] *= c;
-      t.el_.f[d][base + j] *= c;
-    }
+  const ColumnWindow& w = t.win_.now[d];
+  const long cols = w.columns(), n = static_cast<long>(elems_.size());
+  // Per column independent: the window's columns split over a team on large nets, then
+  // (after a barrier) the contact set.
+  const bool par = parallel::use_team(t.big(), cols / kScaleColumnBlock);
+  parallel::team(par, parallel::Region::net_solve, [&](const parallel::Team& tm) {
+    w.for_columns(tm.lo(cols), tm.hi(cols), [&](int i) {
+      const auto base = static_cast<std::size_t>(i) * static_cast<std::size_t>(nlat);
+      for (std::size_t j = 0; j < static_cast<std::size_t>(nlat); ++j) {
+        t.el_.u[d][base + j] *= c;
+        t.el_.f[d][base + j] *= c;
+      }
+    });
+    tm.barrier();
+    // Exact on the contact set itself.
+    for (long k = tm.lo(n); k < tm.hi(n); ++k)
+      t.el_.u[d][static_cast<std::size_t>(elems_[static_cast<std::size_t>(k)].element)] = U;
   });
-  // Exact on the contact set itself.
-  for (const ContactElement& el : elems_) t.el_.u[d][static_cast<std::size_t>(el.element)] = U;
 }
 
 }  // namespace bt::beamtire

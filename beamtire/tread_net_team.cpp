@@ -1,7 +1,8 @@
-// The coloured solve of a large net in a single team (see TreadNet::solve_in_team): forking
-// a team costs a futex wake-up per sleeping thread, so one fork per solve instead of one per
-// sweep, per large free run and for the reactions. Each step does the operations of its
-// serial form on the same blocks, so the result does not depend on the thread count.
+// The coloured solve of a large net in a single team stage (see TreadNet::solve_in_team):
+// one stage per solve (inside a tyre's evaluation handed to its crew, otherwise one fork)
+// instead of one per sweep, per large free run and for the reactions. Each step does the
+// operations of its serial form on the same blocks, so the result does not depend on the
+// thread count.
 #include <omp.h>
 
 #include <algorithm>
@@ -62,7 +63,7 @@ double TreadNet::run_share(const parallel::Team& t, const DirectionStiffness& s,
 double TreadNet::solve_free_run_parallel(const DirectionStiffness& s, int i0, int L,
                                          const double* left, const double* right,
                                          const NodeSpec& spec, double* u, bool& changed) {
-  const int threads = omp_get_max_threads();
+  const int threads = parallel::team_threads();
   reserve_team(threads);
   parallel::team(true, parallel::Region::net_solve, [&](const parallel::Team& t) {
     double* const vcol = col_scratch_.data() + static_cast<std::size_t>(t.id) * nl_;
@@ -92,7 +93,7 @@ double TreadNet::runs_share(const parallel::Team& t, const DirectionStiffness& s
     const int i0 = w.wrap(w.start(r.k) + r.m0), i1 = w.wrap(w.start(r.k) + r.m1);
     const double* left = (r.m0 > 0 || ring) ? u + w.wrap(i0 - 1) * nl_ : nullptr;
     const double* right = (r.m1 < len - 1 || ring) ? u + w.wrap(i1 + 1) * nl_ : nullptr;
-    if (static_cast<long>(L) * nl_ >= parallel_min_elements_) {
+    if (L >= kTeamRunMinColumns || static_cast<long>(L) * nl_ >= parallel_min_elements_) {
       t.barrier();  // the leader's small runs are done with the strip
       change = std::max(change, run_share(t, s, i0, L, left, right, spec, u, vcol, moved));
     } else if (t.leader()) {
@@ -108,12 +109,16 @@ SolveStats TreadNet::solve_in_team(const DirectionStiffness& s, const ColumnWind
                                    const NodeSpec& spec, double* u, double* f, double tol_m,
                                    int max_sweeps, double omega) {
   SolveStats st;
-  const int threads = omp_get_max_threads();
+  const int threads = parallel::team_threads();
   reserve_team(threads);
   parallel::team(true, parallel::Region::net_solve, [&](const parallel::Team& t) {
     const std::size_t id = static_cast<std::size_t>(t.id);
     ColumnScratch& sc = team_col_[id];
     double* const vcol = col_scratch_.data() + id * static_cast<std::size_t>(nl_);
+    // The held nodes' values (solve()), this thread's columns; the first plan's barrier
+    // orders them before any sweep.
+    const long cols = w.columns();
+    w.for_columns(t.lo(cols), t.hi(cols), [&](int i) { set_held(i, spec, u); });
     for (int sweep = 1; sweep <= max_sweeps; ++sweep) {
       const bool forward = sweep % 2 == 1;
       if (t.leader()) plan_coloured(w, spec);
