@@ -15,6 +15,7 @@ add_library(bt_beamtire STATIC
   beam_tyre_jacobian.cpp
   beam_tyre_memory.cpp
   soil_contact.cpp
+  soil_contact_span.cpp
   soil_patch_solve.cpp
   element_csv.cpp
   # friction laws

@@ -71,9 +71,10 @@ std::size_t BeamTyre::state_bytes() const {
   if (soil_) {
     b += soil_->state_bytes() + soil_state_.capacity() * sizeof(SoilContact::ElementState) +
          (jac_.soil.capacity() + jac_.soil_dNv.capacity() + jac_.soil_diag.capacity() +
-          jac_.soil_rhs.capacity()) *
+          jac_.soil_rhs.capacity() + jac_.soil_aprev.capacity() + jac_.soil_anext.capacity() +
+          jac_.soil_dsdq.capacity()) *
              sizeof(double) +
-         jac_.soil_solve.bytes();
+         jac_.soil_k.capacity() * sizeof(int) + jac_.soil_solve.bytes();
   }
   return b;
 }
@@ -187,6 +188,12 @@ void BeamTyre::solve_radial(double dt_s) {
       for (std::size_t j = 0; j < static_cast<std::size_t>(nl); ++j)
         el_.rhs_r[base + j] = cdt * el_.u_commit[2][base + j];
     });
+  }
+  if (soil_) {
+    // The spans' weights over this candidate set, and the neighbours' u the soil nodes'
+    // reactions read: the solve's own array.
+    soil_->prepare();
+    soil_->bind_displacements(el_.u[2].data());
   }
   NodeSpec spec{el_.type_r.data(), el_.bound.data(), damped ? el_.rhs_r.data() : nullptr,
                 el_.active_r.data(), soil_.get()};

@@ -253,6 +253,7 @@ class BeamTyre {
   void ray_gradient(const Eigen::Vector3d& y_C, long k);
   void jacobian_soil(const RimPose& pose, BeamJacobian& jac);
   void sweep_soil_jacobian(double* X) const;
+  void soil_jacobian_rows(const RimPose& pose);
   Eigen::Vector4d soil_ds_dq(std::size_t k) const;
   double soil_dNv_dphi(const RimPose& pose, std::size_t k) const;
   // Adds the change of the tangential forces' spin-torque lever (du_dq: du_r/dq per

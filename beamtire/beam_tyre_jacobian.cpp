@@ -87,13 +87,15 @@ void BeamTyre::add_tangential_lever_jacobian(const double* du_dq, int stride, do
 }
 
 // On soil (soil_contact.h) a contact element settles where the net balances the
-// columns' reaction g(u, q, v) = -e_r,z (N(s) + N_v), s = Z - H(u, q) (soil_ds_dq),
-// N_v = A_loaded R max(0, -v_z) the viscous part, v_z = v_hub,z + omega (y_C x arm)_z the
-// sinking speed of the rim-fixed point. With the contact set fixed,
-// (A'_CC + diag kappa) du/dq = -dg/dq|_u, kappa = e_r,z dH/du dN/ds (neighbours outside the
-// set held, as in jacobian()), for q = (x, y, z, phi) and the rates (v_z, omega); then
-// dN/dq = dN/ds ds/dq (+ dN_v/dq for the rates).
-// ds/dq of contact element k's columns at fixed u: s = Z - H, H = z_tip - sigma . xy_tip
+// columns' reaction g_e(u, q, v) = -e_r,z (N_e(s) + N_v,e), N_e = sum_c W_e p_c A_c with
+// s_c = z0_c - sum_f W_f H_f(u_f, q) over the column's two elements (soil_ds_dq), N_v the
+// viscous part of e's own tip speed v_z = v_hub,z + omega (y_C x arm)_z. With
+// D_ef = sum_c W_e W_f dp_c/ds A_c (ElementState), dN_e/du_f = -D_ef dH_f/du_f and
+// dN_e/dq|_u = sum_f D_ef ds_f/dq, f = e and its circumferential neighbours. With the
+// contact set fixed, (A'_CC + dg/du) du/dq = -dg/dq|_u, dg_e/du_f = e_r,z,e dH_f/du D_ef
+// (neighbours outside the set held, as in jacobian()), for q = (x, y, z, phi) and the
+// rates (v_z, omega); then dN_e/dq = sum_f D_ef (ds_f/dq - dH_f/du du_f/dq) (+ dN_v/dq).
+// ds/dq of contact element k's plane at fixed u: s = Z - H, H = z_tip - sigma . xy_tip
 // (soil_contact.h): the hub's x, y move the plane sideways along its slope, z lifts it,
 // and the spin angle moves the tip by (r_ref + u) e_theta.
 Eigen::Vector4d BeamTyre::soil_ds_dq(std::size_t k) const {
@@ -119,7 +121,7 @@ void BeamTyre::sweep_soil_jacobian(double* X) const {
   using Vec6 = Eigen::Matrix<double, kSoilJacobianColumns, 1>;
   constexpr std::size_t m = kSoilJacobianColumns;
   const int nl = p_.n_lat, nc = p_.n_circ;
-  const double kc = lay_.s[2].k_c, kl = lay_.s[2].k_l;
+  const double kl = lay_.s[2].k_l;
   auto member = [&](std::size_t e) { return el_.contact[e] != 0; };
   double xmax = 0.0;
   // A Newton Jacobian needs a few digits, not the solver tolerance.
@@ -132,8 +134,8 @@ void BeamTyre::sweep_soil_jacobian(double* X) const {
       Vec6 rhs = Eigen::Map<const Vec6>(jac_.soil_rhs.data() + m * k);
       const auto ep = static_cast<std::size_t>(((i + 1) % nc) * nl + j);
       const auto em = static_cast<std::size_t>(((i + nc - 1) % nc) * nl + j);
-      if (member(ep)) rhs += kc * Eigen::Map<const Vec6>(X + m * ep);
-      if (member(em)) rhs += kc * Eigen::Map<const Vec6>(X + m * em);
+      if (member(ep)) rhs -= jac_.soil_anext[k] * Eigen::Map<const Vec6>(X + m * ep);
+      if (member(em)) rhs -= jac_.soil_aprev[k] * Eigen::Map<const Vec6>(X + m * em);
       if (j > 0 && member(ee - 1)) rhs += kl * Eigen::Map<const Vec6>(X + m * (ee - 1));
       if (j < nl - 1 && member(ee + 1)) rhs += kl * Eigen::Map<const Vec6>(X + m * (ee + 1));
       Eigen::Map<Vec6> xe(X + m * ee);
@@ -146,6 +148,45 @@ void BeamTyre::sweep_soil_jacobian(double* X) const {
   }
 }
 
+// The soil patch system's rows (beam_tyre_jacobian.cpp above): per contact element its
+// diagonal, circumferential coefficients and right-hand side (six columns: x, y, z, phi
+// and the rates v_z, omega).
+void BeamTyre::soil_jacobian_rows(const RimPose& pose) {
+  using Vec6 = Eigen::Matrix<double, kSoilJacobianColumns, 1>;
+  constexpr std::size_t m = kSoilJacobianColumns;
+  const int nl = p_.n_lat;
+  const double kc = lay_.s[2].k_c, kl = lay_.s[2].k_l;
+  const std::size_t nk = last_.contact_list.size();
+  jac_.soil_diag.resize(nk);
+  jac_.soil_aprev.resize(nk);
+  jac_.soil_anext.resize(nk);
+  jac_.soil_rhs.resize(m * nk);
+  for (std::size_t k = 0; k < nk; ++k) {
+    const int e = last_.contact_list[k];
+    const SoilContact::ElementState& st = soil_state_[static_cast<std::size_t>(e)];
+    const double erz = cf_.e_r[k].z(), etz = cf_.e_theta[k].z();
+    const int kp = jac_.soil_k[static_cast<std::size_t>(soil_->prev_element(e))];
+    const int kn = jac_.soil_k[static_cast<std::size_t>(soil_->next_element(e))];
+    const Eigen::Map<const Eigen::Vector4d> ds_e(jac_.soil_dsdq.data() + 4 * k);
+    Eigen::Vector4d dN = st.dN_ds_self * ds_e;  // dN_e/dq at fixed u
+    jac_.soil_aprev[k] = jac_.soil_anext[k] = -kc;
+    if (kp >= 0) {
+      dN += st.dN_ds_prev * Eigen::Map<const Eigen::Vector4d>(jac_.soil_dsdq.data() + 4 * kp);
+      jac_.soil_aprev[k] += erz * soil_->dH_du(soil_->prev_element(e)) * st.dN_ds_prev;
+    }
+    if (kn >= 0) {
+      dN += st.dN_ds_next * Eigen::Map<const Eigen::Vector4d>(jac_.soil_dsdq.data() + 4 * kn);
+      jac_.soil_anext[k] += erz * soil_->dH_du(soil_->next_element(e)) * st.dN_ds_next;
+    }
+    Eigen::Map<Vec6> rhs(jac_.soil_rhs.data() + m * k);
+    rhs << erz * dN[0], erz * dN[1], erz * dN[2],
+        erz * (dN[3] + soil_dNv_dphi(pose, k)) + etz * st.normal_N, erz * jac_.soil_dNv[2 * k],
+        erz * jac_.soil_dNv[2 * k + 1];
+    const int j = e % nl, deg = (j > 0) + (j < nl - 1);
+    jac_.soil_diag[k] = win_.k0_eff + 2.0 * kc + kl * deg + erz * soil_->dH_du(e) * st.dN_ds_self;
+  }
+}
+
 void BeamTyre::jacobian_soil(const RimPose& pose, BeamJacobian& jac) {
   using Vec6 = Eigen::Matrix<double, kSoilJacobianColumns, 1>;
   constexpr std::size_t m = kSoilJacobianColumns;
@@ -155,12 +196,17 @@ void BeamTyre::jacobian_soil(const RimPose& pose, BeamJacobian& jac) {
   const double kc = lay_.s[2].k_c, kl = lay_.s[2].k_l;
   const double R = soil_->damping_Pa_s_per_m();
   double* const X = jac_.soil.data();
-  // The direct viscous terms dN_v/d(v_z, omega) per contact element.
-  jac_.soil_dNv.resize(2 * last_.contact_list.size());
-  for (std::size_t k = 0; k < last_.contact_list.size(); ++k) {
+  const std::size_t nk = last_.contact_list.size();
+  // The direct viscous terms dN_v/d(v_z, omega) and ds/dq per contact element.
+  jac_.soil_dNv.resize(2 * nk);
+  jac_.soil_dsdq.resize(4 * nk);
+  jac_.soil_k.assign(static_cast<std::size_t>(lay_.n), -1);
+  for (std::size_t k = 0; k < nk; ++k) {
     const int e = last_.contact_list[k];
     const auto ee = static_cast<std::size_t>(e);
+    jac_.soil_k[ee] = static_cast<int>(k);
     std::fill_n(X + m * ee, m, 0.0);
+    Eigen::Map<Eigen::Vector4d>(jac_.soil_dsdq.data() + 4 * k) = soil_ds_dq(k);
     const SoilContact::ElementState& st = soil_state_[ee];
     double dvz = 0.0, dw = 0.0;
     if (R > 0.0 && st.loaded_area_m2 > 0.0 && soil_->viscous_pressure_Pa(e) > 0.0) {
@@ -173,51 +219,44 @@ void BeamTyre::jacobian_soil(const RimPose& pose, BeamJacobian& jac) {
     jac_.soil_dNv[2 * k] = dvz;
     jac_.soil_dNv[2 * k + 1] = dw;
   }
-  // Each contact element's diagonal and right-hand side (six columns: x, y, z, phi and
-  // the rates v_z, omega), then one direct solve over the patch.
-  const std::size_t nk = last_.contact_list.size();
-  jac_.soil_diag.resize(nk);
-  jac_.soil_rhs.resize(m * nk);
-  for (std::size_t k = 0; k < nk; ++k) {
-    const int e = last_.contact_list[k];
-    const SoilContact::ElementState& st = soil_state_[static_cast<std::size_t>(e)];
-    const double erz = cf_.e_r[k].z(), etz = cf_.e_theta[k].z();
-    const double dNds = st.dN_ds;
-    const Eigen::Vector4d dsdq = soil_ds_dq(k);
-    Eigen::Map<Vec6> rhs(jac_.soil_rhs.data() + m * k);
-    rhs << erz * dNds * dsdq[0], erz * dNds * dsdq[1], erz * dNds * dsdq[2],
-        erz * (dNds * dsdq[3] + soil_dNv_dphi(pose, k)) + etz * st.normal_N,
-        erz * jac_.soil_dNv[2 * k], erz * jac_.soil_dNv[2 * k + 1];
-    const int j = e % nl, deg = (j > 0) + (j < nl - 1);
-    jac_.soil_diag[k] = win_.k0_eff + 2.0 * kc + kl * deg + erz * soil_->dH_du(e) * dNds;
-  }
+  soil_jacobian_rows(pose);
   if (!jac_.soil_solve.solve(nc, nl, last_.contact_list, jac_.soil_diag.data(), kc, kl,
-                             jac_.soil_rhs.data(), static_cast<int>(m), X))
+                             jac_.soil_rhs.data(), static_cast<int>(m), X, jac_.soil_aprev.data(),
+                             jac_.soil_anext.data()))
     sweep_soil_jacobian(X);
   Eigen::Matrix4d J = Eigen::Matrix4d::Zero();
   Eigen::Matrix4d Jv = Eigen::Matrix4d::Zero();
-  for (std::size_t k = 0; k < last_.contact_list.size(); ++k) {
+  for (std::size_t k = 0; k < nk; ++k) {
     const int e = last_.contact_list[k];
     const auto ee = static_cast<std::size_t>(e);
     const SoilContact::ElementState& st = soil_state_[ee];
     const Eigen::Vector3d& er = cf_.e_r[k];
     const Eigen::Vector3d& et = cf_.e_theta[k];
-    const double hu = soil_->dH_du(e), rt = p_.r_ref_m + el_.u[2][ee];
+    const double rt = p_.r_ref_m + el_.u[2][ee];
     const Eigen::Map<const Vec6> x6(X + m * ee);
     const Eigen::Vector4d xe = x6.head<4>();
-    const Eigen::Vector4d ds = -hu * xe + soil_ds_dq(k);
-    Eigen::Vector4d dN = st.dN_ds * ds;
+    // dN_e/dq = sum_f D_ef (ds_f/dq - dH_f/du du_f/dq), and the same for the rates.
+    Eigen::Vector4d dN = Eigen::Vector4d::Zero();
+    Eigen::Vector2d dNv(jac_.soil_dNv[2 * k], jac_.soil_dNv[2 * k + 1]);
+    const int fs[3] = {e, soil_->prev_element(e), soil_->next_element(e)};
+    const double D[3] = {st.dN_ds_self, st.dN_ds_prev, st.dN_ds_next};
+    for (int t = 0; t < 3; ++t) {
+      const int kf = jac_.soil_k[static_cast<std::size_t>(fs[t])];
+      if (kf < 0 || D[t] == 0.0) continue;
+      const double hu = soil_->dH_du(fs[t]);
+      const Eigen::Map<const Vec6> xf(X + m * static_cast<std::size_t>(fs[t]));
+      dN += D[t] *
+            (Eigen::Map<const Eigen::Vector4d>(jac_.soil_dsdq.data() + 4 * kf) - hu * xf.head<4>());
+      dNv -= D[t] * hu * xf.tail<2>();
+    }
     dN[3] += soil_dNv_dphi(pose, k);
 
     const double yen = y_C.dot(er.cross(up)), yet = y_C.dot(et.cross(up));
     J.row(2) += dN.transpose();
     J.row(3) += rt * yen * dN.transpose() + st.normal_N * yen * xe.transpose();
     J(3, 3) += st.normal_N * rt * yet;
-    // The rates (v_z, omega): dN = dN/ds (-e_r,z du/dv) + dN_v/dv; the lever moves
-    // with du/dv.
+    // The rates (v_z, omega): the lever moves with du/dv.
     const Eigen::Vector2d xv = x6.tail<2>();
-    const Eigen::Vector2d dNv =
-        st.dN_ds * (-hu * xv) + Eigen::Vector2d(jac_.soil_dNv[2 * k], jac_.soil_dNv[2 * k + 1]);
     if (law_) tangential_->set_soil_gradients(static_cast<int>(k), dN, xe, dNv);
     Jv(2, 2) += dNv[0];
     Jv(2, 3) += dNv[1];

@@ -46,8 +46,8 @@ BeamMemoryEstimate beam_tyre_memory(const BeamMemoryOptions& opt) {
   }
   if (opt.soil) {
     // SoilContact's per-element arrays, BeamTyre's soil state and the soil Jacobian.
-    e += 7 * kD + 2 * kV2 + 5 * kI + kFlag + kU32;
-    e += sizeof(SoilContact::ElementState) + kSoilJacobianColumns * kD + 2 * kD;
+    e += 11 * kD + 2 * kV2 + 5 * kI + 2 * kFlag + 2 * kU32;
+    e += sizeof(SoilContact::ElementState) + kSoilJacobianColumns * kD + 2 * kD + 6 * kD + kI;
   }
   m.per_element_B = e;
   // Per column: window stamps (3), tangential commit columns (2), seeds (2), live columns,

@@ -115,6 +115,11 @@ inline constexpr int kSoilJacobianColumns = 6;
 struct JacobianScratch {
   std::vector<double> b, soil, soil_dNv;
   std::vector<double> soil_diag, soil_rhs;  // the soil patch system (beam_tyre_jacobian.cpp)
+  // Its circumferential coefficients per contact element (soil_patch_solve.h), each
+  // contact element's ds/dq (4 each) and every element's index in the contact list (-1:
+  // none).
+  std::vector<double> soil_aprev, soil_anext, soil_dsdq;
+  std::vector<int> soil_k;
   SoilPatchSolve soil_solve;
 };
 

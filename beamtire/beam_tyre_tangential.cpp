@@ -71,7 +71,7 @@ void BeamTyre::Tangential::soil_terms(int e, ContactElement& c) const {
   c.shear_dlimit_dN = st.shear_dlimit_dN;
   c.shear_dlimit_dj = st.shear_dlimit_dj;
   const double erz = t_.soil_->e_rz(e);
-  const double ks = erz * t_.soil_->dH_du(e) * st.dN_ds, k0 = t_.win_.k0_eff;
+  const double ks = erz * t_.soil_->dH_du(e) * st.dN_ds_self, k0 = t_.win_.k0_eff;
   c.normal_k_Npm = ks > 0.0 ? k0 * ks / (k0 + ks) : 0.0;
 }
 

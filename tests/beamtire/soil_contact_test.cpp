@@ -292,11 +292,14 @@ TEST(SoilContact, JacobianMatchesCentralDifferences) {
     return out;
   };
   for (int q : {2, 3}) {
-    const double h = q < 3 ? 1e-6 : 1e-6 / 0.28;
+    // Steps of 0.1 um: the columns' law has kinks (first touch, the elastic limit) a few um
+    // apart at this state, and the central difference must not straddle one.
+    const double h = q < 3 ? 1e-7 : 1e-7 / 0.28;
     const Eigen::Vector4d fd = (Q(q, h) - Q(q, -h)) / (2 * h);
-    // Vertical stiffness and spin-torque coupling: the terms Newton relies on.
-    EXPECT_NEAR(J.dQ_dq(2, q), fd[2], 0.05 * std::abs(fd[2]) + 1.0) << "dFz/dq" << q;
-    EXPECT_NEAR(J.dQ_dq(3, q), fd[3], 0.05 * std::abs(fd[3]) + 1.0) << "dT/dq" << q;
+    // Vertical stiffness and spin-torque coupling: the terms Newton relies on, including
+    // the columns shared by neighbouring elements (dN_e/du_f).
+    EXPECT_NEAR(J.dQ_dq(2, q), fd[2], 0.005 * std::abs(fd[2]) + 1.0) << "dFz/dq" << q;
+    EXPECT_NEAR(J.dQ_dq(3, q), fd[3], 0.005 * std::abs(fd[3]) + 1.0) << "dT/dq" << q;
   }
 }
 

@@ -2,6 +2,7 @@
 // against Bekker's closed forms, refinement and the expected qualitative physics.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -278,6 +279,78 @@ TEST(SoilScenario, TowedStiffWheelConvergesAcrossCellAndElementSizes) {
     if (k < 2) {
       EXPECT_NEAR(slip / slip_wr, 1.0, 0.3);
     }
+  }
+}
+
+// The skid of the towed stiff wheel under the stick-slip law (the shear along each tread
+// point's own slip) does not depend on the discretisation: 360 and 720 around, on
+// columns of h_c / 2 and h_c, within 10 % of each other, and within 30 % of Wong-Reece's
+// towed slip at the run's own sinkage (the columns' shear displacement follows the
+// interpolated tread surface, so no element loses its shear as the tread turns over the
+// grid).
+TEST(SoilScenario, TowedStiffWheelStickSlipSkidConvergesAcrossCellAndElementSizes) {
+  const double R = 0.305, v = 0.5;
+  std::vector<double> slips;
+  for (int n_circ : {360, 720}) {
+    const double h_c = 2.0 * std::numbers::pi * R / n_circ;
+    for (double ratio : {0.5, 1.0}) {
+      // 1.2 s: the skid builds up for about 1 s (the wheel's spin inertia).
+      const SteadyRoll r = steady_roll(ratio * h_c, n_circ, 1.2);
+      const double slip = 1.0 - v / (r.omega_radps * R),
+                   slip_wr = wong_reece_towed_slip(r.sinkage_m);
+      std::printf("towed stick-slip, %d around, cell %.2f h_c: slip %.4f (Wong-Reece %.4f)\n",
+                  n_circ, ratio, slip, slip_wr);
+      EXPECT_NEAR(slip / slip_wr, 1.0, 0.3) << n_circ << " " << ratio;
+      slips.push_back(slip);
+    }
+  }
+  const auto [lo, hi] = std::minmax_element(slips.begin(), slips.end());
+  EXPECT_LT(*hi - *lo, 0.1 * std::abs(*lo)) << *lo << " .. " << *hi;
+}
+
+// examples/soil_pull.toml as shipped (the thesis's flexible tread, kinematic law, towed
+// at 1500 N) for 0.6 s: the mean sinkage and motion resistance over t > 0.4 s (within
+// 1 % of the 2 s run's steady values).
+struct FlexiblePull {
+  double sinkage_m = 0.0, resistance_N = 0.0;
+};
+FlexiblePull flexible_pull(int n_circ, double cell_over_hc) {
+  const double h_c = 2.0 * std::numbers::pi * 0.305 / n_circ;
+  char cell[64];  // every digit: 2 h_c is the largest column size allowed
+  std::snprintf(cell, sizeof cell, "soil.cell_m=%.17g", cell_over_hc * h_c);
+  ScenarioDocument doc = load(
+      "soil_pull.toml", {"scenario.duration_s=0.6", "tyre.n_circ=" + std::to_string(n_circ), cell});
+  Simulation sim(doc);
+  FlexiblePull m;
+  int n = 0;
+  while (!sim.done()) {
+    sim.step();
+    if (sim.t() > 0.4) {
+      m.sinkage_m += sim.tyre_output().sinkage_m;
+      m.resistance_N += -sim.tyre_output().F_W.x();
+      ++n;
+    }
+  }
+  m.sinkage_m /= n;
+  m.resistance_N /= n;
+  return m;
+}
+
+// The flexible tread deflects under each element's own load, so its answers depend on
+// how the columns' forces reach the elements: with the continuous tread surface
+// (soil_contact.h) they are the same within 5 % for columns from a quarter of the element
+// spacing to twice it (the ratios where the owner rule resonated), and with twice the
+// elements at the same ratio.
+TEST(SoilScenario, FlexibleTreadTowedConvergesAcrossColumnSizes) {
+  const FlexiblePull ref = flexible_pull(720, 0.45);
+  for (double ratio : {0.23, 0.41, 0.45, 1.0, 2.0}) {
+    const FlexiblePull r = flexible_pull(360, ratio);
+    std::printf(
+        "flexible towed, 360 around, cell %.2f h_c: sinkage %.2f mm, resistance %.1f N "
+        "(720 around, 0.45 h_c: %.2f mm, %.1f N)\n",
+        ratio, 1e3 * r.sinkage_m, r.resistance_N, 1e3 * ref.sinkage_m, ref.resistance_N);
+    EXPECT_NEAR(r.sinkage_m, ref.sinkage_m, 0.05 * ref.sinkage_m) << ratio;
+    EXPECT_NEAR(r.resistance_N, ref.resistance_N, 0.05 * ref.resistance_N) << ratio;
   }
 }
 
