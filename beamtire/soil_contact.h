@@ -27,8 +27,8 @@
 // e's vertical normal force N_e = sum_c W_e(c) (p_c + p_v,e) A_c, p_v,e = min(R max(0,
 // -v_z,e), K_e (s_c - s_p)) the viscous term of e's own tip speed (it resists sinking and
 // builds up over the column's elastic compression, so it never jumps). The net sees the
-// radial component, the soil node's reaction g_e = -e_r,z N_e (NodeReaction), which now
-// depends on the circumferential neighbours' u too: the net solve hands their current
+// radial component, the soil node's reaction g_e = -e_r,z N_e (NodeReaction), which also
+// depends on the circumferential neighbours' u: the net solve hands their current
 // values over (bind_displacements) and holds them during a column's Newton.
 //
 // Shear. The Janosi-Hanamoto displacement j belongs to the column: each accepted step
