@@ -13,9 +13,13 @@ namespace bt::beamtire {
 namespace {
 
 // Residual-free dense reference: A x = r with A assembled from the stated equations.
+// a_prev, a_next (optional, per contact element): the coefficients of x_(i-1,j) and
+// x_(i+1,j) in place of -kc.
 Eigen::MatrixXd dense_solution(int nc, int nl, const std::vector<int>& contact,
                                const std::vector<double>& diag, double kc, double kl,
-                               const std::vector<double>& rhs, int m) {
+                               const std::vector<double>& rhs, int m,
+                               const std::vector<double>* a_prev = nullptr,
+                               const std::vector<double>* a_next = nullptr) {
   const auto n = static_cast<Eigen::Index>(contact.size());
   std::vector<int> index(static_cast<std::size_t>(nc * nl), -1);
   for (Eigen::Index k = 0; k < n; ++k)
@@ -26,11 +30,12 @@ Eigen::MatrixXd dense_solution(int nc, int nl, const std::vector<int>& contact,
     A(k, k) = diag[static_cast<std::size_t>(k)];
     const int nb[4] = {((i + 1) % nc) * nl + j, ((i + nc - 1) % nc) * nl + j, j > 0 ? e - 1 : -1,
                        j < nl - 1 ? e + 1 : -1};
-    const double kk[4] = {kc, kc, kl, kl};
+    const auto kk_ = static_cast<std::size_t>(k);
+    const double coef[4] = {a_next ? (*a_next)[kk_] : -kc, a_prev ? (*a_prev)[kk_] : -kc, -kl, -kl};
     for (int t = 0; t < 4; ++t) {
       if (nb[t] < 0) continue;
       const int q = index[static_cast<std::size_t>(nb[t])];
-      if (q >= 0) A(k, q) -= kk[t];
+      if (q >= 0) A(k, q) += coef[t];
     }
     for (int c = 0; c < m; ++c) R(k, c) = rhs[static_cast<std::size_t>(k * m + c)];
   }
@@ -64,6 +69,37 @@ TEST(SoilPatchSolve, MatchesADenseSolveAcrossTheRingSeamWithHoles) {
       EXPECT_NEAR(X[static_cast<std::size_t>(contact[k] * m + c)],
                   ref(static_cast<Eigen::Index>(k), c), 1e-12 * scale);
   EXPECT_EQ(X[static_cast<std::size_t>((10 * nl) * m)], 42.0);  // not in contact: untouched
+}
+
+TEST(SoilPatchSolve, NonsymmetricCircumferentialCouplingMatchesADenseSolve) {
+  // The soil's coupling through shared columns makes the coefficients of x_(i-1,j) and
+  // x_(i+1,j) differ row by row (and from the transposed entries): -kc plus a share.
+  const int nc = 30, nl = 4, m = 3;
+  const double kc = 5.0e5, kl = 2.0e5;
+  std::vector<int> contact;
+  for (int i : {27, 28, 29, 0, 1, 2, 3, 5, 6})
+    for (int j = 0; j < nl; ++j)
+      if (!(i == 2 && j == 1)) contact.push_back(i * nl + j);
+  std::vector<double> diag, rhs, a_prev, a_next;
+  for (std::size_t k = 0; k < contact.size(); ++k) {
+    const int j = contact[k] % nl, deg = (j > 0) + (j < nl - 1);
+    const double x = static_cast<double>(k);
+    a_prev.push_back(-kc + 3.0e5 * (1.0 + std::sin(x)));
+    a_next.push_back(-kc + 2.0e5 * (1.0 + std::cos(0.7 * x)));
+    diag.push_back(1e5 + 2.0 * kc + kl * deg + 1.5e6);
+    for (int c = 0; c < m; ++c) rhs.push_back(std::cos(2.0 + static_cast<double>(k * m + c)));
+  }
+  std::vector<double> X(static_cast<std::size_t>(nc * nl * m), 0.0);
+  SoilPatchSolve s;
+  ASSERT_TRUE(s.solve(nc, nl, contact, diag.data(), kc, kl, rhs.data(), m, X.data(), a_prev.data(),
+                      a_next.data()));
+  const Eigen::MatrixXd ref =
+      dense_solution(nc, nl, contact, diag, kc, kl, rhs, m, &a_prev, &a_next);
+  const double scale = ref.cwiseAbs().maxCoeff();
+  for (std::size_t k = 0; k < contact.size(); ++k)
+    for (int c = 0; c < m; ++c)
+      EXPECT_NEAR(X[static_cast<std::size_t>(contact[k] * m + c)],
+                  ref(static_cast<Eigen::Index>(k), c), 1e-12 * scale);
 }
 
 TEST(SoilPatchSolve, RefusesAContactClosingTheRing) {
