@@ -103,7 +103,9 @@ class SoilContact final : public NodeReaction {
   // NodeReaction: g(u) = -e_r,z N(u), dg/du at the neighbours' bound displacements. The
   // last value per element is kept: the net solve asks again at the same u (a column's
   // next visit starts where its last ended, and the final reactions are taken there).
-  // Calls for distinct elements may run concurrently (each writes only its own entry).
+  // Calls for distinct elements may run concurrently (each writes only its own entry)
+  // while nobody writes their neighbours' entries of the bound displacements (colour the
+  // net's columns so that neighbouring columns are not relaxed at the same time).
   double reaction(int e, double u_m, double& dg_du) const override;
 
   // After the solve, for element e in contact with radial displacement u (means are
