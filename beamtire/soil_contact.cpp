@@ -51,7 +51,8 @@ std::size_t SoilContact::state_bytes() const {
          cand_flag_.capacity() + was_contact_.capacity() +
          (built_epoch_.capacity() + span_epoch_.capacity()) * sizeof(std::uint32_t) +
          groups_.capacity() * sizeof(Group) + terms_.capacity() * sizeof(GroupTerms) +
-         columns_.capacity() * sizeof(Column) + loaded_.capacity() * sizeof(std::pair<long, long>) +
+         group_p_.capacity() * sizeof(GroupPressure) + columns_.capacity() * sizeof(Column) +
+         loaded_.capacity() * sizeof(std::pair<long, long>) +
          loaded_cells_.capacity() * sizeof(terrain::SoilCell*) +
          updates_.capacity() * sizeof(Update);
 }
@@ -129,6 +130,7 @@ void SoilContact::build_slope(const SoilElementGeom& g) {
 void SoilContact::prepare() const {
   for (int e : cands_) memo_u_[static_cast<std::size_t>(e)] = kNaN;  // planes may have moved
   terms_.resize(groups_.size());
+  group_p_.assign(groups_.size(), GroupPressure{kNaN, {}});
   auto offset = [&](std::size_t e, const Group& gr) {
     return h0_[e] + sx_[e] * (gr.x_m - rx_[e]) + sy_[e] * (gr.y_m - ry_[e]);
   };
@@ -174,17 +176,28 @@ void SoilContact::for_each_share(int e, double u_m, F&& f) const {
       const double w = slot == 0 ? t.w_a : t.w_b;
       if (!(w > 0.0)) continue;
       const double w_o = slot == 0 ? t.w_b : t.w_a;
-      const double k_e = slot == 0 ? t.k_a : t.k_b, k_o = slot == 0 ? t.k_b : t.k_a;
-      const double s = t.z_m - k_e * u_m - (w_o > 0.0 ? k_o * u_o : 0.0);
-      f(slot, groups_[g], w, w_o, s);
+      // The same expression from both elements (and in commit()): one s per column, bit
+      // for bit, so the group's cached pressure serves either.
+      const double u_a = slot == 0 ? u_m : u_o, u_b = slot == 0 ? u_o : u_m;
+      const double s =
+          t.z_m - (t.w_a > 0.0 ? t.k_a * u_a : 0.0) - (t.w_b > 0.0 ? t.k_b * u_b : 0.0);
+      f(slot, g, w, w_o, s);
     }
   }
 }
 
-SoilContact::Share SoilContact::share_at(const Group& gr, double s_m, double pd_Pa) const {
+SoilContact::Share SoilContact::share_at(std::size_t g, double s_m, double pd_Pa) const {
   const terrain::SoilParams& sp = grid_.params();
-  const terrain::ColumnPressure c = terrain::column_pressure_fast(
-      s_m, gr.s_plastic_m, gr.s_elastic_m, k_, sp.n, sp.elastic_k_Pa_per_m);
+  const Group& gr = groups_[g];
+  // The column law depends on s alone within a step: the span's other element often
+  // asks at the same s (a column's first visit, the final reactions, the states).
+  GroupPressure& gp = group_p_[g];
+  if (!(s_m == gp.s_m)) {
+    gp.s_m = s_m;
+    gp.c = terrain::column_pressure_fast(s_m, gr.s_plastic_m, gr.s_elastic_m, k_, sp.n,
+                                         sp.elastic_k_Pa_per_m);
+  }
+  const terrain::ColumnPressure& c = gp.c;
   Share sh{c.p_Pa, c.dp_ds, 0.0, 0.0, c.p_Pa > 0.0, false};
   if (!sh.on) return sh;
   // The viscous part builds up over the column's elastic compression: no jump at first
@@ -207,8 +220,9 @@ double SoilContact::reaction(int e, double u_m, double& dg_du) const {
   }
   const double erz = erz_[k], pd = pd_[k], hu = hu_[k];
   double N = 0.0, D = 0.0;  // D = sum W_e^2 A dp/ds
-  for_each_share(e, u_m, [&](int, const Group& gr, double w, double, double s) {
-    const Share sh = share_at(gr, s, pd);
+  for_each_share(e, u_m, [&](int, std::size_t g, double w, double, double s) {
+    const Group& gr = groups_[g];
+    const Share sh = share_at(g, s, pd);
     if (!sh.on) return;
     N += w * gr.area_m2 * sh.total_Pa;
     D += w * w * gr.area_m2 * sh.dtotal_ds;
@@ -232,11 +246,12 @@ SoilContact::ElementState SoilContact::state(int e, double u_m) const {
   const auto kp = static_cast<std::size_t>(prev_element(e));
   const auto kn = static_cast<std::size_t>(next_element(e));
   double s_all = 0.0, a_all = 0.0, s_on = 0.0, j_on = 0.0, mob_dp = 0.0, dp_sum = 0.0;
-  for_each_share(e, u_m, [&](int slot, const Group& gr, double w, double w_o, double s) {
+  for_each_share(e, u_m, [&](int slot, std::size_t g, double w, double w_o, double s) {
+    const Group& gr = groups_[g];
     const double wa = w * gr.area_m2;
     s_all += wa * s;
     a_all += wa;
-    const Share sh = share_at(gr, s, pd);
+    const Share sh = share_at(g, s, pd);
     if (!sh.on) return;
     st.normal_N += wa * sh.total_Pa;
     st.dN_ds += wa * sh.dtotal_ds;

@@ -51,6 +51,7 @@
 #include "beamtire/tread_net.h"
 #include "terrain/soil_bulldozing.h"
 #include "terrain/soil_grid.h"
+#include "terrain/soil_law.h"
 
 namespace bt::beamtire {
 
@@ -185,7 +186,13 @@ class SoilContact final : public NodeReaction {
     double p_Pa, dp_ds, total_Pa, dtotal_ds;
     bool on, ramp;
   };
-  Share share_at(const Group& gr, double s_m, double pd_Pa) const;
+  Share share_at(std::size_t g, double s_m, double pd_Pa) const;
+  // Per group: the column law at the last s asked (NaN: none since prepare()).
+  struct GroupPressure {
+    double s_m;
+    terrain::ColumnPressure c;
+  };
+  mutable std::vector<GroupPressure> group_p_;
   const BeamTyreParams p_;
   terrain::SoilGrid& grid_;
   double r_ref_, h_c_, h_l_, cell_area_;
