@@ -1,5 +1,7 @@
 #include "contact/heightfield_ground.h"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -174,9 +176,15 @@ RayHit HeightfieldGround::cast_one(const Ray& r) const {
 
 void HeightfieldGround::cast_rays(const Ray* rays, RayHit* hits, std::size_t count) const {
   const long n = static_cast<long>(count);
-#pragma omp parallel for schedule(static) \
-    num_threads(threads()) if (threads() > 1 && n >= kParallelMinRays)
-  for (long k = 0; k < n; ++k) hits[k] = cast_one(rays[k]);
+  // Serial inside an enclosing team (a tyre evaluation's ray stage) without entering a
+  // nested region: LLVM's runtime keeps a nested serialized region's num_threads for the
+  // next top-level region, which then got a team of one.
+  if (threads() > 1 && n >= kParallelMinRays && !omp_in_parallel()) {
+#pragma omp parallel for schedule(static) num_threads(threads())
+    for (long k = 0; k < n; ++k) hits[k] = cast_one(rays[k]);
+  } else {
+    for (long k = 0; k < n; ++k) hits[k] = cast_one(rays[k]);
+  }
 }
 
 bool HeightfieldGround::may_touch(const Aabb& b) const {

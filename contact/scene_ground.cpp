@@ -8,6 +8,8 @@
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/sphere.h>
 
+#include <omp.h>
+
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -205,9 +207,15 @@ void SceneGround::cast_rays(const Ray* rays, RayHit* hits, std::size_t count) co
   const std::vector<int>& c = cand;
   const long n = static_cast<long>(count);
   const Impl& im = *impl_;
-#pragma omp parallel for schedule(static) \
-    num_threads(threads()) if (threads() > 1 && n >= kParallelMinRays)
-  for (long k = 0; k < n; ++k) hits[k] = im.cast_one(rays[k], c);
+  // Serial inside an enclosing team (a tyre evaluation's ray stage) without entering a
+  // nested region: LLVM's runtime keeps a nested serialized region's num_threads for the
+  // next top-level region, which then got a team of one.
+  if (threads() > 1 && n >= kParallelMinRays && !omp_in_parallel()) {
+#pragma omp parallel for schedule(static) num_threads(threads())
+    for (long k = 0; k < n; ++k) hits[k] = im.cast_one(rays[k], c);
+  } else {
+    for (long k = 0; k < n; ++k) hits[k] = im.cast_one(rays[k], c);
+  }
 }
 
 bool SceneGround::may_touch(const Aabb& b) const {
