@@ -215,10 +215,23 @@ void BeamTyre::solve_radial(double dt_s) {
     if (el_.active_r[ee]) {
       last_.contact_list.push_back(e);
       el_.contact[ee] = 1;
-      if (soil_) soil_state_[ee] = soil_->state(e, el_.u[2][ee]);
     }
   }
+  if (soil_) soil_states();
   contact_frames();
+}
+
+void BeamTyre::soil_states() {
+  // Per contact element independent (SoilContact::state only reads the soil and its
+  // caches; no reaction runs meanwhile): blocks over a team.
+  const long n = static_cast<long>(last_.contact_list.size());
+  const long blocks = (n + kSoilStateBlock - 1) / kSoilStateBlock;
+  parallel::for_each(n, parallel::use_team(big(), blocks), parallel::Region::soil_state,
+                     [&](long k) {
+                       const int e = last_.contact_list[static_cast<std::size_t>(k)];
+                       const auto ee = static_cast<std::size_t>(e);
+                       soil_state_[ee] = soil_->state(e, el_.u[2][ee]);
+                     });
 }
 
 void BeamTyre::contact_frames() {

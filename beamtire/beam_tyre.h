@@ -224,6 +224,9 @@ class BeamTyre {
   void find_candidates(const RimPose& pose, const contact::Ground& ground);
   void clear_stale(const ColumnWindow& old_w, const ColumnWindow& new_w, int dir);
   void solve_radial(double dt_s);
+  // soil_state_ of the contact elements after the radial solve on soil.
+  void soil_states();
+  static constexpr long kSoilStateBlock = 512;  // contact elements per block of soil_states
   // Fills cf_ for the contact list.
   void contact_frames();
   void sum_wrench(const RimPose& pose);
@@ -260,7 +263,10 @@ class BeamTyre {
   void ray_gradient(const Eigen::Vector3d& y_C, long k);
   void jacobian_soil(const RimPose& pose, BeamJacobian& jac);
   void sweep_soil_jacobian(double* X) const;
-  void soil_jacobian_rows(const RimPose& pose);
+  void soil_jacobian_prep(const RimPose& pose, std::size_t k);
+  void soil_jacobian_row(const RimPose& pose, std::size_t k);
+  void add_soil_jacobian_term(const RimPose& pose, std::size_t k, Eigen::Matrix4d& J,
+                              Eigen::Matrix4d& Jv);
   Eigen::Vector4d soil_ds_dq(std::size_t k) const;
   double soil_dNv_dphi(const RimPose& pose, std::size_t k) const;
   // Adds the change of the tangential forces' spin-torque lever (du_dq: du_r/dq per

@@ -148,120 +148,157 @@ void BeamTyre::sweep_soil_jacobian(double* X) const {
   }
 }
 
-// The soil patch system's rows (beam_tyre_jacobian.cpp above): per contact element its
-// diagonal, circumferential coefficients and right-hand side (six columns: x, y, z, phi
-// and the rates v_z, omega).
-void BeamTyre::soil_jacobian_rows(const RimPose& pose) {
+// Contact element k's direct viscous terms dN_v/d(v_z, omega) and ds/dq (every
+// contact element's before any row: a row reads its neighbours').
+void BeamTyre::soil_jacobian_prep(const RimPose& pose, std::size_t k) {
+  constexpr std::size_t m = kSoilJacobianColumns;
+  const Eigen::Vector3d y_C = pose.R_WC.col(1);
+  const int nl = p_.n_lat;
+  const double R = soil_->damping_Pa_s_per_m();
+  const int e = last_.contact_list[k];
+  const auto ee = static_cast<std::size_t>(e);
+  std::fill_n(jac_.soil.data() + m * ee, m, 0.0);
+  Eigen::Map<Eigen::Vector4d>(jac_.soil_dsdq.data() + 4 * k) = soil_ds_dq(k);
+  const SoilContact::ElementState& st = soil_state_[ee];
+  double dvz = 0.0, dw = 0.0;
+  if (R > 0.0 && st.loaded_area_m2 > 0.0 && soil_->viscous_pressure_Pa(e) > 0.0) {
+    const Eigen::Vector3d& er = cf_.e_r[k];
+    const double rt = soil_->tread_point_m(e);  // where v_z is taken
+    const Eigen::Vector3d arm = lay_.zlat[static_cast<std::size_t>(e % nl)] * y_C + rt * er;
+    dvz = -R * st.loaded_area_m2;
+    dw = dvz * y_C.cross(arm).z();
+  }
+  jac_.soil_dNv[2 * k] = dvz;
+  jac_.soil_dNv[2 * k + 1] = dw;
+}
+
+// Contact element k's row of the patch system: its diagonal, circumferential coefficients
+// and right-hand side (six columns: x, y, z, phi and the rates v_z, omega).
+void BeamTyre::soil_jacobian_row(const RimPose& pose, std::size_t k) {
   using Vec6 = Eigen::Matrix<double, kSoilJacobianColumns, 1>;
   constexpr std::size_t m = kSoilJacobianColumns;
   const int nl = p_.n_lat;
   const double kc = lay_.s[2].k_c, kl = lay_.s[2].k_l;
-  const std::size_t nk = last_.contact_list.size();
-  jac_.soil_diag.resize(nk);
-  jac_.soil_aprev.resize(nk);
-  jac_.soil_anext.resize(nk);
-  jac_.soil_rhs.resize(m * nk);
-  for (std::size_t k = 0; k < nk; ++k) {
-    const int e = last_.contact_list[k];
-    const SoilContact::ElementState& st = soil_state_[static_cast<std::size_t>(e)];
-    const double erz = cf_.e_r[k].z(), etz = cf_.e_theta[k].z();
-    const int kp = jac_.soil_k[static_cast<std::size_t>(soil_->prev_element(e))];
-    const int kn = jac_.soil_k[static_cast<std::size_t>(soil_->next_element(e))];
-    const Eigen::Map<const Eigen::Vector4d> ds_e(jac_.soil_dsdq.data() + 4 * k);
-    Eigen::Vector4d dN = st.dN_ds_self * ds_e;  // dN_e/dq at fixed u
-    jac_.soil_aprev[k] = jac_.soil_anext[k] = -kc;
-    if (kp >= 0) {
-      dN += st.dN_ds_prev * Eigen::Map<const Eigen::Vector4d>(jac_.soil_dsdq.data() + 4 * kp);
-      jac_.soil_aprev[k] += erz * soil_->dH_du(soil_->prev_element(e)) * st.dN_ds_prev;
-    }
-    if (kn >= 0) {
-      dN += st.dN_ds_next * Eigen::Map<const Eigen::Vector4d>(jac_.soil_dsdq.data() + 4 * kn);
-      jac_.soil_anext[k] += erz * soil_->dH_du(soil_->next_element(e)) * st.dN_ds_next;
-    }
-    Eigen::Map<Vec6> rhs(jac_.soil_rhs.data() + m * k);
-    rhs << erz * dN[0], erz * dN[1], erz * dN[2],
-        erz * (dN[3] + soil_dNv_dphi(pose, k)) + etz * st.normal_N, erz * jac_.soil_dNv[2 * k],
-        erz * jac_.soil_dNv[2 * k + 1];
-    const int j = e % nl, deg = (j > 0) + (j < nl - 1);
-    jac_.soil_diag[k] = win_.k0_eff + 2.0 * kc + kl * deg + erz * soil_->dH_du(e) * st.dN_ds_self;
+  const int e = last_.contact_list[k];
+  const SoilContact::ElementState& st = soil_state_[static_cast<std::size_t>(e)];
+  const double erz = cf_.e_r[k].z(), etz = cf_.e_theta[k].z();
+  const int kp = jac_.soil_k[static_cast<std::size_t>(soil_->prev_element(e))];
+  const int kn = jac_.soil_k[static_cast<std::size_t>(soil_->next_element(e))];
+  const Eigen::Map<const Eigen::Vector4d> ds_e(jac_.soil_dsdq.data() + 4 * k);
+  Eigen::Vector4d dN = st.dN_ds_self * ds_e;  // dN_e/dq at fixed u
+  jac_.soil_aprev[k] = jac_.soil_anext[k] = -kc;
+  if (kp >= 0) {
+    dN += st.dN_ds_prev * Eigen::Map<const Eigen::Vector4d>(jac_.soil_dsdq.data() + 4 * kp);
+    jac_.soil_aprev[k] += erz * soil_->dH_du(soil_->prev_element(e)) * st.dN_ds_prev;
   }
+  if (kn >= 0) {
+    dN += st.dN_ds_next * Eigen::Map<const Eigen::Vector4d>(jac_.soil_dsdq.data() + 4 * kn);
+    jac_.soil_anext[k] += erz * soil_->dH_du(soil_->next_element(e)) * st.dN_ds_next;
+  }
+  Eigen::Map<Vec6> rhs(jac_.soil_rhs.data() + m * k);
+  rhs << erz * dN[0], erz * dN[1], erz * dN[2],
+      erz * (dN[3] + soil_dNv_dphi(pose, k)) + etz * st.normal_N, erz * jac_.soil_dNv[2 * k],
+      erz * jac_.soil_dNv[2 * k + 1];
+  const int j = e % nl, deg = (j > 0) + (j < nl - 1);
+  jac_.soil_diag[k] = win_.k0_eff + 2.0 * kc + kl * deg + erz * soil_->dH_du(e) * st.dN_ds_self;
 }
 
-void BeamTyre::jacobian_soil(const RimPose& pose, BeamJacobian& jac) {
+// Contact element k's terms of dQ/dq and dQ/dv from the solved du/dq (and its gradients
+// handed to the friction law).
+void BeamTyre::add_soil_jacobian_term(const RimPose& pose, std::size_t k, Eigen::Matrix4d& J,
+                                      Eigen::Matrix4d& Jv) {
   using Vec6 = Eigen::Matrix<double, kSoilJacobianColumns, 1>;
   constexpr std::size_t m = kSoilJacobianColumns;
   const Eigen::Vector3d y_C = pose.R_WC.col(1);
   const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  const double* const X = jac_.soil.data();
+  const int e = last_.contact_list[k];
+  const auto ee = static_cast<std::size_t>(e);
+  const SoilContact::ElementState& st = soil_state_[ee];
+  const Eigen::Vector3d& er = cf_.e_r[k];
+  const Eigen::Vector3d& et = cf_.e_theta[k];
+  const double rt = p_.r_ref_m + el_.u[2][ee];
+  const Eigen::Map<const Vec6> x6(X + m * ee);
+  const Eigen::Vector4d xe = x6.head<4>();
+  // dN_e/dq = sum_f D_ef (ds_f/dq - dH_f/du du_f/dq), and the same for the rates.
+  Eigen::Vector4d dN = Eigen::Vector4d::Zero();
+  Eigen::Vector2d dNv(jac_.soil_dNv[2 * k], jac_.soil_dNv[2 * k + 1]);
+  const int fs[3] = {e, soil_->prev_element(e), soil_->next_element(e)};
+  const double D[3] = {st.dN_ds_self, st.dN_ds_prev, st.dN_ds_next};
+  for (int t = 0; t < 3; ++t) {
+    const int kf = jac_.soil_k[static_cast<std::size_t>(fs[t])];
+    if (kf < 0 || D[t] == 0.0) continue;
+    const double hu = soil_->dH_du(fs[t]);
+    const Eigen::Map<const Vec6> xf(X + m * static_cast<std::size_t>(fs[t]));
+    dN += D[t] *
+          (Eigen::Map<const Eigen::Vector4d>(jac_.soil_dsdq.data() + 4 * kf) - hu * xf.head<4>());
+    dNv -= D[t] * hu * xf.tail<2>();
+  }
+  dN[3] += soil_dNv_dphi(pose, k);
+
+  const double yen = y_C.dot(er.cross(up)), yet = y_C.dot(et.cross(up));
+  J.row(2) += dN.transpose();
+  J.row(3) += rt * yen * dN.transpose() + st.normal_N * yen * xe.transpose();
+  J(3, 3) += st.normal_N * rt * yet;
+  // The rates (v_z, omega): the lever moves with du/dv.
+  const Eigen::Vector2d xv = x6.tail<2>();
+  if (law_) tangential_->set_soil_gradients(static_cast<int>(k), dN, xe, dNv);
+  Jv(2, 2) += dNv[0];
+  Jv(2, 3) += dNv[1];
+  Jv(3, 2) += rt * yen * dNv[0] + st.normal_N * yen * xv[0];
+  Jv(3, 3) += rt * yen * dNv[1] + st.normal_N * yen * xv[1];
+}
+
+void BeamTyre::jacobian_soil(const RimPose& pose, BeamJacobian& jac) {
+  constexpr int m = kSoilJacobianColumns;
   const int nl = p_.n_lat, nc = p_.n_circ;
   const double kc = lay_.s[2].k_c, kl = lay_.s[2].k_l;
-  const double R = soil_->damping_Pa_s_per_m();
-  double* const X = jac_.soil.data();
-  const std::size_t nk = last_.contact_list.size();
-  // The direct viscous terms dN_v/d(v_z, omega) and ds/dq per contact element.
-  jac_.soil_dNv.resize(2 * nk);
-  jac_.soil_dsdq.resize(4 * nk);
+  const long nk = static_cast<long>(last_.contact_list.size());
+  const auto nks = static_cast<std::size_t>(nk);
+  jac_.soil_dNv.resize(2 * nks);
+  jac_.soil_dsdq.resize(4 * nks);
+  jac_.soil_diag.resize(nks);
+  jac_.soil_aprev.resize(nks);
+  jac_.soil_anext.resize(nks);
+  jac_.soil_rhs.resize(m * nks);
   jac_.soil_k.assign(static_cast<std::size_t>(lay_.n), -1);
-  for (std::size_t k = 0; k < nk; ++k) {
-    const int e = last_.contact_list[k];
-    const auto ee = static_cast<std::size_t>(e);
-    jac_.soil_k[ee] = static_cast<int>(k);
-    std::fill_n(X + m * ee, m, 0.0);
-    Eigen::Map<Eigen::Vector4d>(jac_.soil_dsdq.data() + 4 * k) = soil_ds_dq(k);
-    const SoilContact::ElementState& st = soil_state_[ee];
-    double dvz = 0.0, dw = 0.0;
-    if (R > 0.0 && st.loaded_area_m2 > 0.0 && soil_->viscous_pressure_Pa(e) > 0.0) {
-      const Eigen::Vector3d& er = cf_.e_r[k];
-      const double rt = soil_->tread_point_m(e);  // where v_z is taken
-      const Eigen::Vector3d arm = lay_.zlat[static_cast<std::size_t>(e % nl)] * y_C + rt * er;
-      dvz = -R * st.loaded_area_m2;
-      dw = dvz * y_C.cross(arm).z();
-    }
-    jac_.soil_dNv[2 * k] = dvz;
-    jac_.soil_dNv[2 * k + 1] = dw;
-  }
-  soil_jacobian_rows(pose);
-  if (!jac_.soil_solve.solve(nc, nl, last_.contact_list, jac_.soil_diag.data(), kc, kl,
-                             jac_.soil_rhs.data(), static_cast<int>(m), X, jac_.soil_aprev.data(),
-                             jac_.soil_anext.data()))
-    sweep_soil_jacobian(X);
-  Eigen::Matrix4d J = Eigen::Matrix4d::Zero();
-  Eigen::Matrix4d Jv = Eigen::Matrix4d::Zero();
-  for (std::size_t k = 0; k < nk; ++k) {
-    const int e = last_.contact_list[k];
-    const auto ee = static_cast<std::size_t>(e);
-    const SoilContact::ElementState& st = soil_state_[ee];
-    const Eigen::Vector3d& er = cf_.e_r[k];
-    const Eigen::Vector3d& et = cf_.e_theta[k];
-    const double rt = p_.r_ref_m + el_.u[2][ee];
-    const Eigen::Map<const Vec6> x6(X + m * ee);
-    const Eigen::Vector4d xe = x6.head<4>();
-    // dN_e/dq = sum_f D_ef (ds_f/dq - dH_f/du du_f/dq), and the same for the rates.
-    Eigen::Vector4d dN = Eigen::Vector4d::Zero();
-    Eigen::Vector2d dNv(jac_.soil_dNv[2 * k], jac_.soil_dNv[2 * k + 1]);
-    const int fs[3] = {e, soil_->prev_element(e), soil_->next_element(e)};
-    const double D[3] = {st.dN_ds_self, st.dN_ds_prev, st.dN_ds_next};
-    for (int t = 0; t < 3; ++t) {
-      const int kf = jac_.soil_k[static_cast<std::size_t>(fs[t])];
-      if (kf < 0 || D[t] == 0.0) continue;
-      const double hu = soil_->dH_du(fs[t]);
-      const Eigen::Map<const Vec6> xf(X + m * static_cast<std::size_t>(fs[t]));
-      dN += D[t] *
-            (Eigen::Map<const Eigen::Vector4d>(jac_.soil_dsdq.data() + 4 * kf) - hu * xf.head<4>());
-      dNv -= D[t] * hu * xf.tail<2>();
-    }
-    dN[3] += soil_dNv_dphi(pose, k);
-
-    const double yen = y_C.dot(er.cross(up)), yet = y_C.dot(et.cross(up));
-    J.row(2) += dN.transpose();
-    J.row(3) += rt * yen * dN.transpose() + st.normal_N * yen * xe.transpose();
-    J(3, 3) += st.normal_N * rt * yet;
-    // The rates (v_z, omega): the lever moves with du/dv.
-    const Eigen::Vector2d xv = x6.tail<2>();
-    if (law_) tangential_->set_soil_gradients(static_cast<int>(k), dN, xe, dNv);
-    Jv(2, 2) += dNv[0];
-    Jv(2, 3) += dNv[1];
-    Jv(3, 2) += rt * yen * dNv[0] + st.normal_N * yen * xv[0];
-    Jv(3, 3) += rt * yen * dNv[1] + st.normal_N * yen * xv[1];
+  for (long k = 0; k < nk; ++k)
+    jac_.soil_k[static_cast<std::size_t>(last_.contact_list[static_cast<std::size_t>(k)])] =
+        static_cast<int>(k);
+  // One team: the per-element terms, the rows (they read the neighbours' terms), one
+  // direct solve over the patch (its right-hand sides split over the team), then the sums
+  // in chunks of parallel::kSumChunk in a fixed order. Each stage writes per contact
+  // element (or per chunk) only.
+  const long n_chunks = std::max(1L, (nk + parallel::kSumChunk - 1) / parallel::kSumChunk);
+  sums_.soil_jacobian.resize(static_cast<std::size_t>(n_chunks));
+  parallel::team(parallel::use_team(big(), n_chunks), parallel::Region::soil_jacobian,
+                 [&](const parallel::Team& t) {
+                   for (long k = t.lo(nk); k < t.hi(nk); ++k)
+                     soil_jacobian_prep(pose, static_cast<std::size_t>(k));
+                   t.barrier();
+                   for (long k = t.lo(nk); k < t.hi(nk); ++k)
+                     soil_jacobian_row(pose, static_cast<std::size_t>(k));
+                   t.barrier();
+                   const bool ok =
+                       jac_.soil_solve.solve(t, nc, nl, last_.contact_list, jac_.soil_diag.data(),
+                                             kc, kl, jac_.soil_rhs.data(), m, jac_.soil.data(),
+                                             jac_.soil_aprev.data(), jac_.soil_anext.data());
+                   if (!ok) {  // the contact closes the ring: Gauss-Seidel on the leader
+                     if (t.leader()) sweep_soil_jacobian(jac_.soil.data());
+                     t.barrier();
+                   }
+                   for (long ch = t.lo(n_chunks); ch < t.hi(n_chunks); ++ch) {
+                     Eigen::Matrix4d J = Eigen::Matrix4d::Zero(), Jv = Eigen::Matrix4d::Zero();
+                     const long k1 = std::min(nk, (ch + 1) * parallel::kSumChunk);
+                     for (long k = ch * parallel::kSumChunk; k < k1; ++k)
+                       add_soil_jacobian_term(pose, static_cast<std::size_t>(k), J, Jv);
+                     sums_.soil_jacobian[static_cast<std::size_t>(ch)] = {J, Jv};
+                   }
+                 });
+  Eigen::Matrix4d J = sums_.soil_jacobian[0].first, Jv = sums_.soil_jacobian[0].second;
+  for (std::size_t ch = 1; ch < sums_.soil_jacobian.size(); ++ch) {
+    J += sums_.soil_jacobian[ch].first;
+    Jv += sums_.soil_jacobian[ch].second;
   }
   jac.dQ_dq = J;
   jac.dQ_dv = Jv;

@@ -7,6 +7,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "beamtire/beam_params.h"
@@ -104,6 +105,7 @@ struct ChunkSums {
   std::vector<Wrench> wrench;
   std::vector<std::array<double, 4>> extent;  // x_H lo / hi, y_H lo / hi
   std::vector<Eigen::Matrix4d> jacobian;
+  std::vector<std::pair<Eigen::Matrix4d, Eigen::Matrix4d>> soil_jacobian;  // dQ/dq, dQ/dv
 };
 
 // Columns of the soil Jacobian's solve: q = (x, y, z, phi) and the rates (v_z, omega).

@@ -31,6 +31,11 @@ enum class Region : int {
   friction,       // the contact elements handed to the friction law
   wrench,         // rim wrench, centre of pressure, patch extent
   jacobian,       // dQ/dq of the contact set
+  soil_solve,     // the radial net solve on soil (its coloured sweeps and reactions)
+  soil,           // soil candidates and their footprints (the ray batches on soil)
+  soil_state,     // soil element states after the radial solve
+  soil_commit,    // the soil columns' new states in commit
+  soil_jacobian,  // the soil Jacobian: the patch system's rows, its solve, the sums
   count
 };
 

@@ -186,18 +186,22 @@ void SoilContact::for_each_share(int e, double u_m, F&& f) const {
   }
 }
 
-SoilContact::Share SoilContact::share_at(std::size_t g, double s_m, double pd_Pa) const {
+SoilContact::Share SoilContact::share_at(std::size_t g, double s_m, double pd_Pa, bool keep) const {
   const terrain::SoilParams& sp = grid_.params();
   const Group& gr = groups_[g];
   // The column law depends on s alone within a step: the span's other element often
   // asks at the same s (a column's first visit, the final reactions, the states).
   GroupPressure& gp = group_p_[g];
+  terrain::ColumnPressure fresh;
   if (!(s_m == gp.s_m)) {
-    gp.s_m = s_m;
-    gp.c = terrain::column_pressure_fast(s_m, gr.s_plastic_m, gr.s_elastic_m, k_, sp.n,
-                                         sp.elastic_k_Pa_per_m);
+    fresh = terrain::column_pressure_fast(s_m, gr.s_plastic_m, gr.s_elastic_m, k_, sp.n,
+                                          sp.elastic_k_Pa_per_m);
+    if (keep) {
+      gp.s_m = s_m;
+      gp.c = fresh;
+    }
   }
-  const terrain::ColumnPressure& c = gp.c;
+  const terrain::ColumnPressure& c = s_m == gp.s_m ? gp.c : fresh;
   Share sh{c.p_Pa, c.dp_ds, 0.0, 0.0, c.p_Pa > 0.0, false};
   if (!sh.on) return sh;
   // The viscous part builds up over the column's elastic compression: no jump at first
@@ -251,7 +255,7 @@ SoilContact::ElementState SoilContact::state(int e, double u_m) const {
     const double wa = w * gr.area_m2;
     s_all += wa * s;
     a_all += wa;
-    const Share sh = share_at(g, s, pd);
+    const Share sh = share_at(g, s, pd, false);  // read-only: BeamTyre::soil_states' blocks
     if (!sh.on) return;
     st.normal_N += wa * sh.total_Pa;
     st.dN_ds += wa * sh.dtotal_ds;

@@ -186,7 +186,10 @@ class SoilContact final : public NodeReaction {
     double p_Pa, dp_ds, total_Pa, dtotal_ds;
     bool on, ramp;
   };
-  Share share_at(std::size_t g, double s_m, double pd_Pa) const;
+  // keep: store the column law in the group's cache (the reactions: called for
+  // circumferential neighbours never at once); otherwise the cache is only read (state():
+  // any elements at once, while no reaction runs).
+  Share share_at(std::size_t g, double s_m, double pd_Pa, bool keep = true) const;
   // Per group: the column law at the last s asked (NaN: none since prepare()).
   struct GroupPressure {
     double s_m;

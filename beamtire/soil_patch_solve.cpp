@@ -5,10 +5,22 @@
 
 namespace bt::beamtire {
 
-bool SoilPatchSolve::solve(int n_circ, int n_lat, const std::vector<int>& contact,
-                           const double* diag, double k_c, double k_l, const double* rhs, int m,
-                           double* X, const double* a_prev, const double* a_next) {
+bool SoilPatchSolve::solve(const parallel::Team& t, int n_circ, int n_lat,
+                           const std::vector<int>& contact, const double* diag, double k_c,
+                           double k_l, const double* rhs, int m, double* X, const double* a_prev,
+                           const double* a_next) {
   if (contact.empty()) return true;
+  if (t.leader()) banded_ = factor(n_circ, n_lat, contact, diag, k_c, k_l, rhs, m, a_prev, a_next);
+  t.barrier();
+  if (!banded_) return false;
+  substitute(n_circ, n_lat, contact, m, static_cast<int>(t.lo(m)), static_cast<int>(t.hi(m)), X);
+  t.barrier();  // every column of X is written
+  return true;
+}
+
+bool SoilPatchSolve::factor(int n_circ, int n_lat, const std::vector<int>& contact,
+                            const double* diag, double k_c, double k_l, const double* rhs, int m,
+                            const double* a_prev, const double* a_next) {
   // The patch's span around the ring: it starts after the largest run of free positions.
   occupied_.assign(static_cast<std::size_t>(n_circ), 0);
   for (int e : contact) occupied_[static_cast<std::size_t>(e / n_lat)] = 1;
@@ -26,6 +38,8 @@ bool SoilPatchSolve::solve(int n_circ, int n_lat, const std::vector<int>& contac
   if (best_gap == 0) return false;  // the whole ring: cyclic
   const int i0 = (best_end + 1) % n_circ, span = n_circ - best_gap;
   const int n = span * n_lat, w = n_lat, bw = 2 * w + 1;
+  i0_ = i0;
+  n_ = n;
   const auto row_of = [&](int e) {
     return ((e / n_lat - i0 + n_circ) % n_circ) * n_lat + e % n_lat;
   };
@@ -44,7 +58,7 @@ bool SoilPatchSolve::solve(int n_circ, int n_lat, const std::vector<int>& contac
       continue;
     }
     at(r, r) = diag[k];
-    for (int q = 0; q < m; ++q) y_[static_cast<std::size_t>(r * m + q)] = rhs[k * m + q];
+    for (int q = 0; q < m; ++q) y_[static_cast<std::size_t>(q * n + r)] = rhs[k * m + q];
     const int e = contact[static_cast<std::size_t>(k)];
     const int j = e % n_lat;
     if (j > 0 && slot_[static_cast<std::size_t>(r - 1)] >= 0) at(r, r - 1) = -k_l;
@@ -64,32 +78,29 @@ bool SoilPatchSolve::solve(int n_circ, int n_lat, const std::vector<int>& contac
       at(r, c) = c < r ? sum / at(c, c) : sum;
     }
   }
-  // L y = b, then U x = y; the m right-hand sides side by side.
-  double* const Y = y_.data();
-  for (int r = 0; r < n; ++r) {
-    double* yr = Y + r * m;
-    for (int t = std::max(0, r - w); t < r; ++t) {
-      const double l = at(r, t);
-      const double* yt = Y + t * m;
-      for (int q = 0; q < m; ++q) yr[q] -= l * yt[q];
-    }
-  }
-  for (int r = n - 1; r >= 0; --r) {
-    double* yr = Y + r * m;
-    for (int t = r + 1; t <= std::min(n - 1, r + w); ++t) {
-      const double u = at(r, t);
-      const double* yt = Y + t * m;
-      for (int q = 0; q < m; ++q) yr[q] -= u * yt[q];
-    }
-    const double inv = 1.0 / at(r, r);
-    for (int q = 0; q < m; ++q) yr[q] *= inv;
-  }
-  for (std::size_t k = 0; k < contact.size(); ++k) {
-    const int r = row_of(contact[k]);
-    for (int q = 0; q < m; ++q)
-      X[static_cast<std::size_t>(contact[k] * m + q)] = y_[static_cast<std::size_t>(r * m + q)];
-  }
   return true;
+}
+
+void SoilPatchSolve::substitute(int n_circ, int n_lat, const std::vector<int>& contact, int m,
+                                int q0, int q1, double* X) {
+  const int n = n_, w = n_lat, bw = 2 * w + 1;
+  const double* const B = band_.data();
+  auto at = [&](int r, int c) { return B[r * bw + c - r + w]; };
+  // L y = b, then U x = y, for each right-hand side q0 .. q1 - 1 (stored one after
+  // another: threads writing different right-hand sides share no cache line).
+  for (int q = q0; q < q1; ++q) {
+    double* const Y = y_.data() + static_cast<std::size_t>(q) * static_cast<std::size_t>(n);
+    for (int r = 0; r < n; ++r)
+      for (int t = std::max(0, r - w); t < r; ++t) Y[r] -= at(r, t) * Y[t];
+    for (int r = n - 1; r >= 0; --r) {
+      for (int t = r + 1; t <= std::min(n - 1, r + w); ++t) Y[r] -= at(r, t) * Y[t];
+      Y[r] *= 1.0 / at(r, r);
+    }
+    for (int e : contact) {
+      const int r = ((e / n_lat - i0_ + n_circ) % n_circ) * n_lat + e % n_lat;
+      X[static_cast<std::size_t>(e * m + q)] = Y[r];
+    }
+  }
 }
 
 }  // namespace bt::beamtire

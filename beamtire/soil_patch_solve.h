@@ -15,6 +15,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "beamtire/parallel.h"
+
 namespace bt::beamtire {
 
 class SoilPatchSolve {
@@ -26,7 +28,16 @@ class SoilPatchSolve {
   // banded).
   bool solve(int n_circ, int n_lat, const std::vector<int>& contact, const double* diag, double k_c,
              double k_l, const double* rhs, int m, double* X, const double* a_prev = nullptr,
-             const double* a_next = nullptr);
+             const double* a_next = nullptr) {
+    return solve(parallel::Team{}, n_circ, n_lat, contact, diag, k_c, k_l, rhs, m, X, a_prev,
+                 a_next);
+  }
+  // The same inside a team (every thread calls it, barriers inside, same result on every
+  // thread): the band's LU factorisation on the leader, then the m right-hand sides split
+  // over the team (each substituted on its own, by the same operations as serially).
+  bool solve(const parallel::Team& t, int n_circ, int n_lat, const std::vector<int>& contact,
+             const double* diag, double k_c, double k_l, const double* rhs, int m, double* X,
+             const double* a_prev, const double* a_next);
 
   std::size_t bytes() const {
     return occupied_.capacity() + slot_.capacity() * sizeof(int) +
@@ -37,7 +48,16 @@ class SoilPatchSolve {
   std::vector<std::uint8_t> occupied_;
   std::vector<int> slot_;     // per band row: index into contact, or -1 (identity row)
   std::vector<double> band_;  // the band, then its LU factors, (2 N_l + 1) per row
-  std::vector<double> y_;     // right-hand sides, then the solution, m per band row
+  std::vector<double> y_;     // right-hand sides, then the solutions, n band rows per column
+  int i0_ = 0, n_ = 0;        // the patch's first ring position, band rows
+  bool banded_ = false;       // the leader's verdict, for the team
+  // Orders the patch, assembles and factorises the band (false: cyclic).
+  bool factor(int n_circ, int n_lat, const std::vector<int>& contact, const double* diag,
+              double k_c, double k_l, const double* rhs, int m, const double* a_prev,
+              const double* a_next);
+  // Right-hand sides q0 .. q1 - 1: both substitutions, then into X.
+  void substitute(int n_circ, int n_lat, const std::vector<int>& contact, int m, int q0, int q1,
+                  double* X);
 };
 
 }  // namespace bt::beamtire

@@ -123,37 +123,44 @@ double TreadNet::solve_free_run(const DirectionStiffness& s, int i0, int L, cons
   // numbers without a nested fork.
   if (static_cast<long>(L) * nl_ >= parallel_min_elements_ && parallel::team_available())
     return solve_free_run_parallel(s, i0, L, left, right, spec, u, changed);
+  return free_run_serial(s, i0, L, left, right, spec, u, changed,
+                         RunScratch{strip_.data(), tri_c_.data(), tri_d_.data(), col_.x.data()});
+}
+
+double TreadNet::free_run_serial(const DirectionStiffness& s, int i0, int L, const double* left,
+                                 const double* right, const NodeSpec& spec, double* u,
+                                 bool& changed, const RunScratch& sc) const {
   const int nl = nl_;
+  double* const strip = sc.strip;
   auto col = [&](int k) { return ((i0 + k) % nc_ + nc_) % nc_; };
   for (int k = 0; k < L; ++k)
-    strip_rhs(s, k, L, col(k), left, right, spec, col_.x.data(),
-              strip_.data() + static_cast<std::size_t>(k) * nl);
+    strip_rhs(s, k, L, col(k), left, right, spec, sc.x, strip + static_cast<std::size_t>(k) * nl);
   // One tridiagonal system along the run per mode.
   for (int m = 0; m < nl; ++m) {
     const double d = s.k_0 + s.k_l * modes_.eigenvalue(m) + 2.0 * s.k_c;
     const double off = -s.k_c;
     double cprev = 0.0, dprev = 0.0;
     for (int k = 0; k < L; ++k) {
-      const double r = strip_[static_cast<std::size_t>(k) * nl + m];
+      const double r = strip[static_cast<std::size_t>(k) * nl + m];
       const double a = k == 0 ? 0.0 : off;
       const double piv = d - a * cprev;
       cprev = (k == L - 1 ? 0.0 : off) / piv;
       dprev = (r - a * dprev) / piv;
-      tri_c_[static_cast<std::size_t>(k)] = cprev;
-      tri_d_[static_cast<std::size_t>(k)] = dprev;
+      sc.tri_c[k] = cprev;
+      sc.tri_d[k] = dprev;
     }
-    double x = tri_d_[static_cast<std::size_t>(L - 1)];
-    strip_[static_cast<std::size_t>(L - 1) * nl + m] = x;
+    double x = sc.tri_d[L - 1];
+    strip[static_cast<std::size_t>(L - 1) * nl + m] = x;
     for (int k = L - 2; k >= 0; --k) {
-      x = tri_d_[static_cast<std::size_t>(k)] - tri_c_[static_cast<std::size_t>(k)] * x;
-      strip_[static_cast<std::size_t>(k) * nl + m] = x;
+      x = sc.tri_d[k] - sc.tri_c[k] * x;
+      strip[static_cast<std::size_t>(k) * nl + m] = x;
     }
   }
   // Back to the elements: v_j = sum over m of phi_m,j a_m.
   double change = 0.0;
   for (int k = 0; k < L; ++k) {
-    change = std::max(change, strip_back(col(k), strip_.data() + static_cast<std::size_t>(k) * nl,
-                                         col_.x.data(), spec, u, changed));
+    change = std::max(change, strip_back(col(k), strip + static_cast<std::size_t>(k) * nl, sc.x,
+                                         spec, u, changed));
   }
   return change;
 }
@@ -433,6 +440,20 @@ double TreadNet::sweep_lexicographic(const DirectionStiffness& s, const ColumnWi
 void TreadNet::reactions_share(const parallel::Team& t, const DirectionStiffness& s,
                                const ColumnWindow& w, const NodeSpec& spec, const double* u,
                                double* f) const {
+  // On soil a reaction reads its circumferential neighbours' u and writes the pressure
+  // cache of the two spans it shares with them, so over a team the columns go in the
+  // coloured solve's colours (neighbours never share one), a barrier between colours.
+  // The values do not depend on the order: each cache holds the column law at one s.
+  const bool by_colour = spec.reaction != nullptr && t.size > 1;
+  for (int c = 0; c < (by_colour ? 3 : 1); ++c) {
+    reactions_pass(t, s, w, spec, u, f, by_colour ? c : -1);
+    if (by_colour) t.barrier();
+  }
+}
+
+void TreadNet::reactions_pass(const parallel::Team& t, const DirectionStiffness& s,
+                              const ColumnWindow& w, const NodeSpec& spec, const double* u,
+                              double* f, int colour) const {
   const bool ring = w.full_ring();
   const long n = w.columns();
   const long q1 = t.hi(n);
@@ -441,6 +462,7 @@ void TreadNet::reactions_share(const parallel::Team& t, const DirectionStiffness
     const int len = w.length(k);
     for (; q < q1 && q - before < len; ++q) {
       const int m = static_cast<int>(q - before);
+      if (colour >= 0 && column_colour(ring, len, m) != colour) continue;
       const int i = w.wrap(w.start(k) + m);
       const double* up = (m > 0 || ring) ? u + w.wrap(i - 1) * nl_ : nullptr;
       const double* un = (m < len - 1 || ring) ? u + w.wrap(i + 1) * nl_ : nullptr;
@@ -472,11 +494,10 @@ void TreadNet::set_held(int i, const NodeSpec& spec, double* u) const {
 
 void TreadNet::reactions(const DirectionStiffness& s, const ColumnWindow& w, const NodeSpec& spec,
                          const double* u, double* f) const {
-  // Per column independent (reads u, writes the column's f): the window's columns in
-  // blocks over a team on large nets; on soil serially (the soil's law is called).
-  const bool par = spec.reaction == nullptr &&
-                   parallel::use_team(size() >= parallel_min_elements_, w.columns() / kColumnBlock);
-  parallel::team(par, parallel::Region::net_solve,
+  // Per column independent (reads u, writes the column's f; on soil in colours, see
+  // reactions_share): the window's columns in blocks over a team on large nets.
+  const bool par = parallel::use_team(size() >= parallel_min_elements_, w.columns() / kColumnBlock);
+  parallel::team(par, solve_region(spec),
                  [&](const parallel::Team& t) { reactions_share(t, s, w, spec, u, f); });
 }
 
@@ -491,7 +512,9 @@ SolveStats TreadNet::solve(const DirectionStiffness& s, const ColumnWindow& w, c
   // is rho = 2 k_c / (k_0 + 2 k_c).
   const double rho = 2.0 * s.k_c / (s.k_0 + 2.0 * s.k_c);
   const double omega = 2.0 / (1.0 + std::sqrt(std::max(0.0, 1.0 - rho * rho)));
-  const bool coloured = size() >= kColouredMinElements && spec.reaction == nullptr;
+  // Soil nodes too: the parity colouring keeps circumferential neighbours apart, which
+  // is what the soil's reactions need (TreadNet::colours_share).
+  const bool coloured = size() >= kColouredMinElements;
   // Large coloured nets: the whole solve in one team stage (not one per sweep).
   if (coloured && parallel::use_team(size() >= parallel_min_elements_, w.columns() / kColumnBlock))
     return solve_in_team(s, w, spec, u, f, tol_m, max_sweeps, omega);
@@ -500,7 +523,7 @@ SolveStats TreadNet::solve(const DirectionStiffness& s, const ColumnWindow& w, c
   w.for_each_column([&](int i) { set_held(i, spec, u); });
   for (int sweep = 1; sweep <= max_sweeps; ++sweep) {
     bool changed = false;
-    const bool forward = sweep % 2 == 1;
+    const bool forward = sweep_forward(sweep, coloured, spec);
     const double change = coloured ? sweep_coloured(s, w, spec, u, omega, forward, changed)
                                    : sweep_lexicographic(s, w, spec, u, omega, forward, changed);
     st.sweeps = sweep;

@@ -15,7 +15,8 @@
 // outside it. The truncation error is bounded by the Green's function at the halo
 // distance (see halo_columns()).
 //
-// Method: block Gauss-Seidel over the columns, sweeps alternating forward/backward.
+// Method: block Gauss-Seidel over the columns, sweeps alternating forward/backward (on
+// large nets in colours, tread_net_coloured.cpp; with soil nodes there every sweep forward).
 //  - A column with fixed or active obstacle nodes is solved exactly along its lateral
 //    tridiagonal system (Thomas), its obstacle nodes by a small primal-dual active set.
 //  - A run of consecutive free columns (no fixed, no active node: the halo around the
@@ -138,8 +139,10 @@ class TreadNet {
   void set_parallel_min_elements(long n) { parallel_min_elements_ = n; }
   // Nets of at least this many elements sweep in colours (tread_net_coloured.cpp): the
   // held columns of one colour relaxed at once, in parallel when the net is also at
-  // least parallel_min_elements large. A property of the net, not of the thread count;
-  // compliant (soil) nodes keep the lexicographic sweep.
+  // least parallel_min_elements large. A property of the net, not of the thread count.
+  // Compliant (soil) nodes sweep in colours too: a soil node's reaction reads only its
+  // circumferential neighbours' u and writes only the caches of the two spans it shares
+  // with them, and neighbours never share a colour (column_colour).
   static constexpr long kColouredMinElements = 16384;
   long parallel_min_elements() const { return parallel_min_elements_; }
 
@@ -185,6 +188,15 @@ class TreadNet {
   // bounding columns (null = 0). Returns the largest |Δu|.
   double solve_free_run(const DirectionStiffness& s, int i0, int L, const double* left,
                         const double* right, const NodeSpec& spec, double* u, bool& changed);
+  // Scratch of one serial free run: L N_l mode amplitudes, L Thomas factors, one column.
+  struct RunScratch {
+    double *strip, *tri_c, *tri_d, *x;
+  };
+  // The serial form of solve_free_run on the given scratch (writes the run's columns and
+  // the scratch only: runs with disjoint scratch may be solved at once).
+  double free_run_serial(const DirectionStiffness& s, int i0, int L, const double* left,
+                         const double* right, const NodeSpec& spec, double* u, bool& changed,
+                         const RunScratch& sc) const;
   // A column holding soil nodes: damped Newton on T x + g(x) = b. Returns max |Δu|.
   double relax_soil_column(const DirectionStiffness& s, int i, const NodeSpec& spec, double* u_all,
                            ColumnScratch& sc) const;
@@ -200,6 +212,15 @@ class TreadNet {
   // This thread's share of reactions (columns split over the team).
   void reactions_share(const parallel::Team& t, const DirectionStiffness& s, const ColumnWindow& w,
                        const NodeSpec& spec, const double* u, double* f) const;
+  // The columns of colour `colour` (all columns: -1) of this thread's share.
+  void reactions_pass(const parallel::Team& t, const DirectionStiffness& s, const ColumnWindow& w,
+                      const NodeSpec& spec, const double* u, double* f, int colour) const;
+  // The colour of column m of an interval of len columns: parity, and on an odd full ring
+  // the last column a third colour (it neighbours column 0), so that circumferential
+  // neighbours never share a colour.
+  static int column_colour(bool ring, int len, int m) {
+    return ring && len % 2 == 1 && m == len - 1 ? 2 : m % 2;
+  }
   // The coloured solve of a large net in one team (tread_net_team.cpp): every sweep's
   // colours and free runs and the reactions, separated by barriers, the sweep's plan and
   // convergence test on the leader. The same arithmetic as the sweeps one by one.
@@ -210,6 +231,18 @@ class TreadNet {
   // over the team whatever its element count (the team is there already: three barriers
   // instead of a fork), so a patch's halo runs do not leave the other threads waiting.
   static constexpr int kTeamRunMinColumns = 32;
+  static constexpr long kSoilChunk = 12;  // soil columns of a colour per chunk of a thread
+  // Whether sweep number `sweep` (from 1) runs forward. Sweeps alternate, except coloured
+  // sweeps over soil nodes, which all run forward (colours, then runs): the backward order
+  // would start with runs whose bounding columns have not moved since the forward sweep's
+  // runs and end with a colour the next sweep repeats.
+  static bool sweep_forward(int sweep, bool coloured, const NodeSpec& spec) {
+    return (coloured && spec.reaction) || sweep % 2 == 1;
+  }
+  // The kind of parallel region of a solve: the radial solve on soil counts as its own.
+  static parallel::Region solve_region(const NodeSpec& spec) {
+    return spec.reaction ? parallel::Region::soil_solve : parallel::Region::net_solve;
+  }
   // One sweep in window order (forward or backward); returns the largest |Δu|.
   double sweep_lexicographic(const DirectionStiffness& s, const ColumnWindow& w,
                              const NodeSpec& spec, double* u, double omega, bool forward,
@@ -226,7 +259,9 @@ class TreadNet {
                        const NodeSpec& spec, double* u, double omega, bool forward,
                        ColumnScratch& sc, bool& moved);
   // This thread's share of the coloured sweep's free runs, in sweep order: runs of at least
-  // parallel_min_elements by the whole team, smaller ones by the leader (barrier at the end).
+  // parallel_min_elements by the whole team; the smaller ones dealt out to the threads in turn,
+  // each on the strip and Thomas scratch at its window position (the runs are independent: each
+  // reads only the held columns that bound it). Barrier at the end.
   double runs_share(const parallel::Team& t, const DirectionStiffness& s, const ColumnWindow& w,
                     const NodeSpec& spec, double* u, bool forward, double* vcol, bool& moved);
   // colour_ and runs_ of one coloured sweep from the node conditions at its start.
@@ -244,6 +279,7 @@ class TreadNet {
   std::vector<std::uint8_t> team_changed_;
   struct FreeRun {
     int k, m0, m1;  // interval, first and last position
+    int at;         // position of its first column in the window (its scratch slot)
   };
   std::vector<std::pair<int, int>> colour_[3];  // (interval, position) of each colour
   std::vector<FreeRun> runs_;                   // the free runs of a coloured sweep

@@ -29,16 +29,32 @@ double TreadNet::colours_share(const parallel::Team& t, const DirectionStiffness
                                bool forward, ColumnScratch& sc, bool& moved) {
   const bool ring = w.full_ring();
   double change = 0.0;
+  auto relax = [&](const std::vector<std::pair<int, int>>& cols, long q) {
+    const auto [k, m] = cols[static_cast<std::size_t>(q)];
+    const int len = w.length(k);
+    const int i = w.wrap(w.start(k) + m);
+    const double* up = (m > 0 || ring) ? u + w.wrap(i - 1) * nl_ : nullptr;
+    const double* un = (m < len - 1 || ring) ? u + w.wrap(i + 1) * nl_ : nullptr;
+    change = std::max(change, relax_column(s, i, up, un, spec, u, omega, moved, sc));
+  };
   for (int cc = 0; cc < 3; ++cc) {
     const std::vector<std::pair<int, int>>& cols = colour_[forward ? cc : 2 - cc];
     const long nc = static_cast<long>(cols.size());
-    for (long q = t.lo(nc); q < t.hi(nc); ++q) {
-      const auto [k, m] = cols[static_cast<std::size_t>(q)];
-      const int len = w.length(k);
-      const int i = w.wrap(w.start(k) + m);
-      const double* up = (m > 0 || ring) ? u + w.wrap(i - 1) * nl_ : nullptr;
-      const double* un = (m < len - 1 || ring) ? u + w.wrap(i + 1) * nl_ : nullptr;
-      change = std::max(change, relax_column(s, i, up, un, spec, u, omega, moved, sc));
+    if (spec.reaction) {
+      // Why the columns of one colour may relax at once on soil: column i's Newton writes
+      // only u and memo of its own elements and the pressure caches of spans i - 1 and i
+      // (each span's cache is written by the elements of its two columns), and reads the
+      // u of columns i - 1 and i + 1. Two columns of a colour are at least two apart
+      // around the ring (column_colour), so they write disjoint spans and never read
+      // what the other writes; the spans' weights (SoilContact::prepare) are set before
+      // the solve. The dealing below only decides which thread takes a column.
+      // A soil column's cost follows its load, which varies along the patch (of two
+      // contiguous halves one took twice the other's time): chunks dealt out in turn, long
+      // enough that few columns read a neighbour another thread wrote (chunks of 4 were slower).
+      for (long c0 = t.id * kSoilChunk; c0 < nc; c0 += t.size * kSoilChunk)
+        for (long q = c0; q < std::min(nc, c0 + kSoilChunk); ++q) relax(cols, q);
+    } else {
+      for (long q = t.lo(nc); q < t.hi(nc); ++q) relax(cols, q);
     }
     t.barrier();  // a colour reads the last
   }
@@ -66,7 +82,7 @@ double TreadNet::relax_colours(const DirectionStiffness& s, const ColumnWindow& 
   const int threads = par ? parallel::team_threads() : 1;
   reserve_team(threads);
   // One team for the three colours, a barrier between them.
-  parallel::team(par, parallel::Region::net_solve, [&](const parallel::Team& t) {
+  parallel::team(par, solve_region(spec), [&](const parallel::Team& t) {
     ColumnScratch& sc = par ? team_col_[static_cast<std::size_t>(t.id)] : col_;
     bool moved = false;
     const double change = colours_share(t, s, w, spec, u, omega, forward, sc, moved);
@@ -86,18 +102,19 @@ void TreadNet::plan_coloured(const ColumnWindow& w, const NodeSpec& spec) {
   const bool ring = w.full_ring();
   for (auto& c : colour_) c.clear();
   runs_.clear();
-  for (int k = 0; k < w.intervals(); ++k) {
+  int before = 0;  // columns of the intervals before k
+  for (int k = 0; k < w.intervals(); before += w.length(k), ++k) {
     const int len = w.length(k);
     const bool use_runs = interval_uses_runs(w, k, spec);
     for (int m = 0; m < len;) {
       if (use_runs && column_free(w.wrap(w.start(k) + m), spec)) {
         int m_end = m;
         while (m_end + 1 < len && column_free(w.wrap(w.start(k) + m_end + 1), spec)) ++m_end;
-        runs_.push_back({k, m, m_end});
+        runs_.push_back({k, m, m_end, before + m});
         m = m_end + 1;
         continue;
       }
-      const int c = ring && len % 2 == 1 && m == len - 1 ? 2 : m % 2;
+      const int c = column_colour(ring, len, m);
       colour_[c].push_back({k, m});
       ++m;
     }

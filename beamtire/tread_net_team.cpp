@@ -86,6 +86,7 @@ double TreadNet::runs_share(const parallel::Team& t, const DirectionStiffness& s
   const bool ring = w.full_ring();
   double change = 0.0;
   const long n = static_cast<long>(runs_.size());
+  long dealt = 0;  // small runs dealt out so far
   for (long q = 0; q < n; ++q) {
     const FreeRun& r = runs_[static_cast<std::size_t>(forward ? q : n - 1 - q)];
     const int len = w.length(r.k);
@@ -94,11 +95,13 @@ double TreadNet::runs_share(const parallel::Team& t, const DirectionStiffness& s
     const double* left = (r.m0 > 0 || ring) ? u + w.wrap(i0 - 1) * nl_ : nullptr;
     const double* right = (r.m1 < len - 1 || ring) ? u + w.wrap(i1 + 1) * nl_ : nullptr;
     if (L >= kTeamRunMinColumns || static_cast<long>(L) * nl_ >= parallel_min_elements_) {
-      t.barrier();  // the leader's small runs are done with the strip
+      t.barrier();  // the small runs are done with the strip
       change = std::max(change, run_share(t, s, i0, L, left, right, spec, u, vcol, moved));
-    } else if (t.leader()) {
-      // Inside the team solve_free_run takes its serial form.
-      change = std::max(change, solve_free_run(s, i0, L, left, right, spec, u, moved));
+    } else if (dealt++ % t.size == t.id) {
+      const auto at = static_cast<std::size_t>(r.at);
+      const RunScratch sc{strip_.data() + at * static_cast<std::size_t>(nl_), tri_c_.data() + at,
+                          tri_d_.data() + at, vcol};
+      change = std::max(change, free_run_serial(s, i0, L, left, right, spec, u, moved, sc));
     }
   }
   t.barrier();  // the colours read the runs' columns
@@ -111,7 +114,7 @@ SolveStats TreadNet::solve_in_team(const DirectionStiffness& s, const ColumnWind
   SolveStats st;
   const int threads = parallel::team_threads();
   reserve_team(threads);
-  parallel::team(true, parallel::Region::net_solve, [&](const parallel::Team& t) {
+  parallel::team(true, solve_region(spec), [&](const parallel::Team& t) {
     const std::size_t id = static_cast<std::size_t>(t.id);
     ColumnScratch& sc = team_col_[id];
     double* const vcol = col_scratch_.data() + id * static_cast<std::size_t>(nl_);
@@ -120,7 +123,7 @@ SolveStats TreadNet::solve_in_team(const DirectionStiffness& s, const ColumnWind
     const long cols = w.columns();
     w.for_columns(t.lo(cols), t.hi(cols), [&](int i) { set_held(i, spec, u); });
     for (int sweep = 1; sweep <= max_sweeps; ++sweep) {
-      const bool forward = sweep % 2 == 1;
+      const bool forward = sweep_forward(sweep, true, spec);
       if (t.leader()) plan_coloured(w, spec);
       t.barrier();
       bool moved = false;

@@ -17,9 +17,10 @@ bt_add_test(beamtire_scenario_tests
   SOURCES beam_scenario_test.cpp
   LIBS bt_engine)
 
-# The beam tyre on deformable soil.
+# The beam tyre on deformable soil, and its soil stages on 1, 2 and 4 threads.
 bt_add_test(beamtire_soil_tests
   SOURCES soil_contact_test.cpp soil_footprint_test.cpp soil_patch_solve_test.cpp
+          soil_parallel_test.cpp
   LIBS bt_beamtire bt_contact bt_terrain)
 
 # The parallel path: 1, 2 and 4 threads bit-identical on a 69k-element net with every

@@ -1,6 +1,7 @@
 // The soil Jacobian's patch system (beamtire/soil_patch_solve.h) against a dense solve
 // of the same equations written out row by row.
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <Eigen/Dense>
 #include <algorithm>
@@ -99,6 +100,52 @@ TEST(SoilPatchSolve, NonsymmetricCircumferentialCouplingMatchesADenseSolve) {
   for (std::size_t k = 0; k < contact.size(); ++k)
     for (int c = 0; c < m; ++c)
       EXPECT_NEAR(X[static_cast<std::size_t>(contact[k] * m + c)],
+                  ref(static_cast<Eigen::Index>(k), c), 1e-12 * scale);
+}
+
+TEST(SoilPatchSolve, TeamSplitsTheRightHandSidesAndMatchesTheDenseSolve) {
+  // Six right-hand sides (as the soil Jacobian's) over a team of two: the leader
+  // factorises, each thread substitutes its share; every thread reports the same verdict
+  // and the solution is the dense one (and the serial solve's, bit for bit).
+  const int nc = 24, nl = 3, m = 6;
+  const double kc = 4.0e5, kl = 1.5e5;
+  std::vector<int> contact;
+  for (int i : {20, 21, 22, 23, 0, 1, 2, 4})
+    for (int j = 0; j < nl; ++j) contact.push_back(i * nl + j);
+  std::vector<double> diag, rhs, a_prev, a_next;
+  for (std::size_t k = 0; k < contact.size(); ++k) {
+    const double x = static_cast<double>(k);
+    a_prev.push_back(-kc + 2.0e5 * (1.0 + std::sin(1.3 * x)));
+    a_next.push_back(-kc + 1.0e5 * (1.0 + std::cos(x)));
+    diag.push_back(2.0e5 + 2.0 * kc + 2.0 * kl + 1.0e6);
+    for (int c = 0; c < m; ++c) rhs.push_back(std::sin(1.0 + static_cast<double>(k * m + c)));
+  }
+  const auto n_x = static_cast<std::size_t>(nc * nl * m);
+  std::vector<double> serial(n_x, 0.0), team(n_x, 0.0);
+  SoilPatchSolve s1;
+  ASSERT_TRUE(s1.solve(nc, nl, contact, diag.data(), kc, kl, rhs.data(), m, serial.data(),
+                       a_prev.data(), a_next.data()));
+  SoilPatchSolve s2;
+  int ok[2] = {-1, -1}, size = 0;
+#pragma omp parallel num_threads(2)
+  {
+    const parallel::Team t{omp_get_thread_num(), omp_get_num_threads()};
+    if (t.leader()) size = t.size;
+    ok[t.id] = s2.solve(t, nc, nl, contact, diag.data(), kc, kl, rhs.data(), m, team.data(),
+                        a_prev.data(), a_next.data())
+                   ? 1
+                   : 0;
+  }
+  ASSERT_EQ(size, 2) << "no team of two";
+  EXPECT_EQ(ok[0], 1);
+  EXPECT_EQ(ok[1], 1);
+  EXPECT_TRUE(serial == team) << "the team's solution differs from the serial one";
+  const Eigen::MatrixXd ref =
+      dense_solution(nc, nl, contact, diag, kc, kl, rhs, m, &a_prev, &a_next);
+  const double scale = ref.cwiseAbs().maxCoeff();
+  for (std::size_t k = 0; k < contact.size(); ++k)
+    for (int c = 0; c < m; ++c)
+      EXPECT_NEAR(team[static_cast<std::size_t>(contact[k] * m + c)],
                   ref(static_cast<Eigen::Index>(k), c), 1e-12 * scale);
 }
 
