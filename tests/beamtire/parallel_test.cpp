@@ -162,10 +162,8 @@ Regions regions_now() {
 }
 
 // Of the six evaluations of a case, at least this many must enter each stage's region
-// with a team of two or more. Not all six: under LLVM's OpenMP runtime (the sanitizer
-// build) one evaluation of the cleat case on 2 threads was seen to get a team of one
-// (the heightfield's own ray-cast region nests inside the ray stage), with results still
-// bit-identical. GCC's runtime gives all six.
+// with a team of two or more: one in six may get a smaller team than asked (a runtime
+// may do so; the results are the same), a parallel path that does not run fails.
 constexpr int kParallelEvaluations = 5;
 
 // Runs case c on 1, 2 and 4 threads: bit-identical results, and with 2 and 4 threads every
