@@ -28,6 +28,14 @@ inline std::string source_path(const std::string& rel) {
   return (std::filesystem::path(source_dir()) / rel).string();
 }
 
+// A scratch path temp/<stem>_<pid><extension> (not created): this process's own, so
+// test commands run side by side never write into each other's outputs.
+inline std::filesystem::path scratch_path(const std::string& name) {
+  const std::filesystem::path n(name);
+  return std::filesystem::temp_directory_path() /
+         (n.stem().string() + "_" + std::to_string(getpid()) + n.extension().string());
+}
+
 // A fresh scratch folder temp/<prefix><pid>_<name> (emptied; created when `create`).
 inline std::filesystem::path temp_dir(const std::string& prefix, const std::string& name,
                                       bool create = true) {

@@ -13,6 +13,7 @@
 #include "engine/scenario_reader.h"
 #include "engine/simulation.h"
 #include "engine/slip_sweep.h"
+#include "tests/test_support.h"
 
 namespace bt::engine {
 namespace {
@@ -113,8 +114,7 @@ type = "plane"
 
 TEST(FrictionScenario, SlipSweepWritesMonotoneCurves) {
   ScenarioDocument doc = ScenarioDocument::from_string(kSweep, "<sweep>");
-  const std::string dir =
-      (std::filesystem::temp_directory_path() / "bt_friction_sweep_test").string();
+  const std::string dir = bt::test::scratch_path("bt_friction_sweep_test").string();
   SlipSweepOptions opt;
   opt.out_dir = dir;
   std::ostringstream out, err;

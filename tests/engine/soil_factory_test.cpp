@@ -74,8 +74,7 @@ TEST(SoilScenario, DropSettlesWithoutGrowingOscillationAndKeepsItsDent) {
 }
 
 TEST(SoilScenario, SecondPassOverTheRutSinksLessAndTheRutIsInTheFinalSurface) {
-  const std::string dir =
-      (std::filesystem::temp_directory_path() / "bt_soil_two_pass_test").string();
+  const std::string dir = bt::test::scratch_path("bt_soil_two_pass_test").string();
   ScenarioDocument doc = load("soil_two_pass.toml");
   RunOptions opt;
   opt.out_dir = dir;
@@ -385,7 +384,7 @@ TEST(SoilScenario, DrawbarPullRisesWithSlipAndStaysBelowTheShearStrength) {
   ScenarioDocument doc =
       load("soil_slip_sweep.toml", {"slip_sweep.kappa_min=0.0", "slip_sweep.kappa_max=0.6",
                                     "slip_sweep.kappa_points=4", "slip_sweep.settle_m=0.25"});
-  const std::string dir = (std::filesystem::temp_directory_path() / "bt_soil_sweep_test").string();
+  const std::string dir = bt::test::scratch_path("bt_soil_sweep_test").string();
   SlipSweepOptions opt;
   opt.out_dir = dir;
   std::ostringstream out, err;
@@ -418,7 +417,7 @@ TEST(SoilScenario, LateralForceAtASlipAngleFollowsTydexAndStaysBelowTheShearStre
   ScenarioDocument doc =
       load("soil_slip_sweep.toml", {"slip_sweep.kappa_points=0", "slip_sweep.alpha_points=5",
                                     "slip_sweep.alpha_max_deg=5.0", "slip_sweep.settle_m=0.25"});
-  const std::string dir = (std::filesystem::temp_directory_path() / "bt_soil_alpha_test").string();
+  const std::string dir = bt::test::scratch_path("bt_soil_alpha_test").string();
   SlipSweepOptions opt;
   opt.out_dir = dir;
   std::ostringstream out, err;
@@ -455,9 +454,8 @@ TEST(SoilScenario, LateralForceAtASlipAngleFollowsTydexAndStaysBelowTheShearStre
 TEST(SoilScenario, FinalSurfaceReadsBackAsTheNextRunsSurface) {
   // Run 1: the drop dents the soil; run 2 drops again onto soil_final.asc as its surface
   // (a new, virgin soil on the dented shape): it comes to rest lower than run 1 did.
-  const auto tmp = std::filesystem::temp_directory_path();
-  const std::string d1 = (tmp / "bt_soil_surface_1").string();
-  const std::string d2 = (tmp / "bt_soil_surface_2").string();
+  const std::string d1 = bt::test::scratch_path("bt_soil_surface_1").string();
+  const std::string d2 = bt::test::scratch_path("bt_soil_surface_2").string();
   RunOptions opt;
   opt.scenario_dir = std::filesystem::path(example("soil_drop.toml")).parent_path().string();
   std::ostringstream out, err;
@@ -485,7 +483,7 @@ TEST(SoilScenario, FinalSurfaceReadsBackAsTheNextRunsSurface) {
 TEST(SoilScenario, WheelSinkingToTheRimStopsTheRunWithAMessage) {
   // 2 t on very soft soil: the tread alone cannot carry it; the run must stop, not bury
   // the wheel silently.
-  const std::string dir = (std::filesystem::temp_directory_path() / "bt_soil_rim_test").string();
+  const std::string dir = bt::test::scratch_path("bt_soil_rim_test").string();
   ScenarioDocument doc = load("soil_drop.toml", {"rig.mass_kg=2000.0", "soil.k_phi=5e4"});
   RunOptions opt;
   opt.out_dir = dir;
@@ -543,13 +541,12 @@ TEST(SoilScenario, RangeMessagesStateTheDocumentedInterval) {
 // Columns wider than 2 h_c are refused before the run (on the thesis tread the wheel then
 // turns backwards; docs/soil.md): exit 2, the message names both keys where they were set.
 TEST(SoilScenario, ColumnsWiderThanTwiceTheElementSpacingAreRefused) {
-  const std::string path =
-      (std::filesystem::temp_directory_path() / "bt_soil_wide_cells.toml").string();
+  const std::string path = bt::test::scratch_path("bt_soil_wide_cells.toml").string();
   std::ofstream(path) << "[tyre]\nmodel = \"beam\"\nn_circ = 360\nn_lat = 3\n"
                          "[ground]\ntype = \"soil\"\n[soil]\ncell_m = 0.0107\n";
   ScenarioDocument doc = ScenarioDocument::from_file(path);
   RunOptions opt;
-  opt.out_dir = (std::filesystem::temp_directory_path() / "bt_soil_wide_cells").string();
+  opt.out_dir = bt::test::scratch_path("bt_soil_wide_cells").string();
   std::ostringstream out, err;
   const RunResult r = run_scenario(doc, opt, out, err);
   EXPECT_EQ(r.exit_code, 2);
@@ -633,7 +630,7 @@ struct BulldozedPass {
   int exit_code = -1;
 };
 BulldozedPass bulldozed_pass(const std::string& name, const std::vector<std::string>& sets) {
-  const std::string dir = (std::filesystem::temp_directory_path() / name).string();
+  const std::string dir = bt::test::scratch_path(name).string();
   // 5 mm columns: the berms' shape, not the converged resistance, is under test.
   std::vector<std::string> all = {"scenario.duration_s=0.3", "output.every_n_steps=100",
                                   "soil.cell_m=0.005"};
@@ -740,18 +737,18 @@ TEST(SoilBulldozing, OffLeavesEveryColumnAndTheRunExactlyAsWithoutTheKeys) {
 }
 
 TEST(SoilBulldozing, BadValuesExitWithStatus2NamingFileLineAndKey) {
-  const std::string path =
-      (std::filesystem::temp_directory_path() / "bt_bulldoze_bad.toml").string();
+  const std::string path = bt::test::scratch_path("bt_bulldoze_bad.toml").string();
   std::ofstream(path) << "[tyre]\nmodel = \"beam\"\n[ground]\ntype = \"soil\"\n[soil]\n"
                          "bulldozing = true\nbulldozing_flow_factor = 2.0\n";
   ScenarioDocument doc = ScenarioDocument::from_file(path);
   RunOptions opt;
-  opt.out_dir = (std::filesystem::temp_directory_path() / "bt_bulldoze_bad").string();
+  opt.out_dir = bt::test::scratch_path("bt_bulldoze_bad").string();
   std::ostringstream out, err;
   const RunResult r = run_scenario(doc, opt, out, err);
   std::filesystem::remove(path);
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.error.find("bt_bulldoze_bad.toml:7: key 'soil.bulldozing_flow_factor'"),
+  EXPECT_NE(r.error.find(std::filesystem::path(path).filename().string() +
+                         ":7: key 'soil.bulldozing_flow_factor'"),
             std::string::npos)
       << r.error;
 }

@@ -14,6 +14,7 @@
 #include "terrain/soil_grid.h"
 #include "terrain/soil_law.h"
 #include "terrain/soil_presets.h"
+#include "tests/test_support.h"
 
 namespace bt::terrain {
 namespace {
@@ -159,7 +160,7 @@ TEST(SoilGrid, FinalSurfaceIsReadableBackAsAHeightfield) {
   g.touch(-3, 2).plastic_sinkage_m = 0.03f;
   g.touch(4, 2).plastic_sinkage_m = 0.01f;
   const std::string text = g.esri_ascii(2);
-  const auto path = std::filesystem::temp_directory_path() / "bt_soil_final_test.asc";
+  const auto path = bt::test::scratch_path("bt_soil_final_test.asc");
   std::ofstream(path) << text;
   const HeightGrid h = load_esri_ascii(path.string());
   std::filesystem::remove(path);
