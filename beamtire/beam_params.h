@@ -75,6 +75,15 @@ struct BeamTyreParams {
   // BM_FreeRun on the 2-core development machine (docs/benchmarks.md): 2 threads overtake 1 between
   // 12k and 49k elements per run there; a dedicated machine pays off earlier.
   long parallel_min_elements = 16384;
+  // Rigid ground: cast the rays of the columns near the last evaluation's candidates
+  // without a sector test, and cull the rest of the ring in two sectors (split as usual
+  // when they may touch). The same rays meet the ground either way, so the result does
+  // not depend on it (false: every sector culled from the top, for the tests).
+  bool ray_window = true;
+  // Keep the radial solve's column window of the last evaluation when its seeds (the
+  // candidate columns) and halo are the same, instead of building it again (the same
+  // window either way; false for the tests).
+  bool keep_radial_window = true;
 
   // N_c N_l in 64 bits (the int product overflows for sizes a user can type).
   std::int64_t element_count() const { return static_cast<std::int64_t>(n_circ) * n_lat; }

@@ -176,11 +176,19 @@ void BeamTyre::solve_radial(double dt_s) {
   if (s.k_0 != win_.k0_eff) {
     win_.k0_eff = s.k_0;
     win_.halo_eff = halo_columns(s, p_.green_tol, p_.n_circ);
+    win_.radial_valid = false;
   }
   if (damped) win_.seeds.insert(win_.seeds.end(), win_.live_cols.begin(), win_.live_cols.end());
-  win_.old[2] = win_.now[2];
-  win_.now[2].build(win_.seeds, win_.halo_eff);
-  clear_stale(win_.old[2], win_.now[2], 2);
+  // The same seeds and halo build the same window: keep it (nothing is stale then).
+  last_.res.window_kept =
+      p_.keep_radial_window && win_.radial_valid && win_.seeds == win_.radial_seeds;
+  if (!last_.res.window_kept) {
+    win_.radial_seeds = win_.seeds;
+    win_.radial_valid = true;
+    win_.old[2] = win_.now[2];
+    win_.now[2].build(win_.seeds, win_.halo_eff);
+    clear_stale(win_.old[2], win_.now[2], 2);
+  }
   const int nl = p_.n_lat;
   if (damped) {
     win_.now[2].for_each_column([&](int i) {

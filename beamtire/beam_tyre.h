@@ -92,8 +92,11 @@ struct BeamResult {
   double max_deflection_m = 0.0;
   // Work counters of this evaluation.
   int rays = 0;               // rays cast
+  int sectors = 0;            // wheel sectors culled with Ground::may_touch
+  bool ray_window = false;    // the rays started from the last candidates' window
   int candidates = 0;         // elements whose ray meets the ground within r_ref
   int window_columns = 0;     // columns in the radial solve
+  bool window_kept = false;   // the radial window was the last evaluation's (same seeds)
   int sweeps = 0;             // line Gauss-Seidel sweeps of the radial solve
   int tangential_solves = 0;  // tangential net solves a friction law requested
   int tangential_reused = 0;  // of which answered by scaling the last solution
@@ -222,6 +225,14 @@ class BeamTyre {
  private:
   class Tangential;  // implements TangentialSolve
   void find_candidates(const RimPose& pose, const contact::Ground& ground);
+  // The first sectors of find_candidates' culling on cand_.sector_stack: the ray window
+  // and the two arcs beside it when BeamTyreParams::ray_window allows, else the ring in
+  // eighths; popped in increasing column order. Returns whether the window is used.
+  bool seed_sectors(double phi_rad);
+  // The ring hull of the candidate columns (cand_.win_*), for the next evaluation.
+  void keep_ray_window(double phi_rad);
+  // World box of the rays of columns [a, b) at the fan's pose (cand_.fan).
+  contact::Aabb sector_box(int a, int b, double phi_rad) const;
   void clear_stale(const ColumnWindow& old_w, const ColumnWindow& new_w, int dir);
   void solve_radial(double dt_s);
   // soil_state_ of the contact elements after the radial solve on soil.

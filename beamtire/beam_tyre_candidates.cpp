@@ -18,6 +18,104 @@ bool angle_in(double alpha, double a, double b) {
 }
 }  // namespace
 
+contact::Aabb BeamTyre::sector_box(int a, int b, double phi_rad) const {
+  const CandidateSet::Fan& f = cand_.fan;
+  const int nc = p_.n_circ;
+  const double r = f.r_m, cp = f.cp, sp = f.sp;
+  // Bounding box of the sector's rays in the wheel plane: the hub and the arc of
+  // tips at radius r between the first and last element angle. Point at angle psi:
+  // r (cos psi, -sin psi) in (x_C, z_C).
+  const double pa = kTwoPi * a / nc + phi_rad;
+  const double pb = kTwoPi * (b - 1) / nc + phi_rad;
+  const auto ia = static_cast<std::size_t>(a), ib = static_cast<std::size_t>(b - 1);
+  const double ca = lay_.cos0[ia] * cp - lay_.sin0[ia] * sp,
+               sa = lay_.sin0[ia] * cp + lay_.cos0[ia] * sp;
+  const double cb = lay_.cos0[ib] * cp - lay_.sin0[ib] * sp,
+               sb = lay_.sin0[ib] * cp + lay_.cos0[ib] * sp;
+  double xlo = std::min({0.0, r * ca, r * cb});
+  double xhi = std::max({0.0, r * ca, r * cb});
+  double zlo = std::min({0.0, -r * sa, -r * sb});
+  double zhi = std::max({0.0, -r * sa, -r * sb});
+  if (angle_in(0.0, pa, pb)) xhi = r;
+  if (angle_in(std::numbers::pi, pa, pb)) xlo = -r;
+  if (angle_in(0.5 * std::numbers::pi, pa, pb)) zlo = -r;
+  if (angle_in(1.5 * std::numbers::pi, pa, pb)) zhi = r;
+  // World box of that wheel-frame box: centre +- the half extents along |x_C|, |y_C|,
+  // |z_C| (the pad below covers the rounding against its eight corners).
+  const Eigen::Vector3d centre = f.p_W + (0.5 * (xlo + xhi)) * f.x_C + (0.5 * (zlo + zhi)) * f.z_C;
+  const Eigen::Vector3d half = (0.5 * (xhi - xlo)) * f.x_C.cwiseAbs() +
+                               (0.5 * p_.width_m) * f.y_C.cwiseAbs() +
+                               (0.5 * (zhi - zlo)) * f.z_C.cwiseAbs();
+  contact::Aabb box;
+  box.lo_W = centre - half;
+  box.hi_W = centre + half;
+  const double pad = 1e-9 * (1.0 + r);
+  box.lo_W.array() -= pad;
+  box.hi_W.array() += pad;
+  return box;
+}
+
+bool BeamTyre::seed_sectors(double phi_rad) {
+  const int nc = p_.n_circ;
+  std::vector<int>& st = cand_.sector_stack;
+  st.clear();
+  // Pushed in reverse: popped from column 0 up, so the rays (and the candidates) come in
+  // increasing column order whichever way the ring was cut.
+  const auto push = [&](int a, int b, int whole) {
+    if (b > a) st.insert(st.end(), {a, b, whole});
+  };
+  if (p_.ray_window && !soil_ && cand_.win_len > 0) {
+    // The last candidates' columns, grown by the columns the spin has carried past since
+    // (the patch stays where the ground is while the columns turn) and one column for the
+    // patch's own growth. Only the cost depends on it: a patch that outgrows the window
+    // makes the sectors beside it touch, and they are split and cast as usual.
+    const double turned = std::abs(phi_rad - cand_.win_phi_rad) * nc / kTwoPi;
+    const double grow = std::ceil(std::min(turned, static_cast<double>(nc)) + 1.0);
+    const long len = cand_.win_len + 2 * static_cast<long>(grow);
+    if (len < nc) {
+      const int s = static_cast<int>(((cand_.win_start - static_cast<long>(grow)) % nc + nc) % nc);
+      const int e = s + static_cast<int>(len);  // may pass nc: then the window wraps
+      if (e <= nc) {
+        push(e, nc, 0);
+        push(s, e, 1);
+        push(0, s, 0);
+      } else {
+        push(s, nc, 1);
+        push(e - nc, s, 0);
+        push(0, e - nc, 1);
+      }
+      return true;
+    }
+  }
+  const int top = std::min(nc, 8);
+  for (int k = top - 1; k >= 0; --k)
+    push(static_cast<int>(static_cast<long>(nc) * k / top),
+         static_cast<int>(static_cast<long>(nc) * (k + 1) / top), 0);
+  return false;
+}
+
+void BeamTyre::keep_ray_window(double phi_rad) {
+  cand_.win_len = 0;
+  cand_.win_phi_rad = phi_rad;
+  if (cand_.elem.empty()) return;
+  // Candidates come in increasing column order: the hull is the ring minus its largest
+  // gap between consecutive candidate columns (the wrap-around gap included).
+  const int nc = p_.n_circ, nl = p_.n_lat;
+  const int first = cand_.elem.front() / nl, last = cand_.elem.back() / nl;
+  int gap = first + nc - last, after = first;  // the gap and the column that ends it
+  int prev = first;
+  for (int e : cand_.elem) {
+    const int i = e / nl;
+    if (i - prev > gap) {
+      gap = i - prev;
+      after = i;
+    }
+    prev = i;
+  }
+  cand_.win_start = after;
+  cand_.win_len = nc - gap + 1;
+}
+
 // Sectors of the wheel (column ranges) are culled with the ground's broad phase;
 // surviving leaves cast one ray per element, all in one batch.
 void BeamTyre::find_candidates(const RimPose& pose, const contact::Ground& ground) {
@@ -33,65 +131,34 @@ void BeamTyre::find_candidates(const RimPose& pose, const contact::Ground& groun
   cand_.cols.clear();
   win_.seeds.clear();
   cand_.rays_cast = 0;
+  cand_.sectors_tested = 0;
 
-  const int nc = p_.n_circ, nl = p_.n_lat;
+  const int nl = p_.n_lat;
   // On soil an element whose tip is just above the surface can still bear with the lower
   // edge of its tread plane, or on a bulldozed heap: its ray is cast beyond r_ref by an
   // element spacing plus the highest heap, so the candidate set (hence the reaction) does
   // not change abruptly with the pose.
-  const double r = soil_reach_m(), half_b = 0.5 * p_.width_m;
+  const double r = soil_reach_m();
   const Eigen::Vector3d x_C = pose.R_WC.col(0), y_C = pose.R_WC.col(1), z_C = pose.R_WC.col(2);
   const double cp = last_.cphi, sp = last_.sphi;
   cand_.fan = {pose.p_W, x_C, y_C, z_C, cp, sp, r};
   constexpr int kLeaf = 4;
-  const int top = std::min(nc, 8);
-  cand_.sector_stack.clear();
-  for (int k = top - 1; k >= 0; --k) {
-    cand_.sector_stack.push_back(static_cast<int>(static_cast<long>(nc) * k / top));
-    cand_.sector_stack.push_back(static_cast<int>(static_cast<long>(nc) * (k + 1) / top));
-  }
+  last_.res.ray_window = seed_sectors(pose.phi_rad);
   while (!cand_.sector_stack.empty()) {
+    const int whole = cand_.sector_stack.back();
+    cand_.sector_stack.pop_back();
     const int b = cand_.sector_stack.back();
     cand_.sector_stack.pop_back();
     const int a = cand_.sector_stack.back();
     cand_.sector_stack.pop_back();
-    // Bounding box of the sector's rays in the wheel plane: the hub and the arc of
-    // tips at radius r between the first and last element angle. Point at angle psi:
-    // r (cos psi, -sin psi) in (x_C, z_C).
-    const double pa = kTwoPi * a / nc + pose.phi_rad;
-    const double pb = kTwoPi * (b - 1) / nc + pose.phi_rad;
-    const auto ia = static_cast<std::size_t>(a), ib = static_cast<std::size_t>(b - 1);
-    const double ca = lay_.cos0[ia] * cp - lay_.sin0[ia] * sp,
-                 sa = lay_.sin0[ia] * cp + lay_.cos0[ia] * sp;
-    const double cb = lay_.cos0[ib] * cp - lay_.sin0[ib] * sp,
-                 sb = lay_.sin0[ib] * cp + lay_.cos0[ib] * sp;
-    double xlo = std::min({0.0, r * ca, r * cb});
-    double xhi = std::max({0.0, r * ca, r * cb});
-    double zlo = std::min({0.0, -r * sa, -r * sb});
-    double zhi = std::max({0.0, -r * sa, -r * sb});
-    if (angle_in(0.0, pa, pb)) xhi = r;
-    if (angle_in(std::numbers::pi, pa, pb)) xlo = -r;
-    if (angle_in(0.5 * std::numbers::pi, pa, pb)) zlo = -r;
-    if (angle_in(1.5 * std::numbers::pi, pa, pb)) zhi = r;
-    // World box of that wheel-frame box: centre +- the half extents along |x_C|, |y_C|,
-    // |z_C| (the pad below covers the rounding against its eight corners).
-    const Eigen::Vector3d centre = pose.p_W + (0.5 * (xlo + xhi)) * x_C + (0.5 * (zlo + zhi)) * z_C;
-    const Eigen::Vector3d half = (0.5 * (xhi - xlo)) * x_C.cwiseAbs() + half_b * y_C.cwiseAbs() +
-                                 (0.5 * (zhi - zlo)) * z_C.cwiseAbs();
-    contact::Aabb box;
-    box.lo_W = centre - half;
-    box.hi_W = centre + half;
-    const double pad = 1e-9 * (1.0 + r);
-    box.lo_W.array() -= pad;
-    box.hi_W.array() += pad;
-    if (!ground.may_touch(box)) continue;
-    if (b - a > kLeaf) {
-      const int m = a + (b - a) / 2;
-      cand_.sector_stack.push_back(m);
-      cand_.sector_stack.push_back(b);
-      cand_.sector_stack.push_back(a);
-      cand_.sector_stack.push_back(m);
-      continue;
+    if (!whole) {
+      ++cand_.sectors_tested;
+      if (!ground.may_touch(sector_box(a, b, pose.phi_rad))) continue;
+      if (b - a > kLeaf) {
+        const int m = a + (b - a) / 2;
+        cand_.sector_stack.insert(cand_.sector_stack.end(), {m, b, 0, a, m, 0});
+        continue;
+      }
     }
     if (!soil_) {
       // The rays themselves are made in the ray blocks (flush_rays).
@@ -121,7 +188,9 @@ void BeamTyre::find_candidates(const RimPose& pose, const contact::Ground& groun
   }
   flush_rays(ground);
   last_.res.rays = cand_.rays_cast;
+  last_.res.sectors = cand_.sectors_tested;
   last_.res.candidates = static_cast<int>(cand_.elem.size());
+  keep_ray_window(pose.phi_rad);
 }
 
 void BeamTyre::flush_rays(const contact::Ground& ground) {

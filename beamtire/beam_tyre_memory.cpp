@@ -40,9 +40,11 @@ BeamMemoryEstimate beam_tyre_memory(const BeamMemoryOptions& opt) {
   e += 2 * kD;
   if (opt.friction) {
     // TangentialScratch (friction_patch.h) plus stick_slip's stick points, flags, held
-    // list and per-contact stick points, and UniformResponse's flag.
+    // list and per-contact stick points, and UniformResponse's flag and its last result
+    // (per contact element: element, set flag, rho and transmit of both directions).
     e += 2 * sizeof(TangentialMode) + 10 * kD + 2 * kFlag;
     e += 3 * kD + 2 * kFlag + kI + kV3 + kFlag;
+    e += kI + kFlag + 4 * kD;
   }
   if (opt.soil) {
     // SoilContact's per-element arrays, BeamTyre's soil state and the soil Jacobian.

@@ -69,7 +69,14 @@ struct CandidateSet {
   } fan;
   std::vector<int> block_hits;  // per ray block: hits, then the block's first candidate
   int rays_cast = 0;
-  std::vector<int> sector_stack;  // column ranges still to cull
+  // Column ranges still to cull, as (first, end, whole): whole = 1 is the ray window
+  // below, cast without a test.
+  std::vector<int> sector_stack;
+  int sectors_tested = 0;  // sector boxes tested against the ground this evaluation
+  // Rigid ground: the ring hull of the last evaluation's candidate columns,
+  // [win_start, win_start + win_len) mod N_c (win_len 0: none), and its spin angle.
+  int win_start = 0, win_len = 0;
+  double win_phi_rad = 0.0;
 };
 
 // The column windows of the three directions' solves and what builds them.
@@ -79,6 +86,8 @@ struct SolveWindows {
   std::vector<std::uint32_t> stamp[3];  // per column: evaluation that last used it
   std::uint32_t eval_count = 0;
   std::vector<int> seeds;            // columns a window is built from
+  std::vector<int> radial_seeds;     // the radial window's seeds as they came (unsorted)
+  bool radial_valid = false;         // now[2] was built from radial_seeds and halo_eff
   std::vector<int> live_cols;        // columns with committed radial displacement (damping)
   std::vector<int> tcommit_cols[2];  // columns holding committed tangential displacement
   double k0_eff = 0.0;               // radial on-site stiffness of the last solve (with c / dt)

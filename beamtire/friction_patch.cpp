@@ -98,8 +98,44 @@ void UniformResponse::compute(const TangentialSolve& s, Dir dir, const std::uint
   compute_both(s, in_set, r, t);
 }
 
+bool UniformResponse::same_as_last(const TangentialSolve& s, const std::uint8_t* in_set,
+                                   int asked) const {
+  const auto n = static_cast<std::size_t>(s.count());
+  if (asked != last_.asked || n != last_.elem.size()) return false;
+  for (std::size_t k = 0; k < n; ++k)
+    if (s.element(static_cast<int>(k)).element != last_.elem[k] ||
+        (in_set[k] != 0) != (last_.in_set[k] != 0))
+      return false;
+  return true;
+}
+
 void UniformResponse::compute_both(const TangentialSolve& s, const std::uint8_t* in_set,
                                    double* const rho[2], double* const transmit[2]) {
+  int asked = 0;
+  for (int d = 0; d < 2; ++d)
+    asked |= (rho[d] ? 1 << (2 * d) : 0) | (rho[d] && transmit[d] ? 1 << (2 * d + 1) : 0);
+  const auto n = static_cast<std::size_t>(s.count());
+  if (same_as_last(s, in_set, asked)) {
+    ++reused_;
+    for (int d = 0; d < 2; ++d) {
+      if (rho[d]) std::copy_n(last_.rho[d].begin(), n, rho[d]);
+      if (rho[d] && transmit[d]) std::copy_n(last_.transmit[d].begin(), n, transmit[d]);
+    }
+    return;
+  }
+  compute_fresh(s, in_set, rho, transmit);
+  last_.asked = asked;
+  last_.elem.resize(n);
+  last_.in_set.assign(in_set, in_set + n);
+  for (std::size_t k = 0; k < n; ++k) last_.elem[k] = s.element(static_cast<int>(k)).element;
+  for (int d = 0; d < 2; ++d) {
+    if (rho[d]) last_.rho[d].assign(rho[d], rho[d] + n);
+    if (rho[d] && transmit[d]) last_.transmit[d].assign(transmit[d], transmit[d] + n);
+  }
+}
+
+void UniformResponse::compute_fresh(const TangentialSolve& s, const std::uint8_t* in_set,
+                                    double* const rho[2], double* const transmit[2]) {
   const int n = s.count();
   // Per element independent (the flags are set, read, then cleared, a barrier between):
   // in blocks over a team on large nets; the ring neighbours without a division.

@@ -47,9 +47,13 @@ class UniformResponse {
   void compute(const TangentialSolve& s, Dir d, const std::uint8_t* in_set, double* rho,
                double* transmit = nullptr);
   // Both directions for the same set in one pass over the contact elements (the same
-  // numbers as two compute calls); rho[d] null: direction d skipped.
+  // numbers as two compute calls); rho[d] null: direction d skipped. The result depends
+  // only on the contact elements, the set and which outputs are asked for: when those are
+  // the last call's, its result is copied instead of computed again.
   void compute_both(const TangentialSolve& s, const std::uint8_t* in_set, double* const rho[2],
                     double* const transmit[2]);
+  // Calls answered from the last result (for the tests).
+  long reused() const { return reused_; }
 
  private:
   int nc_, nl_;
@@ -57,6 +61,18 @@ class UniformResponse {
   DirectionStiffness k_[2];
   double edge_c_[2], edge_l_[2];    // k_link (1 - lambda) per direction
   std::vector<std::uint8_t> flag_;  // per element, zero between calls
+  // The last call: its contact elements, set, requested outputs (bit 2 d: rho[d], bit
+  // 2 d + 1: transmit[d]) and results.
+  struct Last {
+    std::vector<int> elem;
+    std::vector<std::uint8_t> in_set;
+    int asked = -1;  // -1: none yet
+    std::vector<double> rho[2], transmit[2];
+  } last_;
+  long reused_ = 0;
+  bool same_as_last(const TangentialSolve& s, const std::uint8_t* in_set, int asked) const;
+  void compute_fresh(const TangentialSolve& s, const std::uint8_t* in_set, double* const rho[2],
+                     double* const transmit[2]);
 };
 
 // Distance of contact element c's ground point from the spin axis (its lever arm for the

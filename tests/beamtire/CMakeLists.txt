@@ -1,6 +1,6 @@
 bt_add_test(beamtire_tests
   SOURCES tread_net_test.cpp lateral_modes_test.cpp beam_tyre_test.cpp element_csv_test.cpp
-          drop_test.cpp
+          drop_test.cpp evaluation_reuse_test.cpp
   LIBS bt_beamtire bt_contact bt_integrators)
 
 # Friction laws.

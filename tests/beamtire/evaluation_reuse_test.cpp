@@ -1,0 +1,191 @@
+// What an evaluation keeps from the last one, each against the path that does not keep it:
+//  - the ray window (BeamTyreParams::ray_window): rays of the columns near the last
+//    evaluation's candidates cast without a sector test, the rest of the ring culled in two
+//    sectors. The same rays meet the ground as with every sector culled from the top;
+//  - the radial window (BeamTyreParams::keep_radial_window), kept when its seeds are the
+//    last ones: the window a build would give;
+//  - the uniform response (UniformResponse), copied when the contact elements, the set and
+//    the outputs asked for are the last call's.
+// So a tyre with them and one without, driven through the same poses, give bit-identical
+// results; they only save work (counted).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <utility>
+#include <vector>
+
+#include "beamtire/beam_tyre.h"
+#include "beamtire/friction_patch.h"
+
+namespace bt::beamtire {
+namespace {
+
+BeamTyreParams thesis_pull_tyre(bool keep) {
+  BeamTyreParams p;
+  p.n_circ = 360;
+  p.n_lat = 3;
+  p.ray_window = keep;
+  p.keep_radial_window = keep;
+  return p;
+}
+
+// A rolling hub with small height changes, then jumps the window cannot follow: a deeper
+// hub (the patch outgrows the window), a large spin step, a jump along x, a camber.
+std::vector<RimPose> poses() {
+  std::vector<RimPose> out;
+  RimPose q;
+  q.p_W = Eigen::Vector3d(0.0, 0.0, 0.295);
+  for (int k = 0; k < 400; ++k) {
+    q.p_W.x() = 0.0005 * k;
+    q.p_W.z() = 0.295 + 0.001 * std::sin(0.05 * k);
+    q.phi_rad = 0.0017 * k * k / 400.0;  // spinning up
+    out.push_back(q);
+  }
+  q.p_W.z() -= 0.008;
+  out.push_back(q);
+  q.phi_rad += 1.0;
+  out.push_back(q);
+  q.p_W.x() += 0.05;
+  out.push_back(q);
+  q.R_WC = Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  out.push_back(q);
+  q.p_W.z() += 0.08;  // lifted off: no candidates
+  out.push_back(q);
+  q.p_W.z() -= 0.08;
+  out.push_back(q);
+  return out;
+}
+
+void expect_same(const BeamTyre& a, const BeamTyre& b, const BeamResult& ra, const BeamResult& rb,
+                 std::size_t k) {
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_EQ(ra.F_W[c], rb.F_W[c]) << "pose " << k;
+    EXPECT_EQ(ra.M_W[c], rb.M_W[c]) << "pose " << k;
+  }
+  EXPECT_EQ(ra.candidates, rb.candidates) << "pose " << k;
+  EXPECT_EQ(ra.patch.n_contact, rb.patch.n_contact) << "pose " << k;
+  EXPECT_EQ(a.contact_elements(), b.contact_elements()) << "pose " << k;
+  for (int e = 0; e < a.size(); ++e) ASSERT_EQ(a.u_m(Dir::r, e), b.u_m(Dir::r, e)) << k;
+}
+
+// Returns the sectors tested with and without the window.
+std::pair<long, long> run_both(const contact::Ground& ground) {
+  BeamTyre on(thesis_pull_tyre(true)), off(thesis_pull_tyre(false));
+  const std::vector<RimPose> qs = poses();
+  long sectors_on = 0, sectors_off = 0;
+  int windowed = 0, fallback = 0, kept = 0;
+  for (std::size_t k = 0; k < qs.size(); ++k) {
+    const BeamResult ra = on.evaluate(qs[k], ground, 0.001);
+    const BeamResult rb = off.evaluate(qs[k], ground, 0.001);
+    expect_same(on, off, ra, rb, k);
+    EXPECT_FALSE(rb.ray_window);
+    EXPECT_FALSE(rb.window_kept);
+    kept += ra.window_kept ? 1 : 0;
+    sectors_on += ra.sectors;
+    sectors_off += rb.sectors;
+    windowed += ra.ray_window ? 1 : 0;
+    // With the window, more than the two sectors beside it: they touched and were split.
+    if (ra.ray_window && ra.sectors > 2) ++fallback;
+  }
+  // Every evaluation after the first starts from the window (there was always a patch
+  // before, except after the lift-off pose).
+  EXPECT_EQ(windowed, static_cast<int>(qs.size()) - 2);
+  EXPECT_LT(sectors_on, sectors_off);
+  // The jumps outgrew the window at least once: the fallback ran and still agreed.
+  EXPECT_GE(fallback, 1);
+  // Rolling slowly, most evaluations find the last candidate columns again.
+  EXPECT_GT(kept, static_cast<int>(qs.size()) / 4);
+  return {sectors_on, sectors_off};
+}
+
+// On level ground the two sectors beside the window stay clear of it while rolling: about
+// two sector tests per evaluation instead of about 35.
+TEST(EvaluationReuse, RayWindowSameResultAsCullingEverySectorOnALevelPlane) {
+  const auto [on, off] = run_both(contact::PlaneGround(Eigen::Vector3d::UnitZ(), 0.0));
+  EXPECT_LT(5 * on, off);
+}
+
+// On a slope the world box of a long arc beside the window reaches below the ground, so
+// the sectors are split as without the window (the fallback, every evaluation): same
+// result, still fewer tests.
+TEST(EvaluationReuse, RayWindowSameResultAsCullingEverySectorOnAnInclinedPlane) {
+  run_both(contact::PlaneGround(Eigen::Vector3d(-0.08, 0.05, 1.0).normalized(), 0.002));
+}
+
+// A contact set of full columns c0 .. c1 for the friction law's helpers.
+class Columns final : public TangentialSolve {
+ public:
+  Columns(int nl, int c0, int c1) {
+    for (int i = c0; i <= c1; ++i)
+      for (int j = 0; j < nl; ++j) {
+        ContactElement c;
+        c.element = i * nl + j;
+        c.i = i;
+        c.j = j;
+        c.p_W = c.e_r_W = c.e_theta_W = c.e_z_W = c.normal_W = c.v_W = Eigen::Vector3d::Zero();
+        el_.push_back(c);
+      }
+  }
+  int count() const override { return static_cast<int>(el_.size()); }
+  const ContactElement& element(int k) const override { return el_[static_cast<std::size_t>(k)]; }
+  const Eigen::Vector3d& hub_p_W() const override { return zero_; }
+  const Eigen::Vector3d& hub_v_W() const override { return zero_; }
+  double omega_radps() const override { return 0.0; }
+  double dt_s() const override { return 0.0; }
+  double r_ref_m() const override { return 0.3; }
+  double committed_u(Dir, int) const override { return 0.0; }
+  void solve(Dir, const TangentialMode*, const double*, double*, double*) override {}
+  double force_N(Dir, int) const override { return 0.0; }
+  double u_m(Dir, int) const override { return 0.0; }
+
+ private:
+  std::vector<ContactElement> el_;
+  Eigen::Vector3d zero_ = Eigen::Vector3d::Zero();
+};
+
+// Outputs [dir][rho, transmit] of compute_both on a fresh object and on `kept`; `both`:
+// both directions asked for, else theta only.
+struct Response {
+  std::vector<double> v[2][2];
+};
+Response respond(UniformResponse& r, const TangentialSolve& s, const std::vector<std::uint8_t>& in,
+                 bool both) {
+  Response out;
+  for (auto& d : out.v)
+    for (auto& x : d) x.assign(static_cast<std::size_t>(s.count()), -1.0);
+  double* const rho[2] = {out.v[0][0].data(), both ? out.v[1][0].data() : nullptr};
+  double* const tr[2] = {out.v[0][1].data(), both ? out.v[1][1].data() : nullptr};
+  r.compute_both(s, in.data(), rho, tr);
+  return out;
+}
+
+void expect_fresh(UniformResponse& kept, const BeamTyreParams& p, const TangentialSolve& s,
+                  const std::vector<std::uint8_t>& in, bool both, long reused) {
+  UniformResponse fresh(p);
+  const Response a = respond(kept, s, in, both), b = respond(fresh, s, in, both);
+  for (int d = 0; d < 2; ++d)
+    for (int v = 0; v < 2; ++v) EXPECT_TRUE(a.v[d][v] == b.v[d][v]) << d << " " << v;
+  EXPECT_EQ(kept.reused(), reused);
+  EXPECT_EQ(fresh.reused(), 0);
+}
+
+TEST(EvaluationReuse, UniformResponseCopiedOnlyForTheLastSetAndOutputs) {
+  const BeamTyreParams p = thesis_pull_tyre(true);
+  const Columns s(p.n_lat, 80, 109), shifted(p.n_lat, 81, 110);
+  std::vector<std::uint8_t> in(static_cast<std::size_t>(s.count()));
+  for (std::size_t k = 0; k < in.size(); ++k) in[k] = k % 7 != 3;
+  UniformResponse kept(p);
+  expect_fresh(kept, p, s, in, true, 0);
+  expect_fresh(kept, p, s, in, true, 1);         // the same call: copied
+  expect_fresh(kept, p, s, in, false, 1);        // fewer outputs asked for
+  expect_fresh(kept, p, s, in, false, 2);        // ... and again: copied
+  expect_fresh(kept, p, shifted, in, false, 2);  // other elements, same count
+  in[5] = 0;
+  expect_fresh(kept, p, shifted, in, false, 2);  // one member less
+  in[5] = 7;                                     // a member again (any nonzero flag)
+  expect_fresh(kept, p, shifted, in, false, 2);
+  expect_fresh(kept, p, shifted, in, false, 3);
+}
+
+}  // namespace
+}  // namespace bt::beamtire
