@@ -80,10 +80,11 @@ struct BeamTyreParams {
   // when they may touch). The same rays meet the ground either way, so the result does
   // not depend on it (false: every sector culled from the top, for the tests).
   bool ray_window = true;
-  // Keep the radial solve's column window of the last evaluation when its seeds (the
-  // candidate columns) and halo are the same, instead of building it again (the same
-  // window either way; false for the tests).
-  bool keep_radial_window = true;
+  // Keep a solve's column window of the last evaluation when its seeds and halo are the
+  // same, instead of building it again: the radial window for the same candidate columns,
+  // a tangential one when the last solution is scaled (the same window either way; false
+  // for the tests).
+  bool keep_windows = true;
 
   // N_c N_l in 64 bits (the int product overflows for sizes a user can type).
   std::int64_t element_count() const { return static_cast<std::int64_t>(n_circ) * n_lat; }

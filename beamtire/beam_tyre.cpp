@@ -180,9 +180,9 @@ void BeamTyre::solve_radial(double dt_s) {
   }
   if (damped) win_.seeds.insert(win_.seeds.end(), win_.live_cols.begin(), win_.live_cols.end());
   // The same seeds and halo build the same window: keep it (nothing is stale then).
-  last_.res.window_kept =
-      p_.keep_radial_window && win_.radial_valid && win_.seeds == win_.radial_seeds;
-  if (!last_.res.window_kept) {
+  const bool keep = p_.keep_windows && win_.radial_valid && win_.seeds == win_.radial_seeds;
+  last_.res.windows_kept = keep ? 1 : 0;
+  if (!keep) {
     win_.radial_seeds = win_.seeds;
     win_.radial_valid = true;
     win_.old[2] = win_.now[2];

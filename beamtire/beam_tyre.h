@@ -96,7 +96,7 @@ struct BeamResult {
   bool ray_window = false;    // the rays started from the last candidates' window
   int candidates = 0;         // elements whose ray meets the ground within r_ref
   int window_columns = 0;     // columns in the radial solve
-  bool window_kept = false;   // the radial window was the last evaluation's (same seeds)
+  int windows_kept = 0;       // solve windows kept from the last ones (radial, tangential)
   int sweeps = 0;             // line Gauss-Seidel sweeps of the radial solve
   int tangential_solves = 0;  // tangential net solves a friction law requested
   int tangential_reused = 0;  // of which answered by scaling the last solution

@@ -101,10 +101,6 @@ void BeamTyre::Tangential::solve(Dir dir, const TangentialMode* mode, const doub
       rhs[e] = value[k];
     }
   });
-  t.win_.old[d] = t.win_.now[d];
-  t.win_.now[d].build(t.win_.seeds, t.lay_.halo[d]);
-  t.clear_stale(t.win_.old[d], t.win_.now[d], d);
-  NodeSpec spec{type.data(), val.data(), rhs.data(), nullptr};
   // One displacement U prescribed on the whole contact set: the net is linear, so
   // the solution is U times the set's unit response. While the set (and so the
   // window) is the one of the last solve of this direction, the last solution
@@ -117,6 +113,16 @@ void BeamTyre::Tangential::solve(Dir dir, const TangentialMode* mode, const doub
   const bool reuse = U != 0.0 && last_U_[d] != 0.0 && std::abs(U) <= 10.0 * std::abs(last_U_[d]) &&
                      std::abs(last_U_[d]) > 1e4 * t.p_.solve_tol_m &&
                      last_set_[d] == t.last_.contact_list;
+  // Scaling: the window is the one built for that set (its columns are the seeds), kept
+  // since (a solve on another set, or none, clears last_U_).
+  if (reuse && t.p_.keep_windows) {
+    ++t.last_.res.windows_kept;
+  } else {
+    t.win_.old[d] = t.win_.now[d];
+    t.win_.now[d].build(t.win_.seeds, t.lay_.halo[d]);
+    t.clear_stale(t.win_.old[d], t.win_.now[d], d);
+  }
+  NodeSpec spec{type.data(), val.data(), rhs.data(), nullptr};
   if (reuse) {
     scale_last_solution(d, U / last_U_[d], U);
     st.converged = true;

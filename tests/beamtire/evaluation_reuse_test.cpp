@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "beamtire/beam_tyre.h"
+#include "beamtire/friction_kinematic.h"
 #include "beamtire/friction_patch.h"
 
 namespace bt::beamtire {
@@ -25,7 +26,7 @@ BeamTyreParams thesis_pull_tyre(bool keep) {
   p.n_circ = 360;
   p.n_lat = 3;
   p.ray_window = keep;
-  p.keep_radial_window = keep;
+  p.keep_windows = keep;
   return p;
 }
 
@@ -79,8 +80,8 @@ std::pair<long, long> run_both(const contact::Ground& ground) {
     const BeamResult rb = off.evaluate(qs[k], ground, 0.001);
     expect_same(on, off, ra, rb, k);
     EXPECT_FALSE(rb.ray_window);
-    EXPECT_FALSE(rb.window_kept);
-    kept += ra.window_kept ? 1 : 0;
+    EXPECT_EQ(rb.windows_kept, 0);
+    kept += ra.windows_kept;
     sectors_on += ra.sectors;
     sectors_off += rb.sectors;
     windowed += ra.ray_window ? 1 : 0;
@@ -110,6 +111,50 @@ TEST(EvaluationReuse, RayWindowSameResultAsCullingEverySectorOnALevelPlane) {
 // result, still fewer tests.
 TEST(EvaluationReuse, RayWindowSameResultAsCullingEverySectorOnAnInclinedPlane) {
   run_both(contact::PlaneGround(Eigen::Vector3d(-0.08, 0.05, 1.0).normalized(), 0.002));
+}
+
+// The thesis pull's tyre with the kinematic law, towed at 0.5 m/s while its spin rises
+// from 0 to v / r, each pose committed: the tangential solves scale their last solution
+// while the contact set stays, and then keep its window too.
+TEST(EvaluationReuse, KinematicLawPullSameWithAndWithoutKeptWindows) {
+  FrictionParams fp;
+  fp.radius = RollingRadius::fixed;
+  const BeamTyreParams pk = thesis_pull_tyre(true), pf = thesis_pull_tyre(false);
+  KinematicLaw law_k(fp, pk, false), law_f(fp, pf, false);
+  BeamTyre on(pk), off(pf);
+  on.set_tangential_law(&law_k);
+  off.set_tangential_law(&law_f);
+  const contact::PlaneGround level(Eigen::Vector3d::UnitZ(), 0.0);
+  const double dt = 0.001;
+  RimPose q;
+  q.v_W = Eigen::Vector3d(0.5, 0.0, 0.0);
+  long kept = 0, reused = 0, radial_max = 0;
+  for (int k = 0; k < 300; ++k) {
+    q.p_W = Eigen::Vector3d(0.5 * dt * k, 0.0, 0.295);
+    q.omega_radps = 1.695 * (1.0 - std::exp(-k / 100.0));
+    q.phi_rad += q.omega_radps * dt;
+    // Newton's two evaluations of a step, then the commit of the second.
+    for (double w : {1.001, 1.0}) {
+      RimPose t = q;
+      t.omega_radps *= w;
+      const BeamResult ra = on.evaluate(t, level, dt);
+      const BeamResult rb = off.evaluate(t, level, dt);
+      expect_same(on, off, ra, rb, static_cast<std::size_t>(k));
+      for (int e = 0; e < on.size(); ++e)
+        ASSERT_EQ(on.u_m(Dir::theta, e), off.u_m(Dir::theta, e)) << k << " " << e;
+      EXPECT_EQ(rb.windows_kept, 0);
+      kept += ra.windows_kept;
+      reused += ra.tangential_reused;
+      radial_max += 1;
+    }
+    on.commit(q, level, dt);
+    off.commit(q, level, dt);
+  }
+  // Most tangential solves scaled the last solution; each of those kept its window, on top
+  // of at most one radial window per evaluation.
+  EXPECT_GT(reused, radial_max / 2);
+  EXPECT_GE(kept, reused);
+  EXPECT_GT(kept, radial_max);
 }
 
 // A contact set of full columns c0 .. c1 for the friction law's helpers.
