@@ -177,6 +177,21 @@ void BeamTyre::Tangential::scale_last_solution(int d, double c, double U) {
   // Per column independent: the window's columns split over a team on large nets, then
   // (after a barrier) the contact set.
   const bool par = parallel::use_team(t.big(), cols / kScaleColumnBlock);
+  if (!par) {
+    // Serially: the window's contiguous ranges of elements, the same products.
+    double* const u = t.el_.u[d].data();
+    double* const f = t.el_.f[d].data();
+    w.for_each_range([&](int i0, int count) {
+      const auto e0 = static_cast<std::size_t>(i0) * static_cast<std::size_t>(nlat);
+      const auto e1 = e0 + static_cast<std::size_t>(count) * static_cast<std::size_t>(nlat);
+      for (std::size_t e = e0; e < e1; ++e) {
+        u[e] *= c;
+        f[e] *= c;
+      }
+    });
+    for (const ContactElement& ce : elems_) u[static_cast<std::size_t>(ce.element)] = U;
+    return;
+  }
   parallel::team(par, parallel::Region::net_solve, [&](const parallel::Team& tm) {
     w.for_columns(tm.lo(cols), tm.hi(cols), [&](int i) {
       const auto base = static_cast<std::size_t>(i) * static_cast<std::size_t>(nlat);

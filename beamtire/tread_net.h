@@ -31,6 +31,7 @@
 // The result is warm-started from whatever u holds on entry.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -72,6 +73,16 @@ class ColumnWindow {
   void for_each_column(F&& f) const {
     for (int k = 0; k < intervals(); ++k)
       for (int m = 0; m < len_[k]; ++m) f(wrap(start_[k] + m));
+  }
+  // f(i0, count) for the window's columns as contiguous ranges i0 .. i0 + count - 1 of
+  // [0, N_c) (an interval that wraps gives two), in for_each_column's order.
+  template <class F>
+  void for_each_range(F&& f) const {
+    for (int k = 0; k < intervals(); ++k) {
+      const int i0 = wrap(start_[k]), first = std::min(len_[k], n_circ_ - i0);
+      f(i0, first);
+      if (first < len_[k]) f(0, len_[k] - first);
+    }
   }
   // f(i) for the window's columns q0 .. q1 - 1 of for_each_column's order (one thread's
   // share of the columns).

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <numbers>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "beamtire/parallel.h"
@@ -300,10 +301,17 @@ TEST(ColumnWindow, MergesAndWrapsIntervals) {
   std::vector<int> cols;
   w.for_each_column([&](int i) { cols.push_back(i); });
   EXPECT_EQ(cols, (std::vector<int>{8, 9, 10, 17, 18, 19, 0, 1, 2}));
+  // The same columns as contiguous ranges: the wrapping interval in two.
+  std::vector<std::pair<int, int>> ranges;
+  w.for_each_range([&](int i0, int count) { ranges.emplace_back(i0, count); });
+  EXPECT_EQ(ranges, (std::vector<std::pair<int, int>>{{8, 3}, {17, 3}, {0, 3}}));
   seeds = {0, 10};
   w.build(seeds, 5);
   EXPECT_TRUE(w.full_ring());
   EXPECT_EQ(w.columns(), 20);
+  ranges.clear();
+  w.for_each_range([&](int i0, int count) { ranges.emplace_back(i0, count); });
+  EXPECT_EQ(ranges, (std::vector<std::pair<int, int>>{{0, 20}}));
 }
 
 }  // namespace
