@@ -13,7 +13,9 @@
 // ground hit at distance t bounds the tip: r_ref + u_r <= t (unilateral, compressive
 // force only, along the ray; docs/beam-tyre.md). Only elements whose ray meets the ground
 // within r_ref are candidates; sectors of the wheel are culled with Ground::may_touch
-// first, so the rays cast grow with the contact patch, not with the net.
+// first, so the rays cast grow with the contact patch, not with the net; on rigid ground
+// the culling starts from the last evaluation's candidate columns (the ray window, cast
+// without a test), which changes which sectors are tested, not which rays meet the ground.
 //
 // Equilibrium. Radial direction: obstacle problem on the TreadNet, restricted to the
 // candidate columns plus a halo (Green's-function truncation, BeamTyreParams::
