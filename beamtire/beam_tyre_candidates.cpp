@@ -235,15 +235,22 @@ void BeamTyre::cast_ray_block(const contact::Ground& ground, long b) {
   const int nl = p_.n_lat;
   const long n = static_cast<long>(cand_.cols.size()) * nl;
   const long k0 = b * parallel::kRayBlock, k1 = std::min(n, k0 + parallel::kRayBlock);
-  // The block's rays: column cols[k / N_l], layer k % N_l (find_candidates' fan).
-  for (long k = k0; k < k1; ++k) {
-    const auto ii = static_cast<std::size_t>(cand_.cols[static_cast<std::size_t>(k / nl)]);
+  // The block's rays: column cols[k / N_l], layer k % N_l (find_candidates' fan); the
+  // direction once per column.
+  long q = k0;
+  int j = static_cast<int>(k0 % nl);
+  while (q < k1) {
+    const auto ii = static_cast<std::size_t>(cand_.cols[static_cast<std::size_t>(q / nl)]);
     const double c = lay_.cos0[ii] * f.cp - lay_.sin0[ii] * f.sp;
     const double s = lay_.sin0[ii] * f.cp + lay_.cos0[ii] * f.sp;
-    contact::Ray& ray = cand_.rays[static_cast<std::size_t>(k)];
-    ray.origin_W = f.p_W + lay_.zlat[static_cast<std::size_t>(k % nl)] * f.y_C;
-    ray.dir_W = c * f.x_C - s * f.z_C;
-    ray.t_max_m = r;
+    const Eigen::Vector3d dir = c * f.x_C - s * f.z_C;
+    for (; j < nl && q < k1; ++j, ++q) {
+      contact::Ray& ray = cand_.rays[static_cast<std::size_t>(q)];
+      ray.origin_W = f.p_W + lay_.zlat[static_cast<std::size_t>(j)] * f.y_C;
+      ray.dir_W = dir;
+      ray.t_max_m = r;
+    }
+    j = 0;
   }
   ground.cast_rays(cand_.rays.data() + k0, cand_.hits.data() + k0,
                    static_cast<std::size_t>(k1 - k0));
@@ -282,19 +289,28 @@ void BeamTyre::add_ray_block(long b) {
   const long n = static_cast<long>(cand_.cols.size()) * nl;
   const long k0 = b * parallel::kRayBlock, k1 = std::min(n, k0 + parallel::kRayBlock);
   auto at = static_cast<std::size_t>(cand_.block_hits[static_cast<std::size_t>(b)]);
+  // Ray k is column cols[k / N_l], layer k % N_l: walked without a division per ray.
+  long col = k0 / nl;
+  int j = static_cast<int>(k0 % nl);
   for (long k = k0; k < k1; ++k) {
     const contact::RayHit& h = cand_.hits[static_cast<std::size_t>(k)];
-    if (!(h.t_m < r)) continue;
-    const int e = cand_.cols[static_cast<std::size_t>(k / nl)] * nl + static_cast<int>(k % nl);
-    const auto ee = static_cast<std::size_t>(e);
-    cand_.of[ee] = static_cast<int>(at);
-    cand_.elem[at] = e;
-    cand_.t_m[at] = h.t_m;
-    cand_.normal_W[at] = h.normal_W;
-    el_.type_r[ee] = NodeType::obstacle;
-    el_.bound[ee] = h.t_m - r;
-    win_.seeds[at] = e / nl;
-    ++at;
+    if (h.t_m < r) {
+      const int i = cand_.cols[static_cast<std::size_t>(col)];
+      const int e = i * nl + j;
+      const auto ee = static_cast<std::size_t>(e);
+      cand_.of[ee] = static_cast<int>(at);
+      cand_.elem[at] = e;
+      cand_.t_m[at] = h.t_m;
+      cand_.normal_W[at] = h.normal_W;
+      el_.type_r[ee] = NodeType::obstacle;
+      el_.bound[ee] = h.t_m - r;
+      win_.seeds[at] = i;
+      ++at;
+    }
+    if (++j == nl) {
+      j = 0;
+      ++col;
+    }
   }
 }
 
