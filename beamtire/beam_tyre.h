@@ -13,7 +13,9 @@
 // ground hit at distance t bounds the tip: r_ref + u_r <= t (unilateral, compressive
 // force only, along the ray; docs/beam-tyre.md). Only elements whose ray meets the ground
 // within r_ref are candidates; sectors of the wheel are culled with Ground::may_touch
-// first, so the rays cast grow with the contact patch, not with the net.
+// first, so the rays cast grow with the contact patch, not with the net; on rigid ground
+// the culling starts from the last evaluation's candidate columns (the ray window, cast
+// without a test), which changes which sectors are tested, not which rays meet the ground.
 //
 // Equilibrium. Radial direction: obstacle problem on the TreadNet, restricted to the
 // candidate columns plus a halo (Green's-function truncation, BeamTyreParams::
@@ -92,8 +94,11 @@ struct BeamResult {
   double max_deflection_m = 0.0;
   // Work counters of this evaluation.
   int rays = 0;               // rays cast
+  int sectors = 0;            // wheel sectors culled with Ground::may_touch
+  bool ray_window = false;    // the rays started from the last candidates' window
   int candidates = 0;         // elements whose ray meets the ground within r_ref
   int window_columns = 0;     // columns in the radial solve
+  int windows_kept = 0;       // solve windows kept from the last ones (radial, tangential)
   int sweeps = 0;             // line Gauss-Seidel sweeps of the radial solve
   int tangential_solves = 0;  // tangential net solves a friction law requested
   int tangential_reused = 0;  // of which answered by scaling the last solution
@@ -222,6 +227,14 @@ class BeamTyre {
  private:
   class Tangential;  // implements TangentialSolve
   void find_candidates(const RimPose& pose, const contact::Ground& ground);
+  // The first sectors of find_candidates' culling on cand_.sector_stack: the ray window
+  // and the two arcs beside it when BeamTyreParams::ray_window allows, else the ring in
+  // eighths; popped in increasing column order. Returns whether the window is used.
+  bool seed_sectors(double phi_rad);
+  // The ring hull of the candidate columns (cand_.win_*), for the next evaluation.
+  void keep_ray_window(double phi_rad);
+  // World box of the rays of columns [a, b) at the fan's pose (cand_.fan).
+  contact::Aabb sector_box(int a, int b, double phi_rad) const;
   void clear_stale(const ColumnWindow& old_w, const ColumnWindow& new_w, int dir);
   void solve_radial(double dt_s);
   // soil_state_ of the contact elements after the radial solve on soil.

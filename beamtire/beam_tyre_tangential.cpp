@@ -101,10 +101,6 @@ void BeamTyre::Tangential::solve(Dir dir, const TangentialMode* mode, const doub
       rhs[e] = value[k];
     }
   });
-  t.win_.old[d] = t.win_.now[d];
-  t.win_.now[d].build(t.win_.seeds, t.lay_.halo[d]);
-  t.clear_stale(t.win_.old[d], t.win_.now[d], d);
-  NodeSpec spec{type.data(), val.data(), rhs.data(), nullptr};
   // One displacement U prescribed on the whole contact set: the net is linear, so
   // the solution is U times the set's unit response. While the set (and so the
   // window) is the one of the last solve of this direction, the last solution
@@ -117,6 +113,16 @@ void BeamTyre::Tangential::solve(Dir dir, const TangentialMode* mode, const doub
   const bool reuse = U != 0.0 && last_U_[d] != 0.0 && std::abs(U) <= 10.0 * std::abs(last_U_[d]) &&
                      std::abs(last_U_[d]) > 1e4 * t.p_.solve_tol_m &&
                      last_set_[d] == t.last_.contact_list;
+  // Scaling: the window is the one built for that set (its columns are the seeds), kept
+  // since (a solve on another set, or none, clears last_U_).
+  if (reuse && t.p_.keep_windows) {
+    ++t.last_.res.windows_kept;
+  } else {
+    t.win_.old[d] = t.win_.now[d];
+    t.win_.now[d].build(t.win_.seeds, t.lay_.halo[d]);
+    t.clear_stale(t.win_.old[d], t.win_.now[d], d);
+  }
+  NodeSpec spec{type.data(), val.data(), rhs.data(), nullptr};
   if (reuse) {
     scale_last_solution(d, U / last_U_[d], U);
     st.converged = true;
@@ -171,6 +177,21 @@ void BeamTyre::Tangential::scale_last_solution(int d, double c, double U) {
   // Per column independent: the window's columns split over a team on large nets, then
   // (after a barrier) the contact set.
   const bool par = parallel::use_team(t.big(), cols / kScaleColumnBlock);
+  if (!par) {
+    // Serially: the window's contiguous ranges of elements, the same products.
+    double* const u = t.el_.u[d].data();
+    double* const f = t.el_.f[d].data();
+    w.for_each_range([&](int i0, int count) {
+      const auto e0 = static_cast<std::size_t>(i0) * static_cast<std::size_t>(nlat);
+      const auto e1 = e0 + static_cast<std::size_t>(count) * static_cast<std::size_t>(nlat);
+      for (std::size_t e = e0; e < e1; ++e) {
+        u[e] *= c;
+        f[e] *= c;
+      }
+    });
+    for (const ContactElement& ce : elems_) u[static_cast<std::size_t>(ce.element)] = U;
+    return;
+  }
   parallel::team(par, parallel::Region::net_solve, [&](const parallel::Team& tm) {
     w.for_columns(tm.lo(cols), tm.hi(cols), [&](int i) {
       const auto base = static_cast<std::size_t>(i) * static_cast<std::size_t>(nlat);
