@@ -66,7 +66,8 @@ std::size_t BeamTyre::state_bytes() const {
        sizeof(int);
   b += cand_.normal_W.capacity() * sizeof(Eigen::Vector3d) +
        cand_.rays.capacity() * sizeof(contact::Ray) +
-       cand_.hits.capacity() * sizeof(contact::RayHit);
+       cand_.hits.capacity() * sizeof(contact::RayHit) +
+       cand_.geom.capacity() * sizeof(SoilElementGeom) + cand_.ray_hit.capacity();
   b += (lay_.cos0.capacity() + lay_.sin0.capacity() + lay_.zlat.capacity()) * sizeof(double);
   if (soil_) {
     b += soil_->state_bytes() + soil_state_.capacity() * sizeof(SoilContact::ElementState) +
@@ -435,10 +436,9 @@ const BeamResult& BeamTyre::evaluate(const RimPose& pose, const contact::Ground&
     }
     soil_->begin(dt_s);
   }
-  // One team for every stage of a large tyre's evaluation on rigid ground (parallel.h: each
-  // stage's blocks handed to the crew, the bookkeeping between them on its leader). On soil
-  // each stage forks its own team: the soil's ray batch is cast by the ground's own
-  // parallel loop, which would run on one thread inside the evaluation's region.
+  // One team for every stage of a large tyre's evaluation (parallel.h: each stage's blocks
+  // handed to the crew, the bookkeeping between them on its leader), on soil too: its ray
+  // batch is cast in the team's blocks, not by the ground's own parallel loop.
   parallel::evaluation(one_region(), [&] { evaluate_stages(pose, ground, dt_s, jac, clock); });
   ++stages_.evaluations;
   last_.evaluated = true;

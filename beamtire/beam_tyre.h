@@ -239,8 +239,8 @@ class BeamTyre {
   // The net is large enough for the parallel stages (BeamTyreParams::parallel_min_elements).
   bool big() const { return lay_.n >= p_.parallel_min_elements; }
   // An evaluation runs its stages in one parallel region (parallel::evaluation): a large
-  // tyre on rigid ground with a team available.
-  bool one_region() const { return !soil_ && parallel::use_team(big(), 2); }
+  // tyre with a team available.
+  bool one_region() const { return parallel::use_team(big(), 2); }
   // Adds contact element e's ground force and moment about the hub, and its weight in
   // the centre of pressure and mean normal.
   // (Inlined: called per contact element in the hot loops.)
@@ -286,8 +286,12 @@ class BeamTyre {
   void cast_ray_block(const contact::Ground& ground, long b);
   bool place_ray_blocks();
   void add_ray_block(long b);
-  // Soil: ray k of the batch, serially (the soil contact collects its footprints).
-  void soil_hit(std::size_t k);
+  // Soil, in blocks of parallel::kRayBlock rays over a team: cast each block and set its
+  // candidates' own soil terms (soil_ray: ray k), list the candidates in ray order (on the
+  // leader; false: some ray's hit was invalid), build the spans they queued.
+  void flush_soil_rays(const contact::Ground& ground);
+  SoilRay soil_ray(std::size_t k);
+  bool list_soil_candidates();
 
   // The last evaluation: its pose (and cos, sin of the spin angle), step, result and
   // contact set.

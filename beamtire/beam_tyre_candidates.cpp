@@ -130,8 +130,7 @@ void BeamTyre::flush_rays(const contact::Ground& ground) {
   if (n == 0) return;
   cand_.rays_cast += static_cast<int>(n);
   if (soil_) {
-    ground.cast_rays(cand_.rays.data(), cand_.hits.data(), cand_.rays.size());
-    for (std::size_t k = 0; k < cand_.rays.size(); ++k) soil_hit(k);
+    flush_soil_rays(ground);
   } else {
     // Blocks of parallel::kRayBlock rays: cast and count the hits per block, the blocks'
     // offsets on the leader, then each block writes its candidates at its offset, in ray
@@ -154,10 +153,59 @@ void BeamTyre::flush_rays(const contact::Ground& ground) {
                    });
     cand_.cols.clear();
     if (bad) throw std::runtime_error("beam tyre: ground returned an invalid ray hit distance");
-    return;
   }
+}
+
+void BeamTyre::flush_soil_rays(const contact::Ground& ground) {
+  // Blocks of parallel::kRayBlock rays: each block is cast and its candidates' own soil
+  // terms set; the leader lists the candidates in ray order (which queues the spans each
+  // builds), then the team builds the queued spans in blocks (SoilContact::build_spans).
+  const long n = static_cast<long>(cand_.rays.size());
+  const long blocks = (n + parallel::kRayBlock - 1) / parallel::kRayBlock;
+  const bool par = parallel::use_team(big(), blocks);
+  // Serially the batch is cast at once (the ground may split a large batch itself).
+  if (!par) ground.cast_rays(cand_.rays.data(), cand_.hits.data(), cand_.rays.size());
+  cand_.geom.resize(static_cast<std::size_t>(n));
+  cand_.ray_hit.resize(static_cast<std::size_t>(n));
+  bool bad = false;
+  parallel::team(par, parallel::Region::soil, [&](const parallel::Team& t) {
+    for (long b = t.lo(blocks); b < t.hi(blocks); ++b) {
+      const long k0 = b * parallel::kRayBlock, k1 = std::min(n, k0 + parallel::kRayBlock);
+      if (par)
+        ground.cast_rays(cand_.rays.data() + k0, cand_.hits.data() + k0,
+                         static_cast<std::size_t>(k1 - k0));
+      for (long k = k0; k < k1; ++k)
+        cand_.ray_hit[static_cast<std::size_t>(k)] = soil_ray(static_cast<std::size_t>(k));
+    }
+    t.barrier();
+    if (t.leader()) bad = !list_soil_candidates();
+    t.barrier();
+    if (!bad) soil_->build_spans(t);
+  });
   cand_.rays.clear();
   cand_.ray_e.clear();
+  if (bad) throw std::runtime_error("beam tyre: ground returned an invalid ray hit distance");
+}
+
+bool BeamTyre::list_soil_candidates() {
+  const int nl = p_.n_lat;
+  for (std::size_t k = 0; k < cand_.ray_hit.size(); ++k) {
+    const SoilRay hit = cand_.ray_hit[k];
+    if (hit == SoilRay::invalid) return false;
+    if (hit != SoilRay::bears) continue;
+    const SoilElementGeom& g = cand_.geom[k];
+    const int e = g.element;
+    const auto ee = static_cast<std::size_t>(e);
+    soil_->list(g);
+    cand_.of[ee] = static_cast<int>(cand_.elem.size());
+    cand_.elem.push_back(e);
+    cand_.t_m.push_back(g.t_hit_m);
+    cand_.normal_W.push_back(Eigen::Vector3d::UnitZ());
+    el_.type_r[ee] = NodeType::soil;
+    el_.bound[ee] = g.t_hit_m - p_.r_ref_m;
+    win_.seeds.push_back(e / nl);
+  }
+  return true;
 }
 
 void BeamTyre::cast_ray_block(const contact::Ground& ground, long b) {
@@ -229,17 +277,15 @@ void BeamTyre::add_ray_block(long b) {
   }
 }
 
-void BeamTyre::soil_hit(std::size_t k) {
+SoilRay BeamTyre::soil_ray(std::size_t k) {
   const double r = soil_reach_m();  // as find_candidates
   const int nl = p_.n_lat;
   const contact::RayHit& h = cand_.hits[k];
-  if (!(h.t_m < r)) return;
-  if (!std::isfinite(h.t_m) || h.t_m < 0.0)
-    throw std::runtime_error("beam tyre: ground returned an invalid ray hit distance");
+  if (!(h.t_m < r)) return SoilRay::misses;
+  if (!std::isfinite(h.t_m) || h.t_m < 0.0) return SoilRay::invalid;
   const int e = cand_.ray_e[k];
-  const auto ee = static_cast<std::size_t>(e);
   // On soil the element bears on the vertical columns under it (soil_contact.h).
-  SoilElementGeom g;
+  SoilElementGeom& g = cand_.geom[k];
   g.element = e;
   g.origin_W = cand_.rays[k].origin_W;
   g.e_r_W = cand_.rays[k].dir_W;
@@ -270,14 +316,7 @@ void BeamTyre::soil_hit(std::size_t k) {
   const Eigen::Vector3d v = last_.pose.v_W + last_.pose.omega_radps * ez.cross(arm);
   g.v_z_mps = v.z();
   g.v_t_mps = (v - v.dot(er) * er).norm();
-  if (!soil_->add(g)) return;
-  cand_.of[ee] = static_cast<int>(cand_.elem.size());
-  cand_.elem.push_back(e);
-  cand_.t_m.push_back(h.t_m);
-  cand_.normal_W.push_back(Eigen::Vector3d::UnitZ());
-  el_.type_r[ee] = NodeType::soil;
-  el_.bound[ee] = h.t_m - p_.r_ref_m;
-  win_.seeds.push_back(e / nl);
+  return soil_->add_element(g) ? SoilRay::bears : SoilRay::misses;
 }
 
 }  // namespace bt::beamtire

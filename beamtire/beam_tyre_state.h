@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "beamtire/beam_params.h"
+#include "beamtire/soil_contact.h"
 #include "beamtire/soil_patch_solve.h"
 #include "beamtire/tread_net.h"
 #include "contact/ground.h"
@@ -48,6 +49,10 @@ struct ElementFields {
 
 // The candidate search of one evaluation: elements whose ray meets the ground within
 // r_ref, with the hit distance and normal, and the ray batches that found them.
+// What a ray of the soil batch gives: no candidate, a candidate bearing on the columns,
+// or an invalid hit distance.
+enum class SoilRay : std::uint8_t { misses, bears, invalid };
+
 struct CandidateSet {
   // Rays are cast in batches of at most kRayBatch (capacity of rays); each batch is one
   // team stage of ray blocks on large nets, so large batches keep the stages few.
@@ -60,6 +65,9 @@ struct CandidateSet {
   std::vector<contact::Ray> rays;  // the batch being filled
   std::vector<contact::RayHit> hits;
   std::vector<int> ray_e;  // element of each ray of the batch (soil)
+  // Soil: each ray's candidate geometry and what its hit gives (BeamTyre::soil_ray).
+  std::vector<SoilElementGeom> geom;
+  std::vector<SoilRay> ray_hit;
   // Rigid ground: the batch's columns (N_l rays each, made inside the ray blocks' team
   // from the pose below); `rays` is then a buffer of at least the batch's size.
   std::vector<int> cols;

@@ -32,7 +32,8 @@ enum class Region : int {
   wrench,         // rim wrench, centre of pressure, patch extent
   jacobian,       // dQ/dq of the contact set
   soil_solve,     // the radial net solve on soil (its coloured sweeps and reactions)
-  soil,           // soil candidates and their footprints (the ray batches on soil)
+  soil,           // soil candidates and their spans (the ray batches on soil)
+  soil_prepare,   // the spans' weights over an evaluation's candidate set
   soil_state,     // soil element states after the radial solve
   soil_commit,    // the soil columns' new states in commit
   soil_jacobian,  // the soil Jacobian: the patch system's rows, its solve, the sums

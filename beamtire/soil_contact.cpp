@@ -5,6 +5,7 @@
 #include <limits>
 #include <numbers>
 
+#include "beamtire/parallel.h"
 #include "terrain/soil_law.h"
 
 namespace bt::beamtire {
@@ -16,7 +17,12 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 }  // namespace
 
 SoilContact::SoilContact(const BeamTyreParams& p, terrain::SoilGrid& grid)
-    : p_(p), grid_(grid), r_ref_(p.r_ref_m), h_c_(p.h_circ_m()), h_l_(p.h_lat_m()) {
+    : p_(p),
+      grid_(grid),
+      r_ref_(p.r_ref_m),
+      h_c_(p.h_circ_m()),
+      h_l_(p.h_lat_m()),
+      big_(p.element_count() >= p.parallel_min_elements) {
   cell_area_ = grid_.cell_m() * grid_.cell_m();
   dtheta_ = 2.0 * std::numbers::pi / p.n_circ;
   tan_phi_ = std::tan(grid_.params().friction_angle_deg * std::numbers::pi / 180.0);
@@ -53,8 +59,18 @@ std::size_t SoilContact::state_bytes() const {
          groups_.capacity() * sizeof(Group) + terms_.capacity() * sizeof(GroupTerms) +
          group_p_.capacity() * sizeof(GroupPressure) + columns_.capacity() * sizeof(Column) +
          loaded_.capacity() * sizeof(std::pair<long, long>) +
-         loaded_cells_.capacity() * sizeof(terrain::SoilCell*) +
-         updates_.capacity() * sizeof(Update);
+         loaded_cells_.capacity() * sizeof(terrain::SoilCell*) + blocks_bytes();
+}
+
+std::size_t SoilContact::blocks_bytes() const {
+  std::size_t b = queue_.capacity() * sizeof(SpanTask) +
+                  span_blocks_.capacity() * sizeof(SpanBlock) +
+                  updates_.capacity() * sizeof(std::vector<Update>);
+  for (const SpanBlock& k : span_blocks_)
+    b += k.groups.capacity() * sizeof(Group) + k.columns.capacity() * sizeof(Column) +
+         k.z_row.capacity() * sizeof(double) + k.patch.bytes();
+  for (const std::vector<Update>& u : updates_) b += u.capacity() * sizeof(Update);
+  return b;
 }
 
 int SoilContact::prev_element(int e) const {
@@ -84,6 +100,13 @@ void SoilContact::begin(double dt_s) {
 }
 
 bool SoilContact::add(const SoilElementGeom& g) {
+  if (!add_element(g)) return false;
+  list(g);
+  build_spans(parallel::Team{});
+  return true;
+}
+
+bool SoilContact::add_element(const SoilElementGeom& g) {
   const auto e = static_cast<std::size_t>(g.element);
   const double erz = g.e_r_W.z();
   if (!(erz <= -kMinFlatness)) return false;
@@ -91,25 +114,31 @@ bool SoilContact::add(const SoilElementGeom& g) {
   vt_[e] = g.v_t_mps;
   // Viscous pressure: resists the tip point's sinking speed (never pulls).
   pd_[e] = grid_.params().damping_Pa_s_per_m * std::max(0.0, -g.v_z_mps);
-  cands_.push_back(g.element);
-  cand_flag_[e] = 1;
-  dirty_ = true;
   // Slopes and spans on the committed pose are built once per step (trial poses see a
   // reaction continuous in the pose); before the first commit every evaluation builds
   // them on its own pose.
   if (!(g.has_ref && built_epoch_[e] == epoch_)) build_slope(g);
-  for (const int a : {g.element, prev_element(g.element)}) {
-    const auto ka = static_cast<std::size_t>(a);
-    if (span_epoch_[ka] != epoch_ && build_span(a, g)) {
-      span_epoch_[ka] = epoch_;
-      spans_.push_back(a);
-    }
-  }
   // The plane through this evaluation's tip with the reference slope.
   const Eigen::Vector3d tip0 = g.origin_W + r_ref_ * g.e_r_W;
   h0_[e] = tip0.z() - sx_[e] * (tip0.x() - rx_[e]) - sy_[e] * (tip0.y() - ry_[e]);
   hu_[e] = erz - sx_[e] * g.e_r_W.x() - sy_[e] * g.e_r_W.y();
   return true;
+}
+
+void SoilContact::list(const SoilElementGeom& g) {
+  cands_.push_back(g.element);
+  cand_flag_[static_cast<std::size_t>(g.element)] = 1;
+  dirty_ = true;
+  if (!frames_span(g)) return;
+  for (const int a : {g.element, prev_element(g.element)}) {
+    const auto ka = static_cast<std::size_t>(a);
+    if (span_epoch_[ka] == epoch_) continue;
+    span_epoch_[ka] = epoch_;
+    spans_.push_back(a);
+    queue_.push_back({a, g});
+  }
+  const auto nb = static_cast<std::size_t>(queued_span_blocks());
+  if (span_blocks_.size() < nb) span_blocks_.resize(nb);
 }
 
 void SoilContact::build_slope(const SoilElementGeom& g) {
@@ -130,17 +159,28 @@ void SoilContact::build_slope(const SoilElementGeom& g) {
 void SoilContact::prepare() const {
   for (int e : cands_) memo_u_[static_cast<std::size_t>(e)] = kNaN;  // planes may have moved
   terms_.resize(groups_.size());
-  group_p_.assign(groups_.size(), GroupPressure{kNaN, {}});
+  group_p_.resize(groups_.size());
+  // Each span's groups are its own: the blocks write disjoint terms.
+  const long nb = span_block_count();
+  parallel::for_each(nb, parallel::use_team(big_, nb), parallel::Region::soil_prepare,
+                     [&](long b) { prepare_block(b); });
+  dirty_ = false;
+}
+
+void SoilContact::prepare_block(long b) const {
   auto offset = [&](std::size_t e, const Group& gr) {
     return h0_[e] + sx_[e] * (gr.x_m - rx_[e]) + sy_[e] * (gr.y_m - ry_[e]);
   };
-  for (int a : spans_) {
+  const long q1 = std::min(static_cast<long>(spans_.size()), (b + 1) * kSpanBlock);
+  for (long q = b * kSpanBlock; q < q1; ++q) {
+    const int a = spans_[static_cast<std::size_t>(q)];
     const auto ka = static_cast<std::size_t>(a), kb = static_cast<std::size_t>(next_element(a));
     const bool ca = cand_flag_[ka] != 0, cb = cand_flag_[kb] != 0;
     const auto g0 = static_cast<std::size_t>(grp_begin_[ka]);
     const auto g1 = g0 + static_cast<std::size_t>(grp_count_[ka]);
     for (std::size_t g = g0; g < g1; ++g) {
       const Group& gr = groups_[g];
+      group_p_[g] = GroupPressure{kNaN, {}};
       // Renormalised over the elements with a plane in this evaluation.
       double wa = ca ? gr.w_a : 0.0, wb = cb ? 1.0 - gr.w_a : 0.0;
       const double sum = wa + wb;
@@ -157,7 +197,6 @@ void SoilContact::prepare() const {
       t.k_b = wb > 0.0 ? wb * hu_[kb] : 0.0;
     }
   }
-  dirty_ = false;
 }
 
 template <class F>
@@ -307,14 +346,13 @@ std::vector<SoilContact::ColumnShare> SoilContact::column_shares() const {
 
 namespace bt::beamtire {
 
-void SoilContact::commit(const std::vector<int>& contact, const double* u_r, double patch_b_m) {
-  if (dirty_) prepare();
+void SoilContact::column_updates(long b, const double* u_r) {
   const terrain::SoilParams& sp = grid_.params();
-  updates_.clear();
-  stale_ = true;
-  for (int e : contact) u_commit_[static_cast<std::size_t>(e)] = u_r[e];
-  // Every loaded column: its new plastic level and j, from its one tread height.
-  for (int a : spans_) {
+  std::vector<Update>& out = updates_[static_cast<std::size_t>(b)];
+  out.clear();
+  const long q1 = std::min(static_cast<long>(spans_.size()), (b + 1) * kSpanBlock);
+  for (long q = b * kSpanBlock; q < q1; ++q) {
+    const int a = spans_[static_cast<std::size_t>(q)];
     const auto ka = static_cast<std::size_t>(a), kb = static_cast<std::size_t>(next_element(a));
     const auto g0 = static_cast<std::size_t>(grp_begin_[ka]);
     const auto g1 = g0 + static_cast<std::size_t>(grp_count_[ka]);
@@ -328,17 +366,30 @@ void SoilContact::commit(const std::vector<int>& contact, const double* u_r, dou
           s, gr.s_plastic_m, gr.s_elastic_m, k_, sp.n, sp.elastic_k_Pa_per_m);
       if (!(c.p_Pa > 0.0)) continue;
       const double dj = ((on_a ? t.w_a * vt_[ka] : 0.0) + (on_b ? t.w_b * vt_[kb] : 0.0)) * dt_;
-      for (int q = gr.col_begin; q < gr.col_begin + gr.col_count; ++q) {
-        const Column& col = columns_[static_cast<std::size_t>(q)];
+      for (int q2 = gr.col_begin; q2 < gr.col_begin + gr.col_count; ++q2) {
+        const Column& col = columns_[static_cast<std::size_t>(q2)];
         terrain::SoilCell* cell = col.cell;
         const double splast = cell ? static_cast<double>(cell->plastic_sinkage_m) : 0.0;
         const double target =
             c.plastic ? terrain::plastic_sinkage_after(s, c.p_Pa, sp.elastic_k_Pa_per_m) : splast;
         const double j = (cell ? static_cast<double>(cell->shear_disp_m) : 0.0) + dj;
-        updates_.push_back({col.ix, col.iy, cell, target, s, c.p_Pa, j});
+        out.push_back({col.ix, col.iy, cell, target, s, c.p_Pa, j});
       }
     }
   }
+}
+
+void SoilContact::commit(const std::vector<int>& contact, const double* u_r, double patch_b_m) {
+  if (dirty_) prepare();
+  const terrain::SoilParams& sp = grid_.params();
+  stale_ = true;
+  for (int e : contact) u_commit_[static_cast<std::size_t>(e)] = u_r[e];
+  // Every loaded column: its new plastic level and j, from its one tread height, per
+  // block of spans (the blocks only read the soil's state).
+  const long nb = span_block_count();
+  if (updates_.size() < static_cast<std::size_t>(nb)) updates_.resize(static_cast<std::size_t>(nb));
+  parallel::for_each(nb, parallel::use_team(big_, nb), parallel::Region::soil_commit,
+                     [&](long b) { column_updates(b, u_r); });
   // The soil state changes below: no reaction of this step holds after it.
   std::fill(memo_u_.begin(), memo_u_.end(), kNaN);
   // Reset rule: a column unloaded at this step forgets its shear displacement.
@@ -347,21 +398,22 @@ void SoilContact::commit(const std::vector<int>& contact, const double* u_r, dou
   loaded_.clear();
   loaded_cells_.clear();
   double displaced_m = 0.0;  // sum of the plastic sinkage increments (bulldozing)
-  for (const Update& u : updates_) {
-    terrain::SoilCell& cell = u.cell ? *u.cell : grid_.touch(u.ix, u.iy);
-    const float sp_old = cell.plastic_sinkage_m;
-    cell.plastic_sinkage_m = std::max(cell.plastic_sinkage_m, static_cast<float>(u.target_m));
-    displaced_m += static_cast<double>(cell.plastic_sinkage_m) - static_cast<double>(sp_old);
-    cell.max_sinkage_m = std::max(cell.max_sinkage_m, static_cast<float>(u.s_m));
-    cell.max_pressure_Pa = std::max(cell.max_pressure_Pa, static_cast<float>(u.p_Pa));
-    cell.shear_disp_m = std::max(cell.shear_disp_m, static_cast<float>(u.j_m));
-    loaded_.emplace_back(u.ix, u.iy);
-    loaded_cells_.push_back(&cell);
+  for (long b = 0; b < nb; ++b) {
+    for (const Update& u : updates_[static_cast<std::size_t>(b)]) {
+      terrain::SoilCell& cell = u.cell ? *u.cell : grid_.touch(u.ix, u.iy);
+      const float sp_old = cell.plastic_sinkage_m;
+      cell.plastic_sinkage_m = std::max(cell.plastic_sinkage_m, static_cast<float>(u.target_m));
+      displaced_m += static_cast<double>(cell.plastic_sinkage_m) - static_cast<double>(sp_old);
+      cell.max_sinkage_m = std::max(cell.max_sinkage_m, static_cast<float>(u.s_m));
+      cell.max_pressure_Pa = std::max(cell.max_pressure_Pa, static_cast<float>(u.p_Pa));
+      cell.shear_disp_m = std::max(cell.shear_disp_m, static_cast<float>(u.j_m));
+      loaded_.emplace_back(u.ix, u.iy);
+      loaded_cells_.push_back(&cell);
+    }
   }
   // The soil pressed out of the rut is heaped around the contact (loaded_ lists the
   // contact columns, each once: every column lies in one span).
   if (sp.bulldozing) bulldozer_.apply(grid_, loaded_, released_, displaced_m * cell_area_);
-  updates_.clear();
   for (int e : committed_list_) was_contact_[static_cast<std::size_t>(e)] = 0;
   committed_list_.clear();
   for (int e : contact) {

@@ -48,6 +48,7 @@
 #include <vector>
 
 #include "beamtire/beam_params.h"
+#include "beamtire/parallel.h"
 #include "beamtire/tread_net.h"
 #include "terrain/soil_bulldozing.h"
 #include "terrain/soil_grid.h"
@@ -84,11 +85,32 @@ class SoilContact final : public NodeReaction {
   // The next evaluation builds the spans afresh (the reference pose changed).
   void rebuild_footprints() { stale_ = true; }
   // Adds a candidate (must have e_r,z <= -0.2); returns false if it cannot bear on the
-  // columns (then it is not a soil node).
+  // columns (then it is not a soil node). The three passes below for one candidate.
   bool add(const SoilElementGeom& g);
-  // After the last add of an evaluation: the spans' weights over this candidate set.
-  // Called lazily by reaction(), state() and commit() otherwise (then the first call must
-  // not run concurrently with another).
+
+  // A batch of candidates in three passes (BeamTyre: its soil ray batch over a team):
+  // - add_element(g) for each candidate, concurrently (each element at most once per
+  //   batch): its own terms (slope, plane, viscous pressure); false: it cannot bear;
+  // - list(g) for each bearing candidate in ray order, serially: it joins the candidate
+  //   set and queues those of its two spans not yet built in this step (built from its
+  //   frame: the first of a span's two elements listed in a step builds it);
+  // - build_spans(t) on every thread of a team: the queued spans in blocks of
+  //   kSpanBlock, each block into storage of its own, joined in queue order (the same
+  //   groups and columns, in the same order, as building them one by one).
+  bool add_element(const SoilElementGeom& g);
+  void list(const SoilElementGeom& g);
+  void build_spans(const parallel::Team& t);
+  // Spans per block of build_spans, prepare() and commit().
+  static constexpr long kSpanBlock = 64;
+  // The queued spans' blocks (build_spans runs over a team when there are several).
+  long queued_span_blocks() const {
+    return (static_cast<long>(queue_.size()) + kSpanBlock - 1) / kSpanBlock;
+  }
+
+  // After the last add of an evaluation: the spans' weights over this candidate set, in
+  // blocks of kSpanBlock spans (over a team on a large net when one is available).
+  // Called lazily by reaction(), state() and commit() otherwise (then the first call
+  // must not run concurrently with another).
   void prepare() const;
   // The radial displacements (indexed by element) the reactions read for an element's
   // circumferential neighbours: the net solve's own array, so the neighbours are held at
@@ -158,12 +180,15 @@ class SoilContact final : public NodeReaction {
 
   // Commits the accepted step: `contact` lists the contact elements, u_r the radial
   // displacements of every element (indexed by element), patch_b_m the smaller patch
-  // dimension.
+  // dimension. The loaded columns' new states are found per block of kSpanBlock spans
+  // (over a team on a large net: each column lies in one span, so each is found once),
+  // then applied serially in span order (applying allocates tiles and heaps berms).
   void commit(const std::vector<int>& contact, const double* u_r, double patch_b_m);
 
   std::size_t state_bytes() const;
 
  private:
+  std::size_t blocks_bytes() const;
   // Neighbouring columns of a span across the tread with the same undisturbed height,
   // weight, plastic sinkage and j share one pressure evaluation (rows across a level
   // tread). s_elastic_m: below it the column law is on its elastic branch (no pow
@@ -237,16 +262,41 @@ class SoilContact final : public NodeReaction {
     terrain::SoilCell* cell;  // null: never loaded before (touch() allocates it)
     double target_m, s_m, p_Pa, j_m;
   };
-  terrain::SoilGrid::Patch patch_;               // build_span scratch: the box's tiles
-  std::vector<double> z_row_;                    // build_span scratch: a row's undisturbed heights
-  std::vector<Update> updates_;                  // commit scratch
+  // One block of build_spans: the groups and columns of its spans (indexed from the
+  // block's start until they join groups_ and columns_ at group_at, column_at), its
+  // scratch.
+  struct SpanBlock {
+    std::vector<Group> groups;
+    std::vector<Column> columns;
+    terrain::SoilGrid::Patch patch;  // build_span scratch: the box's tiles
+    std::vector<double> z_row;       // build_span scratch: a row's undisturbed heights
+    std::size_t group_at = 0, column_at = 0;
+  };
+  // A queued span: a = (i, j) and the frame of the element that builds it.
+  struct SpanTask {
+    int a;
+    SoilElementGeom g;
+  };
+  std::vector<SpanTask> queue_;                  // spans listed in this batch
+  std::vector<SpanBlock> span_blocks_;           // build_spans' blocks (kept: their storage)
+  std::vector<std::vector<Update>> updates_;     // commit scratch, per block of spans
+  bool big_;                                     // the net reaches parallel_min_elements
   terrain::SoilBulldozer bulldozer_;             // with [soil] bulldozing: berms around the contact
   std::vector<std::pair<long, long>> released_;  // bulldozing: the previous step's contact
   // Element e's plane slope and reference point from its (reference) frame.
   void build_slope(const SoilElementGeom& g);
+  // Whether g's frame can build a span (its ray faced the ground at the committed pose).
+  static bool frames_span(const SoilElementGeom& g);
   // The span of a = (i, j) between a's and (i + 1, j)'s rays, from the frame of g's
-  // element (a or its successor b). Returns false if that frame cannot build it.
-  bool build_span(int a, const SoilElementGeom& g);
+  // element (a or its successor b; frames_span(g)), into block blk.
+  void build_span(int a, const SoilElementGeom& g, SpanBlock& blk);
+  // The terms of span block b's groups (prepare) and the updates of its loaded columns
+  // (commit, into updates_[b]).
+  void prepare_block(long b) const;
+  void column_updates(long b, const double* u_r);
+  long span_block_count() const {
+    return (static_cast<long>(spans_.size()) + kSpanBlock - 1) / kSpanBlock;
+  }
   // Accumulates element e's share of its two spans at u (neighbours from u_view_).
   template <class F>
   void for_each_share(int e, double u_m, F&& f) const;

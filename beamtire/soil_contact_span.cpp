@@ -31,18 +31,24 @@ bool row_meets_wedge(double dx, double y_lo, double y_hi, double z_lo, double z_
 }
 }  // namespace
 
-bool SoilContact::build_span(int a, const SoilElementGeom& g) {
+bool SoilContact::frames_span(const SoilElementGeom& g) {
+  // At the committed pose this ray faced the ground.
+  return (g.has_ref ? g.ref_e_r_W : g.e_r_W).z() < -1e-3;
+}
+
+void SoilContact::build_span(int a, const SoilElementGeom& g, SpanBlock& blk) {
   const auto e = static_cast<std::size_t>(g.element);
   const bool is_a = g.element == a;
   const Eigen::Vector3d& O = g.has_ref ? g.ref_origin_W : g.origin_W;
   const Eigen::Vector3d& er = g.has_ref ? g.ref_e_r_W : g.e_r_W;
   const Eigen::Vector3d& et0 = g.has_ref ? g.ref_e_theta_W : g.e_theta_W;
   const Eigen::Vector3d& el = g.has_ref ? g.ref_e_lat_W : g.e_lat_W;
-  if (!(er.z() < -1e-3)) return false;  // at the committed pose this ray did not face the ground
+  std::vector<Group>& groups = blk.groups;
+  std::vector<Column>& columns = blk.columns;
   Eigen::Vector3d et = et0 - et0.dot(er) * er;
   et.normalize();
   const auto ka = static_cast<std::size_t>(a);
-  grp_begin_[ka] = static_cast<int>(groups_.size());
+  grp_begin_[ka] = static_cast<int>(groups.size());  // in the block until it joins
   // The wedge from a's ray (angle 0) to its successor's (dtheta), in g's frame.
   const double lo = is_a ? 0.0 : -dtheta_, hi = is_a ? dtheta_ : 0.0;
   const double cl = std::cos(lo), sl = std::sin(lo), ch = std::cos(hi), sh = std::sin(hi);
@@ -69,22 +75,22 @@ bool SoilContact::build_span(int a, const SoilElementGeom& g) {
   }
   const long ix0 = grid_.cell_x(x0) - 1, ix1 = grid_.cell_x(x1) + 1;
   const long iy0 = grid_.cell_y(y0) - 1, iy1 = grid_.cell_y(y1) + 1;
-  grid_.fill_patch(patch_, ix0, iy0, ix1, iy1);
+  grid_.fill_patch(blk.patch, ix0, iy0, ix1, iy1);
   const terrain::SoilParams& soil = grid_.params();
   const double y_lo = grid_.cell_center_y(iy0), y_hi = grid_.cell_center_y(iy1);
-  z_row_.resize(static_cast<std::size_t>(iy1 - iy0 + 1));
+  blk.z_row.resize(static_cast<std::size_t>(iy1 - iy0 + 1));
   const bool level = grid_.level();
   const bool edge_neg = g.edge_neg, edge_pos = g.edge_pos;
   const double lat_lo = edge_neg ? -half_l - 0.5 * cell : -half_l;
   const double lat_hi = edge_pos ? half_l + 0.5 * cell : half_l;
-  const int first_group = static_cast<int>(groups_.size());
+  const int first_group = static_cast<int>(groups.size());
   for (long ix = ix0; ix <= ix1; ++ix) {
     const double x = grid_.cell_center_x(ix);
     // Most rows of the box lie outside the wedge (it is narrow in x): skip those whole.
     double z_lo = 1e300, z_hi = -1e300;
     for (long iy = iy0; iy <= iy1; ++iy) {
       const double z0 = grid_.surface0_m(x, grid_.cell_center_y(iy));
-      z_row_[static_cast<std::size_t>(iy - iy0)] = z0;
+      blk.z_row[static_cast<std::size_t>(iy - iy0)] = z0;
       z_lo = std::min(z_lo, z0);
       z_hi = std::max(z_hi, z0);
       if (level) break;  // one height serves the whole row
@@ -92,7 +98,7 @@ bool SoilContact::build_span(int a, const SoilElementGeom& g) {
     if (!row_meets_wedge(x - O.x(), y_lo, y_hi, z_lo, z_hi, O, er, et, cl, sl, ch, sh)) continue;
     for (long iy = iy0; iy <= iy1; ++iy) {
       const double y = grid_.cell_center_y(iy);
-      const double z0 = z_row_[level ? 0 : static_cast<std::size_t>(iy - iy0)];
+      const double z0 = blk.z_row[level ? 0 : static_cast<std::size_t>(iy - iy0)];
       // Wedge test at the column's undisturbed point: the same point for every span, so
       // the spans and strips partition the columns.
       const Eigen::Vector3d d = Eigen::Vector3d(x, y, z0) - O;
@@ -108,30 +114,74 @@ bool SoilContact::build_span(int a, const SoilElementGeom& g) {
       // Weight of a: linear in the angle from a's ray to the successor's.
       const double phi = std::atan2(at, ar) - lo;
       const double w_a = std::clamp(1.0 - phi / dtheta_, 0.0, 1.0);
-      terrain::SoilCell* c = patch_.find(ix, iy);
+      terrain::SoilCell* c = blk.patch.find(ix, iy);
       const double sp = c ? static_cast<double>(c->plastic_sinkage_m) : 0.0;
       const double j = c ? static_cast<double>(c->shear_disp_m) : 0.0;
       // Merge with the last group only (the previous column of the same row across the
       // tread, where a level tread repeats the height and weight): constant cost per
       // column. The planes' lateral slope (camber) separates the columns' heights.
-      Group* last = static_cast<int>(groups_.size()) > first_group ? &groups_.back() : nullptr;
+      Group* last = static_cast<int>(groups.size()) > first_group ? &groups.back() : nullptr;
       if (last && last->x_m == x && std::abs(last->z0_m - z0) <= 1e-12 &&
           std::abs(last->w_a - w_a) <= 1e-12 && std::abs(sy_[e] * (y - last->y_m)) <= 1e-12 &&
           last->s_plastic_m == sp && last->j_m == j) {
         last->area_m2 += area;
       } else {
-        groups_.push_back(
+        groups.push_back(
             {z0, x, y, w_a, sp, j, area,
              terrain::elastic_limit_m(sp, c ? static_cast<double>(c->max_sinkage_m) : 0.0, k_,
                                       soil.n, soil.elastic_k_Pa_per_m),
-             static_cast<int>(columns_.size()), 0});
+             static_cast<int>(columns.size()), 0});
       }
-      columns_.push_back({ix, iy, c, area});
-      ++groups_.back().col_count;
+      columns.push_back({ix, iy, c, area});
+      ++groups.back().col_count;
     }
   }
-  grp_count_[ka] = static_cast<int>(groups_.size()) - grp_begin_[ka];
-  return true;
+  grp_count_[ka] = static_cast<int>(groups.size()) - grp_begin_[ka];
+}
+
+void SoilContact::build_spans(const parallel::Team& t) {
+  const long n = static_cast<long>(queue_.size()), nb = queued_span_blocks();
+  if (nb == 0) return;
+  for (long b = t.lo(nb); b < t.hi(nb); ++b) {
+    SpanBlock& blk = span_blocks_[static_cast<std::size_t>(b)];
+    blk.groups.clear();
+    blk.columns.clear();
+    const long q1 = std::min(n, (b + 1) * kSpanBlock);
+    for (long q = b * kSpanBlock; q < q1; ++q) {
+      const SpanTask& task = queue_[static_cast<std::size_t>(q)];
+      build_span(task.a, task.g, blk);
+    }
+  }
+  t.barrier();
+  if (t.leader()) {
+    // The blocks' places in queue order; each span's first group from its block's.
+    std::size_t ng = groups_.size(), nc = columns_.size();
+    for (long b = 0; b < nb; ++b) {
+      SpanBlock& blk = span_blocks_[static_cast<std::size_t>(b)];
+      blk.group_at = ng;
+      blk.column_at = nc;
+      ng += blk.groups.size();
+      nc += blk.columns.size();
+      const long q1 = std::min(n, (b + 1) * kSpanBlock);
+      for (long q = b * kSpanBlock; q < q1; ++q)
+        grp_begin_[static_cast<std::size_t>(queue_[static_cast<std::size_t>(q)].a)] +=
+            static_cast<int>(blk.group_at);
+    }
+    groups_.resize(ng);
+    columns_.resize(nc);
+    queue_.clear();
+  }
+  t.barrier();
+  for (long b = t.lo(nb); b < t.hi(nb); ++b) {
+    const SpanBlock& blk = span_blocks_[static_cast<std::size_t>(b)];
+    auto gout = groups_.begin() + static_cast<long>(blk.group_at);
+    for (Group gr : blk.groups) {
+      gr.col_begin += static_cast<int>(blk.column_at);
+      *gout++ = gr;
+    }
+    std::copy(blk.columns.begin(), blk.columns.end(),
+              columns_.begin() + static_cast<long>(blk.column_at));
+  }
 }
 
 }  // namespace bt::beamtire

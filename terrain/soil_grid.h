@@ -83,6 +83,7 @@ class SoilGrid {
    public:
     // The column's state, or null if it was never loaded; (ix, iy) inside the box.
     SoilCell* find(long ix, long iy) const;
+    std::size_t bytes() const { return tiles_.capacity() * sizeof(Tile*); }
 
    private:
     friend class SoilGrid;
@@ -90,6 +91,7 @@ class SoilGrid {
     std::vector<Tile*> tiles_;  // row-major over the box's tiles, null where none
   };
   // Fills `patch` (its storage is reused) for the box ix0..ix1 x iy0..iy1 (inclusive).
+  // Reads the grid only: threads may fill their own patches at once (no touch() meanwhile).
   void fill_patch(Patch& patch, long ix0, long iy0, long ix1, long iy1);
 
   std::size_t touched_cells() const { return touched_; }

@@ -1,8 +1,9 @@
 // The soil stages on several threads: on a net above the parallel threshold the coloured
 // sweep over soil nodes reaches the compliant ground's equilibrium (checked row by row
 // against the force law), and a tyre rolling on soil gives bit-identical wrenches,
-// Jacobians, element states and soil surfaces on 1, 2 and 4 threads, with the soil's
-// parallel regions counted at every evaluation (the test fails if they stay serial).
+// Jacobians, element states and soil surfaces on 1, 2 and 4 threads, with one parallel
+// region per evaluation and the soil's stages in it counted at every evaluation (the test
+// fails if they stay serial), and the same inside an outer team without any region.
 #include <gtest/gtest.h>
 #include <omp.h>
 
@@ -28,12 +29,15 @@ using parallel::Region;
 // team of two or more (as the rigid-ground parallel tests: the sanitizer build's OpenMP
 // runtime was seen to give one evaluation in six a team of one, results still identical).
 constexpr double kParallelShare = 5.0 / 6.0;
-// The soil stages that run over a team: the radial solve (its coloured sweeps and
-// reactions), the element states after it and the soil Jacobian.
-constexpr int kSoilKinds = 3;
-constexpr Region kSoilRegions[kSoilKinds] = {Region::soil_solve, Region::soil_state,
-                                             Region::soil_jacobian};
-constexpr const char* kSoilRegionNames[kSoilKinds] = {"radial solve", "element states", "Jacobian"};
+// The soil stages that run over a team: the ray batch with the spans it queues, the
+// spans' weights, the radial solve (its coloured sweeps and reactions), the element states
+// after it, the soil Jacobian and the column updates of commit.
+constexpr int kSoilKinds = 6;
+constexpr Region kSoilRegions[kSoilKinds] = {Region::soil,          Region::soil_prepare,
+                                             Region::soil_solve,    Region::soil_state,
+                                             Region::soil_jacobian, Region::soil_commit};
+constexpr const char* kSoilRegionNames[kSoilKinds] = {
+    "rays and spans", "span weights", "radial solve", "element states", "Jacobian", "commit"};
 
 // A compliant ground pushing back on each node: g(u) = k_s (u - b_e) beyond b_e, a
 // Winkler foundation with a curved bound (the soil's reaction has the same form: zero,
@@ -143,12 +147,15 @@ struct SoilTrace {
   int contact = 0;  // contact elements at the last step
   // Regions of each soil kind (kSoilRegions) entered with a team of >= 2.
   long regions[kSoilKinds] = {};
+  // OpenMP regions the tyre forked per evaluation (least and most) and in all.
+  long forks_min = 1L << 62, forks_max = 0, forks = 0;
 };
 
 // Eight steps of the tyre sinking into the soil while towed and spinning, each a trial
 // evaluation at a deeper pose (as Newton's) and the accepted one with its Jacobian.
+// threads = 0: as many as the caller has (inside an outer team: one).
 SoilTrace roll_on_soil(int threads) {
-  omp_set_num_threads(threads);
+  if (threads > 0) omp_set_num_threads(threads);
   const BeamTyreParams p = soil_tyre();
   terrain::SoilParams sp = *terrain::find_soil_preset("chrono_default");
   sp.cell_m = 0.0025;
@@ -160,21 +167,31 @@ SoilTrace roll_on_soil(int threads) {
   KinematicLaw law(fp, p, false);
   tyre.set_tangential_law(&law);
   SoilTrace tr;
+  const double dt = 1e-3;
   long r0[kSoilKinds];
   for (int k = 0; k < kSoilKinds; ++k) r0[k] = parallel::regions_entered(kSoilRegions[k]);
+  const long forks0 = parallel::regions_forked();
+  // Forks of one evaluation (regions_forked counts every tyre's: meaningful alone).
+  auto evaluate = [&](const RimPose& at, BeamJacobian* jac) -> const BeamResult& {
+    const long f0 = parallel::regions_forked();
+    const BeamResult& r = tyre.evaluate(at, ground, dt, jac);
+    const long f = parallel::regions_forked() - f0;
+    tr.forks_min = std::min(tr.forks_min, f);
+    tr.forks_max = std::max(tr.forks_max, f);
+    return r;
+  };
   RimPose pose;
   pose.p_W = Eigen::Vector3d(0.0, 0.0, p.r_ref_m - 0.012);
   pose.v_W = Eigen::Vector3d(0.5, 0.0, -0.05);
   pose.omega_radps = 0.45 / (p.r_ref_m - 0.012);
-  const double dt = 1e-3;
   for (int step = 0; step < 8; ++step) {
     pose.p_W += pose.v_W * dt;
     pose.phi_rad += pose.omega_radps * dt;
     RimPose trial = pose;
     trial.p_W.z() -= 0.002;
-    tyre.evaluate(trial, ground, dt);
+    evaluate(trial, nullptr);
     BeamJacobian jac;
-    const BeamResult& r = tyre.evaluate(pose, ground, dt, &jac);
+    const BeamResult& r = evaluate(pose, &jac);
     for (int k = 0; k < 3; ++k) tr.wrench.push_back(r.F_W[k]);
     for (int k = 0; k < 3; ++k) tr.wrench.push_back(r.M_W[k]);
     for (int k = 0; k < 16; ++k) {
@@ -188,6 +205,7 @@ SoilTrace roll_on_soil(int threads) {
   }
   for (int k = 0; k < kSoilKinds; ++k)
     tr.regions[k] = parallel::regions_entered(kSoilRegions[k]) - r0[k];
+  tr.forks = parallel::regions_forked() - forks0;
   for (int e = 0; e < tyre.size(); ++e) {
     for (Dir d : {Dir::theta, Dir::z, Dir::r}) {
       tr.state.push_back(tyre.u_m(d, e));
@@ -210,16 +228,52 @@ TEST(SoilParallel, RollingOnSoilIsBitIdenticalOnOneTwoAndFourThreads) {
   for (int threads : {2, 4}) {
     SCOPED_TRACE(std::to_string(threads) + " threads");
     const SoilTrace many = roll_on_soil(threads);
-    // Every evaluation runs its radial solve on soil and its element states over a team,
-    // every step's Jacobian (one per step) its patch system.
+    // Every evaluation enters one parallel region, which runs its soil rays and spans, the
+    // spans' weights, the radial solve and the element states over its team; every step's
+    // Jacobian (one per step) runs its patch system and every commit its column updates
+    // over a team.
+    EXPECT_EQ(many.forks_min, 1) << "a soil evaluation ran without its parallel region";
+    EXPECT_EQ(many.forks_max, 1) << "a soil evaluation forked more than one parallel region";
     for (int k = 0; k < kSoilKinds; ++k) {
-      const long runs = kSoilRegions[k] == Region::soil_jacobian ? many.steps : many.evaluations;
+      const bool per_step =
+          kSoilRegions[k] == Region::soil_jacobian || kSoilRegions[k] == Region::soil_commit;
+      const long runs = per_step ? many.steps : many.evaluations;
       EXPECT_GE(static_cast<double>(many.regions[k]), kParallelShare * static_cast<double>(runs))
           << "the parallel soil stage " << kSoilRegionNames[k] << " did not run";
     }
     EXPECT_TRUE(one.wrench == many.wrench) << "wrench or Jacobian differ from 1 thread";
     EXPECT_TRUE(one.state == many.state) << "element state differs from 1 thread";
     EXPECT_TRUE(one.surface == many.surface) << "soil surface differs from 1 thread";
+  }
+  omp_set_num_threads(1);
+}
+
+// Two tyres rolling on soil at once from inside an outer team (a vehicle's loop over its
+// wheels): each runs its stages' blocks serially in the same order, entering no parallel
+// region of its own, and gives the results of the same tyre alone on one thread.
+TEST(SoilParallel, RollingOnSoilInsideAnOuterTeamOpensNoRegionAndMatchesOneThread) {
+  const SoilTrace one = roll_on_soil(1);
+  omp_set_num_threads(2);
+  SoilTrace nested[2];
+  long regions0[static_cast<int>(Region::count)];
+  for (int k = 0; k < static_cast<int>(Region::count); ++k)
+    regions0[k] = parallel::regions_entered(static_cast<Region>(k));
+  const long forks0 = parallel::regions_forked();
+  int outer_threads = 0;
+#pragma omp parallel for num_threads(2) schedule(static, 1)
+  for (int w = 0; w < 2; ++w) {
+    if (w == 0) outer_threads = omp_get_num_threads();
+    nested[w] = roll_on_soil(0);
+  }
+  ASSERT_EQ(outer_threads, 2);
+  EXPECT_EQ(parallel::regions_forked() - forks0, 0) << "a tyre forked inside the outer team";
+  for (int k = 0; k < static_cast<int>(Region::count); ++k)
+    EXPECT_EQ(parallel::regions_entered(static_cast<Region>(k)) - regions0[k], 0) << "region " << k;
+  for (const SoilTrace& n : nested) {
+    EXPECT_EQ(n.evaluations, one.evaluations);
+    EXPECT_TRUE(one.wrench == n.wrench) << "wrench or Jacobian differ from 1 thread";
+    EXPECT_TRUE(one.state == n.state) << "element state differs from 1 thread";
+    EXPECT_TRUE(one.surface == n.surface) << "soil surface differs from 1 thread";
   }
   omp_set_num_threads(1);
 }
