@@ -135,7 +135,7 @@ void SoilContact::list(const SoilElementGeom& g) {
     if (span_epoch_[ka] == epoch_) continue;
     span_epoch_[ka] = epoch_;
     spans_.push_back(a);
-    queue_.push_back({a, g});
+    queue_.push_back({a, &g});
   }
   const auto nb = static_cast<std::size_t>(queued_span_blocks());
   if (span_blocks_.size() < nb) span_blocks_.resize(nb);

@@ -93,7 +93,8 @@ class SoilContact final : public NodeReaction {
   //   batch): its own terms (slope, plane, viscous pressure); false: it cannot bear;
   // - list(g) for each bearing candidate in ray order, serially: it joins the candidate
   //   set and queues those of its two spans not yet built in this step (built from its
-  //   frame: the first of a span's two elements listed in a step builds it);
+  //   frame: the first of a span's two elements listed in a step builds it; g must stay
+  //   alive until build_spans);
   // - build_spans(t) on every thread of a team: the queued spans in blocks of
   //   kSpanBlock, each block into storage of its own, joined in queue order (the same
   //   groups and columns, in the same order, as building them one by one).
@@ -272,10 +273,11 @@ class SoilContact final : public NodeReaction {
     std::vector<double> z_row;       // build_span scratch: a row's undisturbed heights
     std::size_t group_at = 0, column_at = 0;
   };
-  // A queued span: a = (i, j) and the frame of the element that builds it.
+  // A queued span: a = (i, j) and the frame of the element that builds it (the caller's,
+  // alive until build_spans).
   struct SpanTask {
     int a;
-    SoilElementGeom g;
+    const SoilElementGeom* g;
   };
   std::vector<SpanTask> queue_;                  // spans listed in this batch
   std::vector<SpanBlock> span_blocks_;           // build_spans' blocks (kept: their storage)

@@ -149,7 +149,7 @@ void SoilContact::build_spans(const parallel::Team& t) {
     const long q1 = std::min(n, (b + 1) * kSpanBlock);
     for (long q = b * kSpanBlock; q < q1; ++q) {
       const SpanTask& task = queue_[static_cast<std::size_t>(q)];
-      build_span(task.a, task.g, blk);
+      build_span(task.a, *task.g, blk);
     }
   }
   t.barrier();
