@@ -188,11 +188,14 @@ void BeamTyre::flush_soil_rays(const contact::Ground& ground) {
 }
 
 bool BeamTyre::list_soil_candidates() {
+  // An invalid hit fails the batch before anything is listed (a span queued but never
+  // built would pass for built in the step's later evaluations).
+  if (std::find(cand_.ray_hit.begin(), cand_.ray_hit.end(), SoilRay::invalid) !=
+      cand_.ray_hit.end())
+    return false;
   const int nl = p_.n_lat;
   for (std::size_t k = 0; k < cand_.ray_hit.size(); ++k) {
-    const SoilRay hit = cand_.ray_hit[k];
-    if (hit == SoilRay::invalid) return false;
-    if (hit != SoilRay::bears) continue;
+    if (cand_.ray_hit[k] != SoilRay::bears) continue;
     const SoilElementGeom& g = cand_.geom[k];
     const int e = g.element;
     const auto ee = static_cast<std::size_t>(e);

@@ -85,6 +85,11 @@ int SoilContact::next_element(int e) const {
 
 void SoilContact::begin(double dt_s) {
   dt_ = dt_s;
+  // Spans queued by a batch that failed before building them (the last of spans_): not
+  // built, so listed again by this evaluation.
+  for (const SpanTask& t : queue_) span_epoch_[static_cast<std::size_t>(t.a)] = 0u;
+  spans_.resize(spans_.size() - queue_.size());
+  queue_.clear();
   for (int e : cands_) cand_flag_[static_cast<std::size_t>(e)] = 0;
   cands_.clear();
   dirty_ = true;

@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -274,6 +275,88 @@ TEST(SoilParallel, RollingOnSoilInsideAnOuterTeamOpensNoRegionAndMatchesOneThrea
     EXPECT_TRUE(one.wrench == n.wrench) << "wrench or Jacobian differ from 1 thread";
     EXPECT_TRUE(one.state == n.state) << "element state differs from 1 thread";
     EXPECT_TRUE(one.surface == n.surface) << "soil surface differs from 1 thread";
+  }
+  omp_set_num_threads(1);
+}
+
+}  // namespace
+}  // namespace bt::beamtire
+
+namespace bt::beamtire {
+namespace {
+
+// A level plane whose last hit of each batch reports a negative (invalid) distance while
+// `poisoned`.
+class PoisonedPlane final : public contact::Ground {
+ public:
+  void cast_rays(const contact::Ray* rays, contact::RayHit* hits,
+                 std::size_t count) const override {
+    plane_.cast_rays(rays, hits, count);
+    if (!poisoned) return;
+    for (std::size_t k = count; k-- > 0;)
+      if (hits[k].t_m < rays[k].t_max_m) {
+        hits[k].t_m = -1.0;
+        return;
+      }
+  }
+  bool may_touch(const contact::Aabb& box_W) const override { return plane_.may_touch(box_W); }
+  std::string describe() const override { return "poisoned plane"; }
+  bool poisoned = false;
+
+ private:
+  contact::PlaneGround plane_{Eigen::Vector3d::UnitZ(), 0.0};
+};
+
+// Two steps on soil; in the second, when `poison`, a trial evaluation first whose ground
+// returns an invalid ray distance: it must fail with the ground's error and leave no
+// trace (the spans it listed are built by the next evaluation, from that one's rays).
+std::vector<double> two_steps_on_soil(bool poison) {
+  const BeamTyreParams p = soil_tyre();
+  terrain::SoilParams sp = *terrain::find_soil_preset("chrono_default");
+  sp.cell_m = 0.0025;
+  terrain::SoilGrid soil(sp, 0.0);
+  PoisonedPlane ground;
+  BeamTyre tyre(p);
+  tyre.set_soil(&soil);
+  RimPose pose;
+  pose.p_W = Eigen::Vector3d(0.0, 0.0, p.r_ref_m - 0.012);
+  pose.v_W = Eigen::Vector3d(0.5, 0.0, -0.05);
+  pose.omega_radps = 0.45 / (p.r_ref_m - 0.012);
+  const double dt = 1e-3;
+  std::vector<double> out;
+  for (int step = 0; step < 2; ++step) {
+    pose.p_W += pose.v_W * dt;
+    pose.phi_rad += pose.omega_radps * dt;
+    if (step == 1 && poison) {
+      ground.poisoned = true;
+      RimPose trial = pose;  // Newton's first try, deeper (more rays)
+      trial.p_W.z() -= 0.004;
+      try {
+        tyre.evaluate(trial, ground, dt);
+        ADD_FAILURE() << "an invalid ray distance was accepted";
+      } catch (const std::runtime_error& e) {
+        EXPECT_NE(std::string(e.what()).find("invalid ray hit distance"), std::string::npos)
+            << e.what();
+      }
+      ground.poisoned = false;
+    }
+    const BeamResult& r = tyre.evaluate(pose, ground, dt);
+    for (int k = 0; k < 3; ++k) out.push_back(r.F_W[k]);
+    for (int k = 0; k < 3; ++k) out.push_back(r.M_W[k]);
+    out.push_back(r.patch.n_contact);
+    tyre.commit(pose, ground, dt);
+  }
+  for (int e = 0; e < tyre.size(); ++e) out.push_back(tyre.u_m(Dir::r, e));
+  return out;
+}
+
+TEST(SoilParallel, AnInvalidRayDistanceOnSoilFailsTheEvaluationAndLeavesNoTrace) {
+  for (int threads : {1, 2}) {
+    SCOPED_TRACE(std::to_string(threads) + " threads");
+    omp_set_num_threads(threads);
+    const std::vector<double> clean = two_steps_on_soil(false);
+    EXPECT_GT(clean[2], 200.0);  // F_z: the tyre bears on the soil
+    EXPECT_TRUE(two_steps_on_soil(true) == clean);
   }
   omp_set_num_threads(1);
 }
