@@ -97,7 +97,8 @@ class SoilContact final : public NodeReaction {
   //   alive until build_spans);
   // - build_spans(t) on every thread of a team: the queued spans in blocks of
   //   kSpanBlock, each block into storage of its own, joined in queue order (the same
-  //   groups and columns, in the same order, as building them one by one).
+  //   groups and columns, in the same order, as building them one by one, which a team
+  //   of one does).
   bool add_element(const SoilElementGeom& g);
   void list(const SoilElementGeom& g);
   void build_spans(const parallel::Team& t);
@@ -290,8 +291,10 @@ class SoilContact final : public NodeReaction {
   // Whether g's frame can build a span (its ray faced the ground at the committed pose).
   static bool frames_span(const SoilElementGeom& g);
   // The span of a = (i, j) between a's and (i + 1, j)'s rays, from the frame of g's
-  // element (a or its successor b; frames_span(g)), into block blk.
-  void build_span(int a, const SoilElementGeom& g, SpanBlock& blk);
+  // element (a or its successor b; frames_span(g)), appended to groups and columns
+  // (blk: the scratch).
+  void build_span(int a, const SoilElementGeom& g, std::vector<Group>& groups,
+                  std::vector<Column>& columns, SpanBlock& blk);
   // The terms of span block b's groups (prepare) and the updates of its loaded columns
   // (commit, into updates_[b]).
   void prepare_block(long b) const;

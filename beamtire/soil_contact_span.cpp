@@ -36,19 +36,18 @@ bool SoilContact::frames_span(const SoilElementGeom& g) {
   return (g.has_ref ? g.ref_e_r_W : g.e_r_W).z() < -1e-3;
 }
 
-void SoilContact::build_span(int a, const SoilElementGeom& g, SpanBlock& blk) {
+void SoilContact::build_span(int a, const SoilElementGeom& g, std::vector<Group>& groups,
+                             std::vector<Column>& columns, SpanBlock& blk) {
   const auto e = static_cast<std::size_t>(g.element);
   const bool is_a = g.element == a;
   const Eigen::Vector3d& O = g.has_ref ? g.ref_origin_W : g.origin_W;
   const Eigen::Vector3d& er = g.has_ref ? g.ref_e_r_W : g.e_r_W;
   const Eigen::Vector3d& et0 = g.has_ref ? g.ref_e_theta_W : g.e_theta_W;
   const Eigen::Vector3d& el = g.has_ref ? g.ref_e_lat_W : g.e_lat_W;
-  std::vector<Group>& groups = blk.groups;
-  std::vector<Column>& columns = blk.columns;
   Eigen::Vector3d et = et0 - et0.dot(er) * er;
   et.normalize();
   const auto ka = static_cast<std::size_t>(a);
-  grp_begin_[ka] = static_cast<int>(groups.size());  // in the block until it joins
+  grp_begin_[ka] = static_cast<int>(groups.size());  // in a block: until it joins
   // The wedge from a's ray (angle 0) to its successor's (dtheta), in g's frame.
   const double lo = is_a ? 0.0 : -dtheta_, hi = is_a ? dtheta_ : 0.0;
   const double cl = std::cos(lo), sl = std::sin(lo), ch = std::cos(hi), sh = std::sin(hi);
@@ -142,6 +141,14 @@ void SoilContact::build_span(int a, const SoilElementGeom& g, SpanBlock& blk) {
 void SoilContact::build_spans(const parallel::Team& t) {
   const long n = static_cast<long>(queue_.size()), nb = queued_span_blocks();
   if (nb == 0) return;
+  if (t.size == 1) {
+    // One thread: the blocks one after another straight into the span arrays (what the
+    // blocks' placement below gives, without the copy).
+    for (const SpanTask& task : queue_)
+      build_span(task.a, *task.g, groups_, columns_, span_blocks_[0]);
+    queue_.clear();
+    return;
+  }
   for (long b = t.lo(nb); b < t.hi(nb); ++b) {
     SpanBlock& blk = span_blocks_[static_cast<std::size_t>(b)];
     blk.groups.clear();
@@ -149,7 +156,7 @@ void SoilContact::build_spans(const parallel::Team& t) {
     const long q1 = std::min(n, (b + 1) * kSpanBlock);
     for (long q = b * kSpanBlock; q < q1; ++q) {
       const SpanTask& task = queue_[static_cast<std::size_t>(q)];
-      build_span(task.a, *task.g, blk);
+      build_span(task.a, *task.g, blk.groups, blk.columns, blk);
     }
   }
   t.barrier();
