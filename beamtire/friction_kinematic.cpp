@@ -25,6 +25,39 @@ void KinematicLaw::solve_dir(TangentialSolve& s, int d) {
   ++solves_;
 }
 
+int KinematicLaw::cap_pass(const TangentialSolve& s, double dth, double dz) {
+  const int n = s.count();
+  const long blocks = (n + parallel::kSumChunk - 1) / parallel::kSumChunk;
+  const bool par = parallel::use_team(big_, blocks);
+  added_.assign(static_cast<std::size_t>(par ? parallel::team_threads() : 1), 0);
+  // Each element's test reads only its own forces: the threads' chunks of the contact
+  // set, the counts summed after the team.
+  parallel::team(par, parallel::Region::friction, [&](const parallel::Team& t) {
+    int added = 0;
+    const long k1 = t.chunk_hi(n, parallel::kSumChunk);
+    for (long k = t.chunk_lo(n, parallel::kSumChunk); k < k1; ++k) {
+      const auto kk = static_cast<std::size_t>(k);
+      if (!w_.stuck[kk]) continue;
+      const ContactElement& ce = s.element(static_cast<int>(k));
+      const double cap = ce.on_soil() ? ce.shear_limit_N : p_.mu * ce.normal_N;
+      if (std::hypot(w_.force[0][kk], w_.force[1][kk]) <= (1.0 + p_.cap_rel_tol) * cap) continue;
+      w_.stuck[kk] = 0;
+      w_.sliding[kk] = 1;
+      w_.dir[0][kk] = dth;
+      w_.dir[1][kk] = dz;
+      for (int d = 0; d < 2; ++d) {
+        w_.mode[d][kk] = TangentialMode::force;
+        w_.value[d][kk] = cap * w_.dir[d][kk];
+      }
+      ++added;
+    }
+    added_[static_cast<std::size_t>(t.id)] = added;
+  });
+  int added = 0;
+  for (int a : added_) added += a;
+  return added;
+}
+
 void KinematicLaw::apply(TangentialSolve& s) {
   const int n = s.count();
   n_sliding_ = 0;
@@ -62,23 +95,7 @@ void KinematicLaw::apply(TangentialSolve& s) {
     const double un = std::hypot(U_[0], U_[1]);
     const double dth = U_[0] / un, dz = U_[1] / un;
     for (;;) {
-      int added = 0;
-      for (int k = 0; k < n; ++k) {
-        const auto kk = static_cast<std::size_t>(k);
-        if (!w_.stuck[kk]) continue;
-        const ContactElement& ce = s.element(k);
-        const double cap = ce.on_soil() ? ce.shear_limit_N : p_.mu * ce.normal_N;
-        if (std::hypot(w_.force[0][kk], w_.force[1][kk]) <= (1.0 + p_.cap_rel_tol) * cap) continue;
-        w_.stuck[kk] = 0;
-        w_.sliding[kk] = 1;
-        w_.dir[0][kk] = dth;
-        w_.dir[1][kk] = dz;
-        for (int d = 0; d < 2; ++d) {
-          w_.mode[d][kk] = TangentialMode::force;
-          w_.value[d][kk] = cap * w_.dir[d][kk];
-        }
-        ++added;
-      }
+      const int added = cap_pass(s, dth, dz);
       if (added == 0) break;
       n_sliding_ += added;
       for (int d = 0; d < 2; ++d)
@@ -95,11 +112,11 @@ void KinematicLaw::apply(TangentialSolve& s) {
     if (active_[d] && n_sliding_ == 0 && std::abs(U_[d]) > 1e4 * s_tol_m_) {
       const double U = U_[d];
       const long blocks = (n + parallel::kSumChunk - 1) / parallel::kSumChunk;
-      parallel::for_each(n, parallel::use_team(big_, blocks), parallel::Region::friction,
-                         [&](long k) {
-                           const auto kk = static_cast<std::size_t>(k);
-                           w_.resp[d][kk] = w_.force[d][kk] / U;
-                         });
+      parallel::for_each_chunked(n, parallel::use_team(big_, blocks), parallel::Region::friction,
+                                 [&](long k) {
+                                   const auto kk = static_cast<std::size_t>(k);
+                                   w_.resp[d][kk] = w_.force[d][kk] / U;
+                                 });
     } else {
       estimate[d] = w_.resp[d].data();
       transmit[d] = w_.transmit[d].data();

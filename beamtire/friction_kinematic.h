@@ -46,6 +46,9 @@ class KinematicLaw final : public TangentialLaw {
 
  private:
   void solve_dir(TangentialSolve& s, int d);
+  // One pass of the Coulomb cap (|F| against the cap, per element): the stuck elements
+  // beyond it turn to sliding along (dth, dz); returns how many did.
+  int cap_pass(const TangentialSolve& s, double dth, double dz);
 
   FrictionParams p_;
   double r_ref_m_;
@@ -60,7 +63,8 @@ class KinematicLaw final : public TangentialLaw {
   int n_sliding_ = 0;
   int solves_ = 0;
   // Per contact element (capacity N).
-  TangentialScratch w_;  // per-element working arrays
+  TangentialScratch w_;     // per-element working arrays
+  std::vector<int> added_;  // cap_pass: elements turned to sliding, per thread
 };
 
 }  // namespace bt::beamtire

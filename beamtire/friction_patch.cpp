@@ -9,37 +9,41 @@
 
 namespace bt::beamtire {
 
+ContactSums contact_sums(const TangentialSolve& s, bool big) {
+  if (const ContactSums* given = s.contact_sums()) return *given;
+  const int n = s.count();
+  const long chunks = (n + parallel::kSumChunk - 1) / parallel::kSumChunk;
+  std::vector<ContactSums> part(static_cast<std::size_t>(chunks));
+  parallel::team(parallel::use_team(big, chunks), parallel::Region::friction,
+                 [&](const parallel::Team& t) {
+                   for (long q = t.lo(chunks); q < t.hi(chunks); ++q) {
+                     ContactSums& sq = part[static_cast<std::size_t>(q)];
+                     const long k1 = std::min<long>(n, (q + 1) * parallel::kSumChunk);
+                     for (long k = q * parallel::kSumChunk; k < k1; ++k) {
+                       const ContactElement& c = s.element(static_cast<int>(k));
+                       sq.n_W += c.normal_N * c.normal_W;
+                       sq.p_W += c.normal_N * c.p_W;
+                       sq.w_N += c.normal_N;
+                     }
+                   }
+                 });
+  ContactSums sum;
+  for (const ContactSums& sq : part) {
+    sum.n_W += sq.n_W;
+    sum.p_W += sq.p_W;
+    sum.w_N += sq.w_N;
+  }
+  return sum;
+}
+
 PatchFrame patch_frame(const TangentialSolve& s, bool big) {
   PatchFrame f;
   const int n = s.count();
   f.y_C = s.element(0).e_z_W;
-  struct Sums {
-    Eigen::Vector3d n = Eigen::Vector3d::Zero(), p = Eigen::Vector3d::Zero();
-    double w = 0.0;
-  };
-  const long chunks = (n + parallel::kSumChunk - 1) / parallel::kSumChunk;
-  std::vector<Sums> part(static_cast<std::size_t>(chunks));
-  parallel::team(parallel::use_team(big, chunks), parallel::Region::friction,
-                 [&](const parallel::Team& t) {
-                   for (long q = t.lo(chunks); q < t.hi(chunks); ++q) {
-                     Sums& sq = part[static_cast<std::size_t>(q)];
-                     const long k1 = std::min<long>(n, (q + 1) * parallel::kSumChunk);
-                     for (long k = q * parallel::kSumChunk; k < k1; ++k) {
-                       const ContactElement& c = s.element(static_cast<int>(k));
-                       sq.n += c.normal_N * c.normal_W;
-                       sq.p += c.normal_N * c.p_W;
-                       sq.w += c.normal_N;
-                     }
-                   }
-                 });
-  Eigen::Vector3d nsum = Eigen::Vector3d::Zero(), psum = Eigen::Vector3d::Zero();
-  double w = 0.0;
+  const ContactSums sum = contact_sums(s, big);
+  Eigen::Vector3d nsum = sum.n_W, psum = sum.p_W;
+  double w = sum.w_N;
   bool loaded = true;
-  for (const Sums& sq : part) {
-    nsum += sq.n;
-    psum += sq.p;
-    w += sq.w;
-  }
   if (!(w > 0.0) || nsum.norm() < 1e-300) {
     // Touching with no load (grazing): plain averages.
     nsum.setZero();
@@ -143,7 +147,8 @@ void UniformResponse::compute_fresh(const TangentialSolve& s, const std::uint8_t
   std::uint8_t* const flag = flag_.data();
   parallel::team(parallel::use_team(big_, blocks), parallel::Region::friction,
                  [&](const parallel::Team& t) {
-                   const int k0 = static_cast<int>(t.lo(n)), k1 = static_cast<int>(t.hi(n));
+                   const auto k0 = static_cast<int>(t.chunk_lo(n, parallel::kSumChunk));
+                   const auto k1 = static_cast<int>(t.chunk_hi(n, parallel::kSumChunk));
                    for (int k = k0; k < k1; ++k)
                      if (in_set[k]) flag[s.element(k).element] = 1;
                    t.barrier();

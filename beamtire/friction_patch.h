@@ -22,7 +22,10 @@ struct PatchFrame {
 // s.count() must be > 0. The weighted sums run in chunks of parallel::kSumChunk elements
 // (each in element order, then the chunks in order), over a team when `big` (the net
 // reaches BeamTyreParams::parallel_min_elements): the same bits for any thread count.
+// The sums come from s.contact_sums() when s has them.
 PatchFrame patch_frame(const TangentialSolve& s, bool big = false);
+// s.contact_sums(), else the sums computed as described there (over a team when `big`).
+ContactSums contact_sums(const TangentialSolve& s, bool big = false);
 // d(loaded_radius_m)/dq, q = (x, y, z, phi), for a Jacobian. On rigid ground the contact
 // points stay on the surface: (n_W, 0). On soil they move with the elements' u_r
 // (ContactElement::du_r_dq) and the weights with dN_dq; with the normal-weighted mean

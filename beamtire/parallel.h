@@ -37,6 +37,7 @@ enum class Region : int {
   soil_state,     // soil element states after the radial solve
   soil_commit,    // the soil columns' new states in commit
   soil_jacobian,  // the soil Jacobian: the patch system's rows, its solve, the sums
+  tangential,     // a tangential solve's per-element set-up, read-back and scaling
   count
 };
 
@@ -80,7 +81,13 @@ struct Team {
   // The contiguous share [lo, hi) of n items of this thread (static split).
   long lo(long n) const { return n * id / size; }
   long hi(long n) const { return n * (id + 1) / size; }
+  // The share of n items in whole chunks of `chunk` items: [chunk_lo, chunk_hi). The
+  // contact-set stages of the friction law and the tangential solve all split this way,
+  // so a thread works on the same elements in each of them.
+  long chunk_lo(long n, long chunk) const { return clamp(lo((n + chunk - 1) / chunk) * chunk, n); }
+  long chunk_hi(long n, long chunk) const { return clamp(hi((n + chunk - 1) / chunk) * chunk, n); }
   bool leader() const { return id == 0; }
+  static long clamp(long k, long n) { return k < n ? k : n; }
   void barrier() const {
     if (size > 1) {
 #pragma omp barrier
@@ -182,6 +189,16 @@ void for_each(long n, bool parallel, Region r, F&& f) {
   team(parallel, r, [&](const Team& t) {
     const long k1 = t.hi(n);
     for (long k = t.lo(n); k < k1; ++k) f(k);
+  });
+}
+
+// f(k) for k = 0 .. n-1 of a contact set, each thread taking its whole chunks of
+// kSumChunk elements (Team::chunk_lo / hi): the split of every contact-set stage.
+template <class F>
+void for_each_chunked(long n, bool parallel, Region r, F&& f) {
+  team(parallel, r, [&](const Team& t) {
+    const long k1 = t.chunk_hi(n, kSumChunk);
+    for (long k = t.chunk_lo(n, kSumChunk); k < k1; ++k) f(k);
   });
 }
 

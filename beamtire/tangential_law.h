@@ -68,12 +68,23 @@ struct ContactElement {
   bool on_soil() const { return shear_limit_N >= 0.0; }
 };
 
+// The normal-force weighted sums over the contact set: sum N_k normal_W, sum N_k p_W and
+// sum N_k, each summed in chunks of parallel::kSumChunk elements (in element order) and
+// the chunks in order from zero (the numbers patch_frame computes).
+struct ContactSums {
+  Eigen::Vector3d n_W = Eigen::Vector3d::Zero(), p_W = Eigen::Vector3d::Zero();
+  double w_N = 0.0;
+};
+
 // Everything the law can see and do during one evaluation.
 class TangentialSolve {
  public:
   virtual ~TangentialSolve() = default;
   virtual int count() const = 0;
   virtual const ContactElement& element(int k) const = 0;
+  // The contact set's ContactSums when the solve summed them while describing the set
+  // (the beam tyre does, in the same pass), else null: patch_frame sums them itself.
+  virtual const ContactSums* contact_sums() const { return nullptr; }
   // Hub state of this evaluation.
   virtual const Eigen::Vector3d& hub_p_W() const = 0;
   virtual const Eigen::Vector3d& hub_v_W() const = 0;

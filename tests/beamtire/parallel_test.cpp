@@ -139,14 +139,15 @@ const char* name(Case c) {
 constexpr int kNc = 2880, kNl = 24;
 
 using parallel::Region;
-constexpr Region kStages[] = {Region::rays, Region::frames, Region::friction, Region::wrench,
-                              Region::jacobian};
+constexpr Region kStages[] = {Region::rays,   Region::frames,   Region::friction,
+                              Region::wrench, Region::jacobian, Region::tangential};
 const char* stage_name(Region r) {
-  return r == Region::rays       ? "rays"
-         : r == Region::frames   ? "frames"
-         : r == Region::friction ? "friction"
-         : r == Region::wrench   ? "wrench"
-                                 : "jacobian";
+  return r == Region::rays         ? "rays"
+         : r == Region::frames     ? "frames"
+         : r == Region::friction   ? "friction"
+         : r == Region::wrench     ? "wrench"
+         : r == Region::tangential ? "tangential"
+                                   : "jacobian";
 }
 
 struct Regions {
@@ -181,7 +182,7 @@ void expect_bit_identical(const BeamTyreParams& p, Case c, bool expect_net_regio
     const Trace many = run(c, p, threads);
     const Regions r1 = regions_now();
     for (Region r : kStages) {
-      if (r == Region::friction && c == Case::drop) continue;
+      if ((r == Region::friction || r == Region::tangential) && c == Case::drop) continue;
       EXPECT_GE(r1[r] - r0[r], kParallelEvaluations)
           << "the parallel " << stage_name(r) << " stage did not run";
     }
@@ -204,6 +205,62 @@ TEST(BeamTyreParallel, OneTwoAndFourThreadsAreBitIdenticalAndEveryStageRunsInPar
   // Every free run in parallel: the radial and tangential solves too.
   const BeamTyreParams all = tyre_at(kNc, kNl, 0);
   for (Case c : {Case::drop, Case::pull, Case::obstacle}) expect_bit_identical(all, c, true);
+  omp_set_num_threads(1);
+}
+
+// The tangential stages on a 69k-element pull with the Coulomb-capped kinematic law, on two
+// threads: every tangential solve hands its per-element set-up and read-back to the team
+// (two stages), a solve answered by scaling the last one does its scaling and read-back
+// in one stage; the law's description of the contact set is one friction stage (the
+// patch frame's sums come with it), and each pass of the Coulomb cap over the contact set
+// is one more. A stage that stays serial, or a merged one split again, fails the counts.
+TEST(BeamTyreParallel, TangentialSolveAndCoulombCapStagesRunOnTheTeam) {
+  const BeamTyreParams p = tyre_at(kNc, kNl, BeamTyreParams{}.parallel_min_elements);
+  omp_set_num_threads(2);
+  for (bool cap : {false, true}) {
+    SCOPED_TRACE(cap ? "coulomb" : "kinematic");
+    BeamTyre tyre(p);
+    FrictionParams fp;
+    fp.radius = RollingRadius::fixed;
+    fp.rolling_radius_m = p.r_ref_m - 0.010;
+    KinematicLaw law(fp, p, cap);
+    tyre.set_tangential_law(&law);
+    const contact::PlaneGround level(Eigen::Vector3d::UnitZ(), 0.0);
+    RimPose pose;
+    pose.p_W = Eigen::Vector3d(0.0, 0.0, p.r_ref_m - 0.010);
+    pose.v_W = Eigen::Vector3d(1.0, 0.0, 0.0);
+    const double dt = 1e-3;
+    int sliding_steps = 0, scaled = 0;
+    for (int step = 0; step < 6; ++step) {
+      pose.p_W.x() += pose.v_W.x() * dt;
+      // 10 % brake slip (the patch's edges slide under the cap), then a trial spin
+      // nearby: the same contact set, a slightly different slip.
+      for (double omega : {0.9, 0.9001}) {
+        pose.omega_radps = omega / (p.r_ref_m - 0.010);
+        const Regions r0 = regions_now();
+        const BeamResult r = tyre.evaluate(pose, level, dt);
+        const Regions r1 = regions_now();
+        ASSERT_GT(r.patch.n_contact, 2 * parallel::kSumChunk);
+        const long solves = r.tangential_solves, reused = r.tangential_reused;
+        ASSERT_GE(solves, 1);
+        EXPECT_EQ(r1[Region::tangential] - r0[Region::tangential], 2 * solves - reused)
+            << "step " << step;
+        // One direction is solved (no slip angle): with the cap, the law's cap passes
+        // are its solves.
+        EXPECT_GE(r1[Region::friction] - r0[Region::friction], 1 + (cap ? law.solves() : 0))
+            << "step " << step;
+        if (law.sliding_count() > 0) ++sliding_steps;
+        scaled += static_cast<int>(reused);
+      }
+      pose.phi_rad += pose.omega_radps * dt;
+      tyre.commit(pose, level, dt);
+    }
+    if (cap) {
+      EXPECT_GE(sliding_steps, 1) << "no element slid: the cap passes were not exercised";
+    } else {
+      EXPECT_GE(scaled, 1) << "no solve was scaled: the merged scaling stage did not run";
+    }
+  }
   omp_set_num_threads(1);
 }
 
