@@ -64,6 +64,7 @@ void KinematicLaw::apply(TangentialSolve& s) {
   solves_ = 0;
   U_[0] = U_[1] = 0.0;
   active_[0] = active_[1] = false;
+  exact_[0] = exact_[1] = false;
   if (n == 0) {
     slip_ = WheelSlip{};
     return;
@@ -103,21 +104,14 @@ void KinematicLaw::apply(TangentialSolve& s) {
     }
   }
 
-  // dF_k/dU per direction: exact (F/U, the net is linear) while every element sticks and
-  // U is well above the solver tolerance (F/U amplifies its error), otherwise the
-  // uniform-response estimate on the stuck set.
+  // dF_k/dU per direction: exact (F/U, the net is linear, taken in add_jacobian from the
+  // forces) while every element sticks and U is well above the solver tolerance (F/U
+  // amplifies its error), otherwise the uniform-response estimate on the stuck set.
   double* estimate[2] = {nullptr, nullptr};
   double* transmit[2] = {nullptr, nullptr};
   for (int d = 0; d < 2; ++d) {
-    if (active_[d] && n_sliding_ == 0 && std::abs(U_[d]) > 1e4 * s_tol_m_) {
-      const double U = U_[d];
-      const long blocks = (n + parallel::kSumChunk - 1) / parallel::kSumChunk;
-      parallel::for_each_chunked(n, parallel::use_team(big_, blocks), parallel::Region::friction,
-                                 [&](long k) {
-                                   const auto kk = static_cast<std::size_t>(k);
-                                   w_.resp[d][kk] = w_.force[d][kk] / U;
-                                 });
-    } else {
+    exact_[d] = active_[d] && n_sliding_ == 0 && std::abs(U_[d]) > 1e4 * s_tol_m_;
+    if (!exact_[d]) {
       estimate[d] = w_.resp[d].data();
       transmit[d] = w_.transmit[d].data();
     }
@@ -136,9 +130,11 @@ void KinematicLaw::add_jacobian(const TangentialSolve& s, Eigen::Matrix4d& dQ_dq
   for (int k = 0; k < n; ++k) {
     const ContactElement& c = s.element(k);
     const auto kk = static_cast<std::size_t>(k);
-    G[0] += w_.resp[0][kk] * c.e_theta_W;
-    G[1] += w_.resp[1][kk] * c.e_z_W;
-    GT += w_.resp[0][kk] * lever_m(s, c);
+    const double r0 = exact_[0] ? w_.force[0][kk] / U_[0] : w_.resp[0][kk];
+    const double r1 = exact_[1] ? w_.force[1][kk] / U_[1] : w_.resp[1][kk];
+    G[0] += r0 * c.e_theta_W;
+    G[1] += r1 * c.e_z_W;
+    GT += r0 * lever_m(s, c);
   }
   const double scale = -r_ref_m_ * p_.kappa_c * p_.mu;
   const Eigen::Vector3d dU0_dv = scale * slip_.dkappa_dv;

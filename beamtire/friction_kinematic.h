@@ -60,6 +60,7 @@ class KinematicLaw final : public TangentialLaw {
   WheelSlip slip_;
   double U_[2] = {0.0, 0.0};
   bool active_[2] = {false, false};  // direction solved (U != 0)
+  bool exact_[2] = {false, false};   // dF_k/dU is F_k / U (else w_.resp, estimated)
   int n_sliding_ = 0;
   int solves_ = 0;
   // Per contact element (capacity N).
