@@ -252,15 +252,18 @@ void BeamTyre::contact_frames() {
   const Eigen::Vector3d x_C = last_.pose.R_WC.col(0), z_C = last_.pose.R_WC.col(2);
   const int nl = p_.n_lat;
   const long blocks = (n + parallel::kSumChunk - 1) / parallel::kSumChunk;
-  parallel::for_each(n, parallel::use_team(big(), blocks), parallel::Region::frames, [&](long k) {
-    const auto kk = static_cast<std::size_t>(k);
-    const int e = last_.contact_list[kk];
-    const auto ee = static_cast<std::size_t>(e);
-    Eigen::Vector3d& er = cf_.e_r[kk];
-    column_axes(static_cast<std::size_t>(e / nl), x_C, z_C, er, cf_.e_theta[kk]);
-    const Eigen::Vector3d& nrm = cand_.normal_W[static_cast<std::size_t>(cand_.of[ee])];
-    cf_.normal_N[kk] = normal_reaction(el_.f[2][ee], nrm.dot(er));
-  });
+  // Whole chunks per thread: the split of the law's and the wrench's stages, which read
+  // these frames.
+  parallel::for_each_chunked(
+      n, parallel::use_team(big(), blocks), parallel::Region::frames, [&](long k) {
+        const auto kk = static_cast<std::size_t>(k);
+        const int e = last_.contact_list[kk];
+        const auto ee = static_cast<std::size_t>(e);
+        Eigen::Vector3d& er = cf_.e_r[kk];
+        column_axes(static_cast<std::size_t>(e / nl), x_C, z_C, er, cf_.e_theta[kk]);
+        const Eigen::Vector3d& nrm = cand_.normal_W[static_cast<std::size_t>(cand_.of[ee])];
+        cf_.normal_N[kk] = normal_reaction(el_.f[2][ee], nrm.dot(er));
+      });
 }
 
 void BeamTyre::sum_wrench_chunk(const RimPose& pose, const Eigen::Vector3d& y_C, long ch) {
