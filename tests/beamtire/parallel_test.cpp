@@ -212,8 +212,9 @@ TEST(BeamTyreParallel, OneTwoAndFourThreadsAreBitIdenticalAndEveryStageRunsInPar
 // threads: every tangential solve hands its per-element set-up and read-back to the team
 // (two stages), a solve answered by scaling the last one does its scaling and read-back
 // in one stage; the law's description of the contact set is one friction stage (the
-// patch frame's sums come with it), and each pass of the Coulomb cap over the contact set
-// is one more. A stage that stays serial, or a merged one split again, fails the counts.
+// patch frame's sums come with it), each pass of the Coulomb cap over the contact set one
+// more, the uniform-response estimate at most one. A stage that stays serial, or a merged
+// one split again, fails the counts.
 TEST(BeamTyreParallel, TangentialSolveAndCoulombCapStagesRunOnTheTeam) {
   const BeamTyreParams p = tyre_at(kNc, kNl, BeamTyreParams{}.parallel_min_elements);
   omp_set_num_threads(2);
@@ -246,9 +247,12 @@ TEST(BeamTyreParallel, TangentialSolveAndCoulombCapStagesRunOnTheTeam) {
         EXPECT_EQ(r1[Region::tangential] - r0[Region::tangential], 2 * solves - reused)
             << "step " << step;
         // One direction is solved (no slip angle): with the cap, the law's cap passes
-        // are its solves.
-        EXPECT_GE(r1[Region::friction] - r0[Region::friction], 1 + (cap ? law.solves() : 0))
-            << "step " << step;
+        // are its solves. Besides them, the description (the patch sums with it) and at
+        // most one uniform-response estimate: no stage of its own for the sums or dF/dU.
+        const long friction = r1[Region::friction] - r0[Region::friction];
+        const long passes = cap ? law.solves() : 0;
+        EXPECT_GE(friction, 1 + passes) << "step " << step;
+        EXPECT_LE(friction, 2 + passes) << "step " << step;
         if (law.sliding_count() > 0) ++sliding_steps;
         scaled += static_cast<int>(reused);
       }
