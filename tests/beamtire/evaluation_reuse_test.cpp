@@ -17,6 +17,7 @@
 #include "beamtire/beam_tyre.h"
 #include "beamtire/friction_kinematic.h"
 #include "beamtire/friction_patch.h"
+#include "tests/beamtire/patch_solve_fixture.h"
 
 namespace bt::beamtire {
 namespace {
@@ -157,37 +158,6 @@ TEST(EvaluationReuse, KinematicLawPullSameWithAndWithoutKeptWindows) {
   EXPECT_GT(kept, radial_max);
 }
 
-// A contact set of full columns c0 .. c1 for the friction law's helpers.
-class Columns final : public TangentialSolve {
- public:
-  Columns(int nl, int c0, int c1) {
-    for (int i = c0; i <= c1; ++i)
-      for (int j = 0; j < nl; ++j) {
-        ContactElement c;
-        c.element = i * nl + j;
-        c.i = i;
-        c.j = j;
-        c.p_W = c.e_r_W = c.e_theta_W = c.e_z_W = c.normal_W = c.v_W = Eigen::Vector3d::Zero();
-        el_.push_back(c);
-      }
-  }
-  int count() const override { return static_cast<int>(el_.size()); }
-  const ContactElement& element(int k) const override { return el_[static_cast<std::size_t>(k)]; }
-  const Eigen::Vector3d& hub_p_W() const override { return zero_; }
-  const Eigen::Vector3d& hub_v_W() const override { return zero_; }
-  double omega_radps() const override { return 0.0; }
-  double dt_s() const override { return 0.0; }
-  double r_ref_m() const override { return 0.3; }
-  double committed_u(Dir, int) const override { return 0.0; }
-  void solve(Dir, const TangentialMode*, const double*, double*, double*) override {}
-  double force_N(Dir, int) const override { return 0.0; }
-  double u_m(Dir, int) const override { return 0.0; }
-
- private:
-  std::vector<ContactElement> el_;
-  Eigen::Vector3d zero_ = Eigen::Vector3d::Zero();
-};
-
 // Outputs [dir][rho, transmit] of compute_both on a fresh object and on `kept`; `both`:
 // both directions asked for, else theta only.
 struct Response {
@@ -216,7 +186,7 @@ void expect_fresh(UniformResponse& kept, const BeamTyreParams& p, const Tangenti
 
 TEST(EvaluationReuse, UniformResponseCopiedOnlyForTheLastSetAndOutputs) {
   const BeamTyreParams p = thesis_pull_tyre(true);
-  const Columns s(p.n_lat, 80, 109), shifted(p.n_lat, 81, 110);
+  const PatchSolve s(p.n_lat, 80, 109, 0.29), shifted(p.n_lat, 81, 110, 0.29);
   std::vector<std::uint8_t> in(static_cast<std::size_t>(s.count()));
   for (std::size_t k = 0; k < in.size(); ++k) in[k] = k % 7 != 3;
   UniformResponse kept(p);
