@@ -85,6 +85,9 @@ TreadNet::TreadNet(int n_circ, int n_lat, LateralModes::Method lateral)
   tri_c_.resize(static_cast<std::size_t>(n_circ));
   tri_d_.resize(static_cast<std::size_t>(n_circ));
   tri_r_.resize(static_cast<std::size_t>(n_circ));
+  relaxed_at_.assign(static_cast<std::size_t>(n_circ), 0);
+  changed_at_.assign(static_cast<std::size_t>(n_circ), 0);
+  settled_.assign(static_cast<std::size_t>(n_circ), 0);
 }
 
 bool TreadNet::column_free(int i, const NodeSpec& spec) const {
@@ -205,29 +208,41 @@ double TreadNet::apply_row(const DirectionStiffness& s, const double* u, const d
 double TreadNet::relax_column(const DirectionStiffness& s, int i, const double* up,
                               const double* un, const NodeSpec& spec, double* u_all, double omega,
                               bool& changed, ColumnScratch& sc) const {
-  const int base = i * nl_;
+  // The thesis net's three layers with the loops' bounds known (the same operations).
+  if (nl_ == 3) return relax_column_n<3>(s, i, up, un, spec, u_all, omega, changed, sc);
+  return relax_column_n<0>(s, i, up, un, spec, u_all, omega, changed, sc);
+}
+
+template <int NL>
+double TreadNet::relax_column_n(const DirectionStiffness& s, int i, const double* up,
+                                const double* un, const NodeSpec& spec, double* u_all,
+                                double omega, bool& changed, ColumnScratch& sc) const {
+  const int nl = NL > 0 ? NL : nl_;
+  const int base = i * nl;
   double* u = u_all + base;
   const NodeType* type = spec.type + base;
   const double* value = spec.value + base;
   bool constrained = false;
-  for (int j = 0; j < nl_; ++j) {
+  for (int j = 0; j < nl; ++j) {
     const double circ = (up ? up[j] : 0.0) + (un ? un[j] : 0.0);
     sc.b[j] = (spec.rhs ? spec.rhs[base + j] : 0.0) + s.k_c * circ;
-    const int deg = (j > 0) + (j < nl_ - 1);
+    const int deg = (j > 0) + (j < nl - 1);
     sc.diag[j] = s.k_0 + 2.0 * s.k_c + s.k_l * deg;
     constrained |= type[j] != NodeType::free;
   }
   const double kl = s.k_l;
-  for (int j = 0; j < nl_; ++j) {
+  sc.settled = false;  // until a relaxation proves its result a fixed point
+  sc.differs = true;
+  for (int j = 0; j < nl; ++j) {
     if (type[j] == NodeType::soil) return relax_soil_column(s, i, spec, u_all, sc);
   }
   // Thomas algorithm on the column; rows with sc.fixed[j] set read x_j = value_j.
   auto solve_line = [&](bool any_fixed) {
     double cprev = 0.0, dprev = 0.0;
-    for (int j = 0; j < nl_; ++j) {
+    for (int j = 0; j < nl; ++j) {
       const bool fx = any_fixed && sc.fixed[j];
       const double a = (fx || j == 0) ? 0.0 : -kl;
-      const double c = (fx || j == nl_ - 1) ? 0.0 : -kl;
+      const double c = (fx || j == nl - 1) ? 0.0 : -kl;
       const double d = fx ? 1.0 : sc.diag[j];
       const double r = fx ? value[j] : sc.b[j];
       const double m = d - a * cprev;
@@ -236,22 +251,26 @@ double TreadNet::relax_column(const DirectionStiffness& s, int i, const double* 
       sc.cp[j] = cprev;
       sc.dp[j] = dprev;
     }
-    sc.x[nl_ - 1] = sc.dp[nl_ - 1];
-    for (int j = nl_ - 2; j >= 0; --j) sc.x[j] = sc.dp[j] - sc.cp[j] * sc.x[j + 1];
+    sc.x[nl - 1] = sc.dp[nl - 1];
+    for (int j = nl - 2; j >= 0; --j) sc.x[j] = sc.dp[j] - sc.cp[j] * sc.x[j + 1];
   };
 
   double change = 0.0;
+  bool differs = false;  // any element's new bits differ from the old (NaN counts)
   if (!constrained) {
+    // Over-relaxed: the result depends on the column's own u, so it never settles.
     solve_line(false);
-    for (int j = 0; j < nl_; ++j) {
+    for (int j = 0; j < nl; ++j) {
       const double nu = u[j] + omega * (sc.x[j] - u[j]);
       change = std::max(change, std::abs(nu - u[j]));
+      differs |= !(nu == u[j]);
       u[j] = nu;
     }
+    sc.differs = differs;
     return change;
   }
   bool has_obstacle = false, all_held = true;
-  for (int j = 0; j < nl_; ++j) {
+  for (int j = 0; j < nl; ++j) {
     sc.fixed[j] =
         type[j] == NodeType::fixed || (type[j] == NodeType::obstacle && spec.active[base + j]);
     has_obstacle |= type[j] == NodeType::obstacle;
@@ -261,33 +280,37 @@ double TreadNet::relax_column(const DirectionStiffness& s, int i, const double* 
     // Every node held (the inside of a contact patch): only check that the ground
     // pushes everywhere; release nodes it would pull and fall through to the line solve.
     bool release = false;
-    for (int j = 0; j < nl_; ++j) {
+    for (int j = 0; j < nl; ++j) {
       if (type[j] != NodeType::obstacle) continue;
       double lat = 0.0;
       if (j > 0) lat += value[j - 1];
-      if (j < nl_ - 1) lat += value[j + 1];
+      if (j < nl - 1) lat += value[j + 1];
       if (sc.diag[j] * value[j] - kl * lat - sc.b[j] > 0.0) release = true;
     }
     if (!release) {
-      for (int j = 0; j < nl_; ++j) {
+      for (int j = 0; j < nl; ++j) {
         change = std::max(change, std::abs(value[j] - u[j]));
+        differs |= !(value[j] == u[j]);
         u[j] = value[j];
       }
+      sc.settled = true;  // the same neighbours pass the same check
+      sc.differs = differs;
       return change;
     }
   }
   // Primal-dual active set on the column's obstacle nodes (converges in a few passes
   // for this tridiagonal M-matrix; capped for safety, the outer sweeps finish the job).
-  const int max_pass = has_obstacle ? 2 * nl_ + 4 : 1;
+  const int max_pass = has_obstacle ? 2 * nl + 4 : 1;
+  bool settled = false;  // the last line solve's set passed its own check
   for (int pass = 0; pass < max_pass; ++pass) {
     solve_line(true);
     bool moved = false;
-    for (int j = 0; j < nl_; ++j) {
+    for (int j = 0; j < nl; ++j) {
       if (type[j] != NodeType::obstacle) continue;
       if (sc.fixed[j]) {
         double lat = 0.0;
         if (j > 0) lat += sc.x[j - 1];
-        if (j < nl_ - 1) lat += sc.x[j + 1];
+        if (j < nl - 1) lat += sc.x[j + 1];
         const double reaction = sc.diag[j] * sc.x[j] - kl * lat - sc.b[j];
         if (reaction > 0.0) {  // the ground would pull: release
           sc.fixed[j] = 0;
@@ -298,16 +321,24 @@ double TreadNet::relax_column(const DirectionStiffness& s, int i, const double* 
         moved = true;
       }
     }
-    if (!moved) break;
+    if (!moved) {
+      settled = true;
+      break;
+    }
   }
-  for (int j = 0; j < nl_; ++j) {
+  for (int j = 0; j < nl; ++j) {
     change = std::max(change, std::abs(sc.x[j] - u[j]));
+    differs |= !(sc.x[j] == u[j]);
     u[j] = sc.x[j];
     if (type[j] == NodeType::obstacle && spec.active[base + j] != sc.fixed[j]) {
       spec.active[base + j] = sc.fixed[j];
       changed = true;
     }
   }
+  // Settled: a relaxation from this active set and the same neighbours solves the same
+  // line (an all-held set takes the all-held check, which repeats the last pass's test).
+  sc.settled = settled;
+  sc.differs = differs;
   return change;
 }
 
@@ -395,22 +426,38 @@ double TreadNet::relax_soil_column(const DirectionStiffness& s, int i, const Nod
 
 double TreadNet::sweep_lexicographic(const DirectionStiffness& s, const ColumnWindow& w,
                                      const NodeSpec& spec, double* u, double omega, bool forward,
-                                     bool& changed) {
+                                     bool skip, bool& changed) {
   const bool ring = w.full_ring();
+  // Each step one tick; a clean step (set_skip_clean) is skipped.
   auto column = [&](int k, int m, bool& moved) {
     const int len = w.length(k);
     const int i = w.wrap(w.start(k) + m);
-    const double* up = (m > 0 || ring) ? u + w.wrap(i - 1) * nl_ : nullptr;
-    const double* un = (m < len - 1 || ring) ? u + w.wrap(i + 1) * nl_ : nullptr;
-    return relax_column(s, i, up, un, spec, u, omega, moved, col_);
+    const int ip = (m > 0 || ring) ? w.wrap(i - 1) : -1;
+    const int in = (m < len - 1 || ring) ? w.wrap(i + 1) : -1;
+    if (skip && clean_column(ip, i, in)) {
+      ++col_.skipped;
+      return 0.0;
+    }
+    const double change = relax_column(s, i, ip < 0 ? nullptr : u + ip * nl_,
+                                       in < 0 ? nullptr : u + in * nl_, spec, u, omega, moved, col_);
+    stamp_column(i, col_, ++tick_);
+    return change;
   };
   // Columns m0 .. m1 (inclusive) of interval k form a free run.
   auto run = [&](int k, int m0, int m1, bool& moved) {
     const int len = w.length(k);
     const int i0 = w.wrap(w.start(k) + m0), i1 = w.wrap(w.start(k) + m1);
-    const double* left = (m0 > 0 || ring) ? u + w.wrap(i0 - 1) * nl_ : nullptr;
-    const double* right = (m1 < len - 1 || ring) ? u + w.wrap(i1 + 1) * nl_ : nullptr;
-    return solve_free_run(s, i0, m1 - m0 + 1, left, right, spec, u, moved);
+    const int il = (m0 > 0 || ring) ? w.wrap(i0 - 1) : -1;
+    const int ir = (m1 < len - 1 || ring) ? w.wrap(i1 + 1) : -1;
+    if (skip && clean_run(il, i0, ir)) {
+      ++col_.skipped;
+      return 0.0;
+    }
+    const double change =
+        solve_free_run(s, i0, m1 - m0 + 1, il < 0 ? nullptr : u + il * nl_,
+                       ir < 0 ? nullptr : u + ir * nl_, spec, u, moved);
+    stamp_run(i0, m1 - m0 + 1, ++tick_);
+    return change;
   };
   double change = 0.0;
   for (int kk = 0; kk < w.intervals(); ++kk) {
@@ -515,17 +562,29 @@ SolveStats TreadNet::solve(const DirectionStiffness& s, const ColumnWindow& w, c
   // Soil nodes too: the parity colouring keeps circumferential neighbours apart, which
   // is what the soil's reactions need (TreadNet::colours_share).
   const bool coloured = size() >= kColouredMinElements;
+  col_.skipped = 0;
+  for (ColumnScratch& sc : team_col_) sc.skipped = 0;
+  plans_ = 0;
   // Large coloured nets: the whole solve in one team stage (not one per sweep).
   if (coloured && parallel::use_team(size() >= parallel_min_elements_, w.columns() / kColumnBlock))
     return solve_in_team(s, w, spec, u, f, tol_m, max_sweeps, omega);
   // Held nodes take their values first, so that the free runs of the first sweep see
   // the right bounding columns.
   w.for_each_column([&](int i) { set_held(i, spec, u); });
+  bool changed = true;  // the first sweep relaxes every column
   for (int sweep = 1; sweep <= max_sweeps; ++sweep) {
-    bool changed = false;
+    const bool skip = skip_clean_ && !changed;
+    const bool changed_before = changed;
+    changed = false;
     const bool forward = sweep_forward(sweep, coloured, spec);
-    const double change = coloured ? sweep_coloured(s, w, spec, u, omega, forward, changed)
-                                   : sweep_lexicographic(s, w, spec, u, omega, forward, changed);
+    double change = 0.0;
+    if (coloured) {
+      const Sweep sw{forward, skip, changed_before, tick_ + 1};
+      tick_ += 4;
+      change = sweep_coloured(s, w, spec, u, omega, sw, changed);
+    } else {
+      change = sweep_lexicographic(s, w, spec, u, omega, forward, skip, changed);
+    }
     st.sweeps = sweep;
     st.last_change_m = change;
     if (!std::isfinite(change)) break;
@@ -534,6 +593,9 @@ SolveStats TreadNet::solve(const DirectionStiffness& s, const ColumnWindow& w, c
       break;
     }
   }
+  st.skipped = col_.skipped;
+  for (const ColumnScratch& sc : team_col_) st.skipped += sc.skipped;
+  st.plans = plans_;
   reactions(s, w, spec, u, f);
   return st;
 }

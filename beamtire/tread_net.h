@@ -118,6 +118,8 @@ struct SolveStats {
   int sweeps = 0;
   bool converged = false;
   double last_change_m = 0.0;  // largest |Δu| of the last sweep
+  long skipped = 0;            // column relaxations and free runs skipped as clean
+  long plans = 0;              // coloured sweep plans built
 };
 
 class TreadNet {
@@ -156,6 +158,13 @@ class TreadNet {
   // with them, and neighbours never share a colour (column_colour).
   static constexpr long kColouredMinElements = 16384;
   long parallel_min_elements() const { return parallel_min_elements_; }
+  // A sweep that follows one which moved no active set skips every column and free run
+  // whose inputs have not changed since its last relaxation: a settled relaxation (an exact
+  // line solve whose active set passed its own check; not soil, not over-relaxed) of the
+  // same neighbours gives the same bits, so the skipped step would change nothing (change
+  // 0, no active-set move) and the solution, sweep count and convergence test are those
+  // of the full sweeps. On by default; tests switch it off to compare.
+  void set_skip_clean(bool on) { skip_clean_ = on; }
 
  private:
   // Column k (of L, ring index i) of a free run's right-hand side in the lateral modes.
@@ -185,6 +194,9 @@ class TreadNet {
   struct ColumnScratch {
     std::vector<double> b, diag, cp, dp, x, g, dg, res, xt, trial;
     std::vector<std::uint8_t> fixed;
+    bool settled = false;  // the last relaxation is a fixed point of its inputs
+    bool differs = true;   // the last relaxation changed some bits of the column
+    long skipped = 0;      // clean columns skipped by the thread using this scratch
     void resize(std::size_t n) {
       for (auto* v : {&b, &diag, &cp, &dp, &x, &g, &dg, &res, &xt, &trial}) v->resize(n);
       fixed.resize(n);
@@ -195,6 +207,11 @@ class TreadNet {
   double relax_column(const DirectionStiffness& s, int i, const double* up, const double* un,
                       const NodeSpec& spec, double* u, double omega, bool& changed,
                       ColumnScratch& sc) const;
+  // relax_column for NL layers (0: n_lat at run time).
+  template <int NL>
+  double relax_column_n(const DirectionStiffness& s, int i, const double* up, const double* un,
+                        const NodeSpec& spec, double* u, double omega, bool& changed,
+                        ColumnScratch& sc) const;
   // Exact solve of the free columns wrap(i0) .. wrap(i0 + L - 1) with the given
   // bounding columns (null = 0). Returns the largest |Δu|.
   double solve_free_run(const DirectionStiffness& s, int i0, int L, const double* left,
@@ -254,31 +271,84 @@ class TreadNet {
   static parallel::Region solve_region(const NodeSpec& spec) {
     return spec.reaction ? parallel::Region::soil_solve : parallel::Region::net_solve;
   }
-  // One sweep in window order (forward or backward); returns the largest |Δu|.
+  // One sweep's order and clean-step state (set_skip_clean): whether clean steps may be
+  // skipped, and the tick of its first phase. A coloured sweep has four phases (three
+  // colours and the runs), each one tick: the steps of a phase are independent, so the
+  // stamps do not depend on which thread took which step.
+  struct Sweep {
+    bool forward = true;
+    bool skip = false;
+    bool replan = true;  // the last sweep moved an active set (or there was none)
+    std::uint64_t tick0 = 0;
+    std::uint64_t colour_tick(int c) const { return tick0 + (forward ? c : 1 + (2 - c)); }
+    std::uint64_t run_tick() const { return tick0 + (forward ? 3 : 0); }
+  };
+  // One sweep in window order (forward or backward; ticks from tick_); returns the largest |Δu|.
   double sweep_lexicographic(const DirectionStiffness& s, const ColumnWindow& w,
-                             const NodeSpec& spec, double* u, double omega, bool forward,
+                             const NodeSpec& spec, double* u, double omega, bool forward, bool skip,
                              bool& changed);
   // One coloured sweep (tread_net_coloured.cpp); returns the largest |Δu|.
   double sweep_coloured(const DirectionStiffness& s, const ColumnWindow& w, const NodeSpec& spec,
-                        double* u, double omega, bool forward, bool& changed);
+                        double* u, double omega, const Sweep& sw, bool& changed);
   // The held columns of the three colours, each colour's at once (backward: the colours
   // in reverse); returns the largest |Δu|.
   double relax_colours(const DirectionStiffness& s, const ColumnWindow& w, const NodeSpec& spec,
-                       double* u, double omega, bool forward, bool& changed);
+                       double* u, double omega, const Sweep& sw, bool& changed);
   // This thread's share of the three colours (a barrier after each); returns its largest |Δu|.
+  // Counts skipped columns in sc.skipped.
   double colours_share(const parallel::Team& t, const DirectionStiffness& s, const ColumnWindow& w,
-                       const NodeSpec& spec, double* u, double omega, bool forward,
+                       const NodeSpec& spec, double* u, double omega, const Sweep& sw,
                        ColumnScratch& sc, bool& moved);
   // This thread's share of the coloured sweep's free runs, in sweep order: runs of at least
   // parallel_min_elements by the whole team; the smaller ones dealt out to the threads in turn,
   // each on the strip and Thomas scratch at its window position (the runs are independent: each
   // reads only the held columns that bound it). Barrier at the end.
   double runs_share(const parallel::Team& t, const DirectionStiffness& s, const ColumnWindow& w,
-                    const NodeSpec& spec, double* u, bool forward, double* vcol, bool& moved);
+                    const NodeSpec& spec, double* u, const Sweep& sw, double* vcol, bool& moved,
+                    long& skipped);
   // colour_ and runs_ of one coloured sweep from the node conditions at its start.
   void plan_coloured(const ColumnWindow& w, const NodeSpec& spec);
   // Scratch for a team of `threads` (column scratch, Thomas factors, per-thread results).
   void reserve_team(int threads);
+
+  // The clean-step bookkeeping (set_skip_clean): per column the tick of its last
+  // relaxation, of its last change and whether that relaxation settled. Ticks grow over
+  // the net's life (one per step of a lexicographic sweep, one per phase of a coloured one),
+  // so stamps of earlier solves are older than any of this solve's.
+  bool skip_clean_ = true;
+  std::uint64_t tick_ = 0;
+  long plans_ = 0;  // coloured sweep plans of this solve
+  std::vector<std::uint64_t> relaxed_at_, changed_at_;
+  std::vector<std::uint8_t> settled_;
+  // Whether the column i (neighbours ip, in; -1: none) may skip its relaxation.
+  bool clean_column(int ip, int i, int in) const {
+    const std::uint64_t t = relaxed_at_[static_cast<std::size_t>(i)];
+    return settled_[static_cast<std::size_t>(i)] &&
+           (ip < 0 || changed_at_[static_cast<std::size_t>(ip)] < t) &&
+           (in < 0 || changed_at_[static_cast<std::size_t>(in)] < t);
+  }
+  // Column i relaxed at tick t with the scratch's outcome.
+  void stamp_column(int i, const ColumnScratch& sc, std::uint64_t t) {
+    relaxed_at_[static_cast<std::size_t>(i)] = t;
+    settled_[static_cast<std::size_t>(i)] = sc.settled;
+    if (sc.differs) changed_at_[static_cast<std::size_t>(i)] = t;
+  }
+  // Whether the free run from ring column i0 over L columns, bounded by il and ir (-1: none),
+  // may skip its solve (a run's solve depends on its bounding columns only).
+  bool clean_run(int il, int i0, int ir) const {
+    const std::uint64_t t = relaxed_at_[static_cast<std::size_t>(i0)];
+    return (il < 0 || changed_at_[static_cast<std::size_t>(il)] < t) &&
+           (ir < 0 || changed_at_[static_cast<std::size_t>(ir)] < t);
+  }
+  // The run's columns solved at tick t (counted as changed: its ends' neighbours re-relax).
+  void stamp_run(int i0, int L, std::uint64_t t) {
+    for (int k = 0; k < L; ++k) {
+      const auto i = static_cast<std::size_t>((i0 + k) % nc_);
+      relaxed_at_[i] = t;
+      changed_at_[i] = t;
+      settled_[i] = 0;
+    }
+  }
 
   int nc_, nl_;
   LateralModes modes_;                         // the open chain's lateral eigenbasis
@@ -294,6 +364,7 @@ class TreadNet {
   };
   std::vector<std::pair<int, int>> colour_[3];  // (interval, position) of each colour
   std::vector<FreeRun> runs_;                   // the free runs of a coloured sweep
+  std::vector<std::uint8_t> run_clean_;         // per run: skipped as clean (runs_share)
 };
 
 }  // namespace bt::beamtire

@@ -26,19 +26,30 @@ bool TreadNet::interval_uses_runs(const ColumnWindow& w, int k, const NodeSpec& 
 
 double TreadNet::colours_share(const parallel::Team& t, const DirectionStiffness& s,
                                const ColumnWindow& w, const NodeSpec& spec, double* u, double omega,
-                               bool forward, ColumnScratch& sc, bool& moved) {
+                               const Sweep& sw, ColumnScratch& sc, bool& moved) {
   const bool ring = w.full_ring();
   double change = 0.0;
+  std::uint64_t tick = 0;  // the colour's phase
   auto relax = [&](const std::vector<std::pair<int, int>>& cols, long q) {
     const auto [k, m] = cols[static_cast<std::size_t>(q)];
     const int len = w.length(k);
     const int i = w.wrap(w.start(k) + m);
-    const double* up = (m > 0 || ring) ? u + w.wrap(i - 1) * nl_ : nullptr;
-    const double* un = (m < len - 1 || ring) ? u + w.wrap(i + 1) * nl_ : nullptr;
-    change = std::max(change, relax_column(s, i, up, un, spec, u, omega, moved, sc));
+    const int ip = (m > 0 || ring) ? w.wrap(i - 1) : -1;
+    const int in = (m < len - 1 || ring) ? w.wrap(i + 1) : -1;
+    // The neighbours have the other colours: their stamps are of earlier phases.
+    if (sw.skip && clean_column(ip, i, in)) {
+      ++sc.skipped;
+      return;
+    }
+    change = std::max(change, relax_column(s, i, ip < 0 ? nullptr : u + ip * nl_,
+                                           in < 0 ? nullptr : u + in * nl_, spec, u, omega,
+                                           moved, sc));
+    stamp_column(i, sc, tick);
   };
   for (int cc = 0; cc < 3; ++cc) {
-    const std::vector<std::pair<int, int>>& cols = colour_[forward ? cc : 2 - cc];
+    const int colour = sw.forward ? cc : 2 - cc;
+    tick = sw.colour_tick(colour);
+    const std::vector<std::pair<int, int>>& cols = colour_[colour];
     const long nc = static_cast<long>(cols.size());
     if (spec.reaction) {
       // Why the columns of one colour may relax at once on soil: column i's Newton writes
@@ -74,7 +85,7 @@ void TreadNet::reserve_team(int threads) {
 }
 
 double TreadNet::relax_colours(const DirectionStiffness& s, const ColumnWindow& w,
-                               const NodeSpec& spec, double* u, double omega, bool forward,
+                               const NodeSpec& spec, double* u, double omega, const Sweep& sw,
                                bool& changed) {
   long n = 0;
   for (const auto& c : colour_) n += static_cast<long>(c.size());
@@ -85,7 +96,7 @@ double TreadNet::relax_colours(const DirectionStiffness& s, const ColumnWindow& 
   parallel::team(par, solve_region(spec), [&](const parallel::Team& t) {
     ColumnScratch& sc = par ? team_col_[static_cast<std::size_t>(t.id)] : col_;
     bool moved = false;
-    const double change = colours_share(t, s, w, spec, u, omega, forward, sc, moved);
+    const double change = colours_share(t, s, w, spec, u, omega, sw, sc, moved);
     team_change_[static_cast<std::size_t>(t.id)] = change;
     team_changed_[static_cast<std::size_t>(t.id)] = moved;
   });
@@ -99,6 +110,7 @@ double TreadNet::relax_colours(const DirectionStiffness& s, const ColumnWindow& 
 }
 
 void TreadNet::plan_coloured(const ColumnWindow& w, const NodeSpec& spec) {
+  ++plans_;
   const bool ring = w.full_ring();
   for (auto& c : colour_) c.clear();
   runs_.clear();
@@ -122,28 +134,36 @@ void TreadNet::plan_coloured(const ColumnWindow& w, const NodeSpec& spec) {
 }
 
 double TreadNet::sweep_coloured(const DirectionStiffness& s, const ColumnWindow& w,
-                                const NodeSpec& spec, double* u, double omega, bool forward,
+                                const NodeSpec& spec, double* u, double omega, const Sweep& sw,
                                 bool& changed) {
   const bool ring = w.full_ring();
-  // The steps of this sweep, from the node conditions at its start.
-  plan_coloured(w, spec);
+  // The steps of this sweep, from the node conditions at its start: they are those of
+  // the last sweep unless it moved an active set (column_free reads only the types and
+  // the obstacle nodes' flags).
+  if (sw.replan) plan_coloured(w, spec);
   auto runs = [&] {
     double change = 0.0;
     const long n = static_cast<long>(runs_.size());
     for (long q = 0; q < n; ++q) {
-      const FreeRun& r = runs_[static_cast<std::size_t>(forward ? q : n - 1 - q)];
+      const FreeRun& r = runs_[static_cast<std::size_t>(sw.forward ? q : n - 1 - q)];
       const int len = w.length(r.k);
+      const int L = r.m1 - r.m0 + 1;
       const int i0 = w.wrap(w.start(r.k) + r.m0), i1 = w.wrap(w.start(r.k) + r.m1);
-      const double* left = (r.m0 > 0 || ring) ? u + w.wrap(i0 - 1) * nl_ : nullptr;
-      const double* right = (r.m1 < len - 1 || ring) ? u + w.wrap(i1 + 1) * nl_ : nullptr;
-      change =
-          std::max(change, solve_free_run(s, i0, r.m1 - r.m0 + 1, left, right, spec, u, changed));
+      const int il = (r.m0 > 0 || ring) ? w.wrap(i0 - 1) : -1;
+      const int ir = (r.m1 < len - 1 || ring) ? w.wrap(i1 + 1) : -1;
+      if (sw.skip && clean_run(il, i0, ir)) {
+        ++col_.skipped;
+        continue;
+      }
+      change = std::max(change, solve_free_run(s, i0, L, il < 0 ? nullptr : u + il * nl_,
+                                               ir < 0 ? nullptr : u + ir * nl_, spec, u, changed));
+      stamp_run(i0, L, sw.run_tick());
     }
     return change;
   };
-  double change = forward ? 0.0 : runs();
-  change = std::max(change, relax_colours(s, w, spec, u, omega, forward, changed));
-  if (forward) change = std::max(change, runs());
+  double change = sw.forward ? 0.0 : runs();
+  change = std::max(change, relax_colours(s, w, spec, u, omega, sw, changed));
+  if (sw.forward) change = std::max(change, runs());
   return change;
 }
 

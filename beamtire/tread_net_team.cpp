@@ -81,27 +81,52 @@ double TreadNet::solve_free_run_parallel(const DirectionStiffness& s, int i0, in
 }
 
 double TreadNet::runs_share(const parallel::Team& t, const DirectionStiffness& s,
-                            const ColumnWindow& w, const NodeSpec& spec, double* u, bool forward,
-                            double* vcol, bool& moved) {
+                            const ColumnWindow& w, const NodeSpec& spec, double* u,
+                            const Sweep& sw, double* vcol, bool& moved, long& skipped) {
   const bool ring = w.full_ring();
   double change = 0.0;
   const long n = static_cast<long>(runs_.size());
   long dealt = 0;  // small runs dealt out so far
-  for (long q = 0; q < n; ++q) {
-    const FreeRun& r = runs_[static_cast<std::size_t>(forward ? q : n - 1 - q)];
+  auto bounds = [&](const FreeRun& r, int& i0, int& i1, int& il, int& ir) {
     const int len = w.length(r.k);
+    i0 = w.wrap(w.start(r.k) + r.m0);
+    i1 = w.wrap(w.start(r.k) + r.m1);
+    il = (r.m0 > 0 || ring) ? w.wrap(i0 - 1) : -1;
+    ir = (r.m1 < len - 1 || ring) ? w.wrap(i1 + 1) : -1;
+  };
+  if (sw.skip) {
+    // The clean runs decided before any is solved (a solved run's stamps would make it
+    // look clean to a thread that decides later), so every thread deals the same runs.
+    if (t.leader()) {
+      run_clean_.assign(static_cast<std::size_t>(n), 0);
+      for (long q = 0; q < n; ++q) {
+        int i0 = 0, i1 = 0, il = 0, ir = 0;
+        bounds(runs_[static_cast<std::size_t>(q)], i0, i1, il, ir);
+        run_clean_[static_cast<std::size_t>(q)] = clean_run(il, i0, ir);
+        skipped += run_clean_[static_cast<std::size_t>(q)];
+      }
+    }
+    t.barrier();
+  }
+  for (long q = 0; q < n; ++q) {
+    const long qq = sw.forward ? q : n - 1 - q;
+    if (sw.skip && run_clean_[static_cast<std::size_t>(qq)]) continue;
+    const FreeRun& r = runs_[static_cast<std::size_t>(qq)];
     const int L = r.m1 - r.m0 + 1;
-    const int i0 = w.wrap(w.start(r.k) + r.m0), i1 = w.wrap(w.start(r.k) + r.m1);
-    const double* left = (r.m0 > 0 || ring) ? u + w.wrap(i0 - 1) * nl_ : nullptr;
-    const double* right = (r.m1 < len - 1 || ring) ? u + w.wrap(i1 + 1) * nl_ : nullptr;
+    int i0 = 0, i1 = 0, il = 0, ir = 0;
+    bounds(r, i0, i1, il, ir);
+    const double* left = il < 0 ? nullptr : u + il * nl_;
+    const double* right = ir < 0 ? nullptr : u + ir * nl_;
     if (L >= kTeamRunMinColumns || static_cast<long>(L) * nl_ >= parallel_min_elements_) {
       t.barrier();  // the small runs are done with the strip
       change = std::max(change, run_share(t, s, i0, L, left, right, spec, u, vcol, moved));
+      if (t.leader()) stamp_run(i0, L, sw.run_tick());
     } else if (dealt++ % t.size == t.id) {
       const auto at = static_cast<std::size_t>(r.at);
       const RunScratch sc{strip_.data() + at * static_cast<std::size_t>(nl_), tri_c_.data() + at,
                           tri_d_.data() + at, vcol};
       change = std::max(change, free_run_serial(s, i0, L, left, right, spec, u, moved, sc));
+      stamp_run(i0, L, sw.run_tick());
     }
   }
   t.barrier();  // the colours read the runs' columns
@@ -114,6 +139,8 @@ SolveStats TreadNet::solve_in_team(const DirectionStiffness& s, const ColumnWind
   SolveStats st;
   const int threads = parallel::team_threads();
   reserve_team(threads);
+  const std::uint64_t tick0 = tick_ + 1;  // sweep k's phases: tick0 + 4 (k - 1) + 0 .. 3
+  long run_skips = 0;                     // written by the leader only
   parallel::team(true, solve_region(spec), [&](const parallel::Team& t) {
     const std::size_t id = static_cast<std::size_t>(t.id);
     ColumnScratch& sc = team_col_[id];
@@ -122,14 +149,18 @@ SolveStats TreadNet::solve_in_team(const DirectionStiffness& s, const ColumnWind
     // orders them before any sweep.
     const long cols = w.columns();
     w.for_columns(t.lo(cols), t.hi(cols), [&](int i) { set_held(i, spec, u); });
+    bool changed_before = true;  // the first sweep plans and relaxes every column
     for (int sweep = 1; sweep <= max_sweeps; ++sweep) {
-      const bool forward = sweep_forward(sweep, true, spec);
-      if (t.leader()) plan_coloured(w, spec);
+      const Sweep sw{sweep_forward(sweep, true, spec), skip_clean_ && !changed_before,
+                     changed_before, tick0 + 4 * static_cast<std::uint64_t>(sweep - 1)};
+      // The plan of the last sweep stands unless it moved an active set (sweep_coloured).
+      if (sw.replan && t.leader()) plan_coloured(w, spec);
       t.barrier();
       bool moved = false;
-      double change = forward ? 0.0 : runs_share(t, s, w, spec, u, forward, vcol, moved);
-      change = std::max(change, colours_share(t, s, w, spec, u, omega, forward, sc, moved));
-      if (forward) change = std::max(change, runs_share(t, s, w, spec, u, forward, vcol, moved));
+      double change = sw.forward ? 0.0 : runs_share(t, s, w, spec, u, sw, vcol, moved, run_skips);
+      change = std::max(change, colours_share(t, s, w, spec, u, omega, sw, sc, moved));
+      if (sw.forward)
+        change = std::max(change, runs_share(t, s, w, spec, u, sw, vcol, moved, run_skips));
       team_change_[id] = change;
       team_changed_[id] = moved;
       t.barrier();
@@ -142,6 +173,7 @@ SolveStats TreadNet::solve_in_team(const DirectionStiffness& s, const ColumnWind
         if (team_changed_[static_cast<std::size_t>(k)]) changed = true;
       }
       const bool done = !std::isfinite(all) || (all <= tol_m && !changed);
+      changed_before = changed;
       if (t.leader()) {
         st.sweeps = sweep;
         st.last_change_m = all;
@@ -151,6 +183,10 @@ SolveStats TreadNet::solve_in_team(const DirectionStiffness& s, const ColumnWind
     }
     reactions_share(t, s, w, spec, u, f);
   });
+  tick_ = tick0 + 4 * static_cast<std::uint64_t>(st.sweeps);
+  st.skipped = run_skips;
+  for (const ColumnScratch& c : team_col_) st.skipped += c.skipped;
+  st.plans = plans_;
   return st;
 }
 

@@ -290,6 +290,120 @@ TEST(TreadNet, LargeColouredSolveForksOneTeamPerSolve) {
   omp_set_num_threads(1);
 }
 
+// A bumpy obstacle patch (types and bounds) on columns lo .. hi of an nc x nl net, shifted
+// by `shift` (m): the warm-started solves of a rolling tyre see slightly moved bounds.
+void bumpy_patch(Arrays& a, int nl, int lo, int hi, double shift) {
+  for (int i = lo; i <= hi; ++i)
+    for (int j = 0; j < nl; ++j) {
+      const int e = i * nl + j;
+      a.type[e] = NodeType::obstacle;
+      a.value[e] = -0.01 * std::sin(std::numbers::pi * (i - lo + 1) / (hi - lo + 2)) *
+                       (1.0 + 0.3 * j) +
+                   0.004 * std::cos(1.7 * i) + shift;
+    }
+}
+
+// One solve from the same start with the clean steps skipped and with every step run.
+struct SkipPair {
+  Arrays on, off;
+  SolveStats st_on, st_off;
+};
+
+template <class Setup>
+SkipPair solve_both(int nc, int nl, const DirectionStiffness& s, const ColumnWindow& w,
+                    long min_elements, Setup&& setup) {
+  SkipPair p{Arrays(nc * nl), Arrays(nc * nl), {}, {}};
+  for (const bool skip : {true, false}) {
+    TreadNet net(nc, nl);
+    net.set_parallel_min_elements(min_elements);
+    net.set_skip_clean(skip);
+    Arrays& a = skip ? p.on : p.off;
+    SolveStats& st = skip ? p.st_on : p.st_off;
+    // A cold solve, then two warm-started ones on bounds moved a little each time.
+    for (int solve = 0; solve < 3; ++solve) {
+      setup(a, solve);
+      st = net.solve(s, w, a.spec(), a.u.data(), a.f.data(), 1e-15, 100000);
+      EXPECT_TRUE(st.converged) << solve;
+      if (!skip) {
+        EXPECT_EQ(st.skipped, 0);
+      }
+    }
+  }
+  return p;
+}
+
+void expect_same_bits(const SkipPair& p) {
+  EXPECT_TRUE(p.on.u == p.off.u);
+  EXPECT_TRUE(p.on.f == p.off.f);
+  EXPECT_TRUE(p.on.active == p.off.active);
+  EXPECT_EQ(p.st_on.sweeps, p.st_off.sweeps);
+  EXPECT_EQ(p.st_on.last_change_m, p.st_off.last_change_m);
+  EXPECT_GT(p.st_on.skipped, 0);  // the shortcut ran
+}
+
+// Skipping the clean steps (TreadNet::set_skip_clean) gives the bits, sweep counts and last
+// changes of the full sweeps: lexicographic sweeps on a window with halo runs (the obstacle
+// conditions hold) and on a whole periodic ring with fixed nodes and a point load.
+TEST(TreadNet, CleanStepSkipGivesTheFullSweepsBits) {
+  const DirectionStiffness s{400.0, 250.0, 1000.0};
+  const int nc = 120, nl = 3;
+  ColumnWindow w;
+  w.reset(nc);
+  std::vector<int> seeds{40, 60};
+  w.build(seeds, 12);
+  ASSERT_FALSE(w.full_ring());
+  const SkipPair p = solve_both(nc, nl, s, w, 1L << 62, [&](Arrays& a, int solve) {
+    bumpy_patch(a, nl, 40, 60, 1e-4 * solve);
+  });
+  expect_same_bits(p);
+  expect_obstacle_conditions(nc * nl, p.on);
+
+  const SkipPair ring = solve_both(nc, nl, s, full_window(nc), 1L << 62, [&](Arrays& a, int solve) {
+    bumpy_patch(a, nl, 10, 30, -2e-4 * solve);
+    for (int j = 0; j < nl; ++j) {  // a clamped column across the ring from the patch
+      a.type[80 * nl + j] = NodeType::fixed;
+      a.value[80 * nl + j] = 0.002 * (j + 1);
+    }
+    a.rhs[100 * nl + 1] = 3.0 + solve;
+  });
+  expect_same_bits(ring);
+}
+
+// The same on coloured nets, serial and in one team on 1 and 2 threads (also the same bits
+// across thread counts), and the coloured sweep's plan is built again only after a sweep
+// that moved an active set.
+TEST(TreadNet, CleanStepSkipGivesTheFullColouredSweepsBits) {
+  const DirectionStiffness s{400.0, 250.0, 1000.0};
+  const int nc = 1440, nl = 12;
+  ColumnWindow w;
+  w.reset(nc);
+  std::vector<int> seeds{300, 700};
+  w.build(seeds, 120);
+  std::vector<Arrays> team;
+  for (const long min_elements : {1L << 62, 0L}) {
+    for (int threads : {1, 2}) {
+      if (min_elements != 0 && threads == 2) continue;
+      SCOPED_TRACE(std::to_string(min_elements) + ", " + std::to_string(threads) + " threads");
+      omp_set_num_threads(threads);
+      const SkipPair p = solve_both(nc, nl, s, w, min_elements, [&](Arrays& a, int solve) {
+        bumpy_patch(a, nl, 250, 350, 1e-4 * solve);
+        bumpy_patch(a, nl, 660, 740, -1e-4 * solve);
+      });
+      expect_same_bits(p);
+      expect_obstacle_conditions(nc * nl, p.on);
+      EXPECT_LT(max_residual(nc, nl, s, p.on), 1e-9);
+      EXPECT_GE(p.st_on.plans, 1);
+      EXPECT_LT(p.st_on.plans, p.st_on.sweeps);
+      EXPECT_EQ(p.st_on.plans, p.st_off.plans);
+      if (min_elements == 0) team.push_back(p.on);
+    }
+  }
+  ASSERT_EQ(team.size(), 2u);
+  EXPECT_TRUE(team[0].u == team[1].u);
+  EXPECT_TRUE(team[0].f == team[1].f);
+  omp_set_num_threads(1);
+}
+
 TEST(ColumnWindow, MergesAndWrapsIntervals) {
   ColumnWindow w;
   w.reset(20);
