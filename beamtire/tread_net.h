@@ -32,6 +32,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -365,6 +366,7 @@ class TreadNet {
   std::vector<std::pair<int, int>> colour_[3];  // (interval, position) of each colour
   std::vector<FreeRun> runs_;                   // the free runs of a coloured sweep
   std::vector<std::uint8_t> run_clean_;         // per run: skipped as clean (runs_share)
+  std::array<long, 3> soil_next_{};             // per colour: the next soil chunk's first column
 };
 
 }  // namespace bt::beamtire

@@ -59,11 +59,22 @@ double TreadNet::colours_share(const parallel::Team& t, const DirectionStiffness
       // around the ring (column_colour), so they write disjoint spans and never read
       // what the other writes; the spans' weights (SoilContact::prepare) are set before
       // the solve. The dealing below only decides which thread takes a column.
-      // A soil column's cost follows its load, which varies along the patch (of two
-      // contiguous halves one took twice the other's time): chunks dealt out in turn, long
-      // enough that few columns read a neighbour another thread wrote (chunks of 4 were slower).
-      for (long c0 = t.id * kSoilChunk; c0 < nc; c0 += t.size * kSoilChunk)
+      // A soil column's cost follows its load, which varies along the patch and over the
+      // sweeps (of two contiguous halves one took twice the other's time): each thread
+      // takes the next chunk of the colour when it is done with its last, chunks long
+      // enough that few columns read a neighbour another thread wrote (chunks of 4 were
+      // slower). Who takes which chunk varies from run to run; the bits do not.
+      long& next = soil_next_[static_cast<std::size_t>(colour)];
+      for (;;) {
+        long c0 = 0;
+#pragma omp atomic capture
+        {
+          c0 = next;
+          next += kSoilChunk;
+        }
+        if (c0 >= nc) break;
         for (long q = c0; q < std::min(nc, c0 + kSoilChunk); ++q) relax(cols, q);
+      }
     } else {
       for (long q = t.lo(nc); q < t.hi(nc); ++q) relax(cols, q);
     }
@@ -92,6 +103,7 @@ double TreadNet::relax_colours(const DirectionStiffness& s, const ColumnWindow& 
   const bool par = parallel::use_team(size() >= parallel_min_elements_, n / kColumnBlock);
   const int threads = par ? parallel::team_threads() : 1;
   reserve_team(threads);
+  for (long& n_next : soil_next_) n_next = 0;
   // One team for the three colours, a barrier between them.
   parallel::team(par, solve_region(spec), [&](const parallel::Team& t) {
     ColumnScratch& sc = par ? team_col_[static_cast<std::size_t>(t.id)] : col_;
