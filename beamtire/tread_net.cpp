@@ -215,8 +215,8 @@ double TreadNet::relax_column(const DirectionStiffness& s, int i, const double* 
 
 template <int NL>
 double TreadNet::relax_column_n(const DirectionStiffness& s, int i, const double* up,
-                                const double* un, const NodeSpec& spec, double* u_all,
-                                double omega, bool& changed, ColumnScratch& sc) const {
+                                const double* un, const NodeSpec& spec, double* u_all, double omega,
+                                bool& changed, ColumnScratch& sc) const {
   const int nl = NL > 0 ? NL : nl_;
   const int base = i * nl;
   double* u = u_all + base;
@@ -438,8 +438,9 @@ double TreadNet::sweep_lexicographic(const DirectionStiffness& s, const ColumnWi
       ++col_.skipped;
       return 0.0;
     }
-    const double change = relax_column(s, i, ip < 0 ? nullptr : u + ip * nl_,
-                                       in < 0 ? nullptr : u + in * nl_, spec, u, omega, moved, col_);
+    const double change =
+        relax_column(s, i, ip < 0 ? nullptr : u + ip * nl_, in < 0 ? nullptr : u + in * nl_, spec,
+                     u, omega, moved, col_);
     stamp_column(i, col_, ++tick_);
     return change;
   };
@@ -453,9 +454,8 @@ double TreadNet::sweep_lexicographic(const DirectionStiffness& s, const ColumnWi
       ++col_.skipped;
       return 0.0;
     }
-    const double change =
-        solve_free_run(s, i0, m1 - m0 + 1, il < 0 ? nullptr : u + il * nl_,
-                       ir < 0 ? nullptr : u + ir * nl_, spec, u, moved);
+    const double change = solve_free_run(s, i0, m1 - m0 + 1, il < 0 ? nullptr : u + il * nl_,
+                                         ir < 0 ? nullptr : u + ir * nl_, spec, u, moved);
     stamp_run(i0, m1 - m0 + 1, ++tick_);
     return change;
   };

@@ -41,9 +41,9 @@ double TreadNet::colours_share(const parallel::Team& t, const DirectionStiffness
       ++sc.skipped;
       return;
     }
-    change = std::max(change, relax_column(s, i, ip < 0 ? nullptr : u + ip * nl_,
-                                           in < 0 ? nullptr : u + in * nl_, spec, u, omega,
-                                           moved, sc));
+    change =
+        std::max(change, relax_column(s, i, ip < 0 ? nullptr : u + ip * nl_,
+                                      in < 0 ? nullptr : u + in * nl_, spec, u, omega, moved, sc));
     stamp_column(i, sc, tick);
   };
   for (int cc = 0; cc < 3; ++cc) {

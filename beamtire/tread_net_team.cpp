@@ -81,8 +81,8 @@ double TreadNet::solve_free_run_parallel(const DirectionStiffness& s, int i0, in
 }
 
 double TreadNet::runs_share(const parallel::Team& t, const DirectionStiffness& s,
-                            const ColumnWindow& w, const NodeSpec& spec, double* u,
-                            const Sweep& sw, double* vcol, bool& moved, long& skipped) {
+                            const ColumnWindow& w, const NodeSpec& spec, double* u, const Sweep& sw,
+                            double* vcol, bool& moved, long& skipped) {
   const bool ring = w.full_ring();
   double change = 0.0;
   const long n = static_cast<long>(runs_.size());

@@ -297,9 +297,9 @@ void bumpy_patch(Arrays& a, int nl, int lo, int hi, double shift) {
     for (int j = 0; j < nl; ++j) {
       const int e = i * nl + j;
       a.type[e] = NodeType::obstacle;
-      a.value[e] = -0.01 * std::sin(std::numbers::pi * (i - lo + 1) / (hi - lo + 2)) *
-                       (1.0 + 0.3 * j) +
-                   0.004 * std::cos(1.7 * i) + shift;
+      a.value[e] =
+          -0.01 * std::sin(std::numbers::pi * (i - lo + 1) / (hi - lo + 2)) * (1.0 + 0.3 * j) +
+          0.004 * std::cos(1.7 * i) + shift;
     }
 }
 
