@@ -141,36 +141,40 @@ TEST(TreadNet, HaloTruncationErrorBoundedByGreenTolerance) {
 
 TEST(TreadNet, ObstacleProblemSatisfiesComplementarityAgainstDenseCheck) {
   // A bumpy obstacle under part of the net: verify u <= g, f <= 0, f (g - u) = 0 and
-  // equilibrium A u = f with the independently assembled matrix.
-  const int nc = 30, nl = 4;
-  const DirectionStiffness s{400.0, 250.0, 1000.0};
-  TreadNet net(nc, nl);
-  Arrays a(nc * nl);
-  for (int i = 8; i < 20; ++i)
-    for (int j = 0; j < nl; ++j) {
-      const int e = i * nl + j;
-      a.type[e] = NodeType::obstacle;
-      a.value[e] = -0.01 * std::sin(std::numbers::pi * (i - 8) / 12.0) * (1.0 + 0.3 * j) +
-                   0.004 * std::cos(1.7 * i);
+  // equilibrium A u = f with the independently assembled matrix; on 4 layers and on the
+  // thesis's 3 (their column relaxation has its own instantiation, relax_column_n<3>).
+  for (const int nl : {4, 3}) {
+    SCOPED_TRACE(std::to_string(nl) + " layers");
+    const int nc = 30;
+    const DirectionStiffness s{400.0, 250.0, 1000.0};
+    TreadNet net(nc, nl);
+    Arrays a(nc * nl);
+    for (int i = 8; i < 20; ++i)
+      for (int j = 0; j < nl; ++j) {
+        const int e = i * nl + j;
+        a.type[e] = NodeType::obstacle;
+        a.value[e] = -0.01 * std::sin(std::numbers::pi * (i - 8) / 12.0) * (1.0 + 0.3 * j) +
+                     0.004 * std::cos(1.7 * i);
+      }
+    ASSERT_TRUE(
+        net.solve(s, full_window(nc), a.spec(), a.u.data(), a.f.data(), 1e-16, 100000).converged);
+    const Eigen::Map<Eigen::VectorXd> u(a.u.data(), nc * nl), f(a.f.data(), nc * nl);
+    const Eigen::VectorXd r = dense_A(nc, nl, s) * u - f;
+    EXPECT_LT(r.cwiseAbs().maxCoeff(), 1e-9);
+    int held = 0;
+    for (int e = 0; e < nc * nl; ++e) {
+      EXPECT_LE(f[e], 1e-12);
+      if (a.type[e] == NodeType::obstacle) {
+        EXPECT_LE(u[e], a.value[e] + 1e-14);
+        EXPECT_NEAR(f[e] * (a.value[e] - u[e]), 0.0, 1e-12);
+        held += a.active[e];
+      } else {
+        EXPECT_EQ(f[e], 0.0);
+      }
     }
-  ASSERT_TRUE(
-      net.solve(s, full_window(nc), a.spec(), a.u.data(), a.f.data(), 1e-16, 100000).converged);
-  const Eigen::Map<Eigen::VectorXd> u(a.u.data(), nc * nl), f(a.f.data(), nc * nl);
-  const Eigen::VectorXd r = dense_A(nc, nl, s) * u - f;
-  EXPECT_LT(r.cwiseAbs().maxCoeff(), 1e-9);
-  int held = 0;
-  for (int e = 0; e < nc * nl; ++e) {
-    EXPECT_LE(f[e], 1e-12);
-    if (a.type[e] == NodeType::obstacle) {
-      EXPECT_LE(u[e], a.value[e] + 1e-14);
-      EXPECT_NEAR(f[e] * (a.value[e] - u[e]), 0.0, 1e-12);
-      held += a.active[e];
-    } else {
-      EXPECT_EQ(f[e], 0.0);
-    }
+    EXPECT_GT(held, 10);
+    EXPECT_LT(held, 12 * nl);  // some obstacle nodes lift off (the bumps)
   }
-  EXPECT_GT(held, 10);
-  EXPECT_LT(held, 12 * nl);  // some obstacle nodes lift off (the bumps)
 }
 
 // (A u - f)_e with A assembled from the force laws element by element (u = 0 outside the
