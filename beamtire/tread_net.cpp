@@ -88,7 +88,6 @@ TreadNet::TreadNet(int n_circ, int n_lat, LateralModes::Method lateral)
   relaxed_at_.assign(static_cast<std::size_t>(n_circ), 0);
   changed_at_.assign(static_cast<std::size_t>(n_circ), 0);
   settled_.assign(static_cast<std::size_t>(n_circ), 0);
-  for (auto& c : soil_cost_) c.assign(static_cast<std::size_t>(n_circ), 1);
 }
 
 bool TreadNet::column_free(int i, const NodeSpec& spec) const {
@@ -354,7 +353,6 @@ double TreadNet::relax_soil_column(const DirectionStiffness& s, int i, const Nod
   const NodeType* type = spec.type + base;
   const double* value = spec.value + base;
   const double kl = s.k_l;
-  sc.reaction_calls = 0;
   auto residual = [&](const double* x, bool with_slope) {
     double rmax = 0.0;
     for (int j = 0; j < nl_; ++j) {
@@ -367,10 +365,7 @@ double TreadNet::relax_soil_column(const DirectionStiffness& s, int i, const Nod
       if (j > 0) lat += x[j - 1];
       if (j < nl_ - 1) lat += x[j + 1];
       double g = 0.0, dg = 0.0;
-      if (type[j] == NodeType::soil) {
-        g = spec.reaction->reaction(base + j, x[j], dg);
-        ++sc.reaction_calls;
-      }
+      if (type[j] == NodeType::soil) g = spec.reaction->reaction(base + j, x[j], dg);
       sc.g[j] = g;
       if (with_slope) sc.dg[j] = dg;
       sc.res[j] = sc.diag[j] * x[j] - kl * lat - sc.b[j] + g;
@@ -584,7 +579,7 @@ SolveStats TreadNet::solve(const DirectionStiffness& s, const ColumnWindow& w, c
     const bool forward = sweep_forward(sweep, coloured, spec);
     double change = 0.0;
     if (coloured) {
-      const Sweep sw{forward, skip, changed_before, tick_ + 1, sweep % 2};
+      const Sweep sw{forward, skip, changed_before, tick_ + 1};
       tick_ += 4;
       change = sweep_coloured(s, w, spec, u, omega, sw, changed);
     } else {

@@ -195,10 +195,9 @@ class TreadNet {
   struct ColumnScratch {
     std::vector<double> b, diag, cp, dp, x, g, dg, res, xt, trial;
     std::vector<std::uint8_t> fixed;
-    bool settled = false;     // the last relaxation is a fixed point of its inputs
-    bool differs = true;      // the last relaxation changed some bits of the column
-    long skipped = 0;         // clean columns skipped by the thread using this scratch
-    long reaction_calls = 0;  // soil reactions asked by the last relaxation
+    bool settled = false;  // the last relaxation is a fixed point of its inputs
+    bool differs = true;   // the last relaxation changed some bits of the column
+    long skipped = 0;      // clean columns skipped by the thread using this scratch
     void resize(std::size_t n) {
       for (auto* v : {&b, &diag, &cp, &dp, &x, &g, &dg, &res, &xt, &trial}) v->resize(n);
       fixed.resize(n);
@@ -261,6 +260,7 @@ class TreadNet {
   // over the team whatever its element count (the team is there already: three barriers
   // instead of a fork), so a patch's halo runs do not leave the other threads waiting.
   static constexpr int kTeamRunMinColumns = 32;
+  static constexpr long kSoilChunk = 12;  // soil columns of a colour per chunk of a thread
   // Whether sweep number `sweep` (from 1) runs forward. Sweeps alternate, except coloured
   // sweeps over soil nodes, which all run forward (colours, then runs): the backward order
   // would start with runs whose bounding columns have not moved since the forward sweep's
@@ -281,7 +281,6 @@ class TreadNet {
     bool skip = false;
     bool replan = true;  // the last sweep moved an active set (or there was none)
     std::uint64_t tick0 = 0;
-    int parity = 0;  // sweep number mod 2: which soil cost buffer it writes
     std::uint64_t colour_tick(int c) const { return tick0 + (forward ? c : 1 + (2 - c)); }
     std::uint64_t run_tick() const { return tick0 + (forward ? 3 : 0); }
   };
@@ -367,9 +366,7 @@ class TreadNet {
   std::vector<std::pair<int, int>> colour_[3];  // (interval, position) of each colour
   std::vector<FreeRun> runs_;                   // the free runs of a coloured sweep
   std::vector<std::uint8_t> run_clean_;         // per run: skipped as clean (runs_share)
-  // Per ring column, the reaction calls of its last soil relaxation (1: none), written in
-  // sweeps of one parity into one buffer and read in the other's (colours_share).
-  std::array<std::vector<long>, 2> soil_cost_;
+  std::array<long, 3> soil_next_{};             // per colour: the next soil chunk's first column
 };
 
 }  // namespace bt::beamtire

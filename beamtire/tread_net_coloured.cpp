@@ -41,14 +41,10 @@ double TreadNet::colours_share(const parallel::Team& t, const DirectionStiffness
       ++sc.skipped;
       return;
     }
-    sc.reaction_calls = 1;  // a column without soil nodes
     change =
         std::max(change, relax_column(s, i, ip < 0 ? nullptr : u + ip * nl_,
                                       in < 0 ? nullptr : u + in * nl_, spec, u, omega, moved, sc));
     stamp_column(i, sc, tick);
-    if (spec.reaction)
-      soil_cost_[static_cast<std::size_t>(sw.parity)][static_cast<std::size_t>(i)] =
-          std::max(1L, sc.reaction_calls);
   };
   for (int cc = 0; cc < 3; ++cc) {
     const int colour = sw.forward ? cc : 2 - cc;
@@ -63,27 +59,21 @@ double TreadNet::colours_share(const parallel::Team& t, const DirectionStiffness
       // around the ring (column_colour), so they write disjoint spans and never read
       // what the other writes; the spans' weights (SoilContact::prepare) are set before
       // the solve. The dealing below only decides which thread takes a column.
-      // A soil column's cost follows its load, which varies along the patch (of two
-      // contiguous halves one took twice the other's time). Each thread takes a contiguous
-      // part of the colour (neighbours it reads were mostly written by itself, and the
-      // colours' parts nearly line up) of equal estimated cost: the reaction calls of each
-      // column's relaxation in the last sweep, read from the buffer this sweep does not
-      // write (so every thread draws the same bounds). The bounds decide only which thread
-      // takes a column, never the bits.
-      const std::vector<long>& cost = soil_cost_[static_cast<std::size_t>(1 - sw.parity)];
-      auto cost_of = [&](long q) {
-        const auto [k, m] = cols[static_cast<std::size_t>(q)];
-        return cost[static_cast<std::size_t>(w.wrap(w.start(k) + m))];
-      };
-      long total = 0;
-      for (long q = 0; q < nc; ++q) total += cost_of(q);
-      long acc = 0;  // cost of the columns before q
-      for (long q = 0; q < nc; ++q) {
-        const long c = cost_of(q);
-        // The thread whose share of [0, total) holds the column's midpoint.
-        const long owner = std::min<long>(t.size - 1, (2 * acc + c) * t.size / (2 * total));
-        acc += c;
-        if (owner == t.id) relax(cols, q);
+      // A soil column's cost follows its load, which varies along the patch and over the
+      // sweeps (of two contiguous halves one took twice the other's time): each thread
+      // takes the next chunk of the colour when it is done with its last, chunks long
+      // enough that few columns read a neighbour another thread wrote (chunks of 4 were
+      // slower). Who takes which chunk varies from run to run; the bits do not.
+      long& next = soil_next_[static_cast<std::size_t>(colour)];
+      for (;;) {
+        long c0 = 0;
+#pragma omp atomic capture
+        {
+          c0 = next;
+          next += kSoilChunk;
+        }
+        if (c0 >= nc) break;
+        for (long q = c0; q < std::min(nc, c0 + kSoilChunk); ++q) relax(cols, q);
       }
     } else {
       for (long q = t.lo(nc); q < t.hi(nc); ++q) relax(cols, q);
@@ -113,6 +103,7 @@ double TreadNet::relax_colours(const DirectionStiffness& s, const ColumnWindow& 
   const bool par = parallel::use_team(size() >= parallel_min_elements_, n / kColumnBlock);
   const int threads = par ? parallel::team_threads() : 1;
   reserve_team(threads);
+  for (long& n_next : soil_next_) n_next = 0;
   // One team for the three colours, a barrier between them.
   parallel::team(par, solve_region(spec), [&](const parallel::Team& t) {
     ColumnScratch& sc = par ? team_col_[static_cast<std::size_t>(t.id)] : col_;

@@ -152,9 +152,12 @@ SolveStats TreadNet::solve_in_team(const DirectionStiffness& s, const ColumnWind
     bool changed_before = true;  // the first sweep plans and relaxes every column
     for (int sweep = 1; sweep <= max_sweeps; ++sweep) {
       const Sweep sw{sweep_forward(sweep, true, spec), skip_clean_ && !changed_before,
-                     changed_before, tick0 + 4 * static_cast<std::uint64_t>(sweep - 1), sweep % 2};
+                     changed_before, tick0 + 4 * static_cast<std::uint64_t>(sweep - 1)};
       // The plan of the last sweep stands unless it moved an active set (sweep_coloured).
-      if (sw.replan && t.leader()) plan_coloured(w, spec);
+      if (t.leader()) {
+        if (sw.replan) plan_coloured(w, spec);
+        for (long& n_next : soil_next_) n_next = 0;  // the soil colours' chunk counters
+      }
       t.barrier();
       bool moved = false;
       double change = sw.forward ? 0.0 : runs_share(t, s, w, spec, u, sw, vcol, moved, run_skips);
