@@ -85,6 +85,10 @@ struct BeamTyreParams {
   // a tangential one when the last solution is scaled (the same window either way; false
   // for the tests).
   bool keep_windows = true;
+  // Net solves skip a sweep's clean steps (a column or free run whose neighbours have not
+  // changed since its last exact solve): a re-run would give the same bits (false: every
+  // step relaxed, for the tests).
+  bool skip_clean_steps = true;
 
   // N_c N_l in 64 bits (the int product overflows for sizes a user can type).
   std::int64_t element_count() const { return static_cast<std::int64_t>(n_circ) * n_lat; }

@@ -31,6 +31,7 @@ BeamTyre::BeamTyre(const BeamTyreParams& p)
   last_.contact_list.reserve(n);
   tangential_ = std::make_unique<Tangential>(*this);
   net_.set_parallel_min_elements(p_.parallel_min_elements);
+  net_.set_skip_clean(p_.skip_clean_steps);
 }
 
 BeamTyre::~BeamTyre() = default;
@@ -217,6 +218,7 @@ void BeamTyre::solve_radial(double dt_s) {
   }
   last_.res.window_columns = win_.now[2].columns();
   last_.res.sweeps = st.sweeps;
+  last_.res.clean_skipped += st.skipped;
   for (int e : last_.contact_list) el_.contact[static_cast<std::size_t>(e)] = 0;
   last_.contact_list.clear();
   for (int e : cand_.elem) {
@@ -460,6 +462,7 @@ void BeamTyre::evaluate_stages(const RimPose& pose, const contact::Ground& groun
                                BeamJacobian* jac, StageClock& clock) {
   find_candidates(pose, ground);
   clock.lap(Stage::rays);
+  last_.res.clean_skipped = 0;
   solve_radial(dt_s);
   clock.lap(Stage::radial);
   last_.res.tangential_solves = last_.res.tangential_reused = 0;

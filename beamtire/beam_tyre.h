@@ -100,6 +100,7 @@ struct BeamResult {
   int window_columns = 0;     // columns in the radial solve
   int windows_kept = 0;       // solve windows kept from the last ones (radial, tangential)
   int sweeps = 0;             // line Gauss-Seidel sweeps of the radial solve
+  long clean_skipped = 0;     // clean column relaxations and free runs the net solves skipped
   int tangential_solves = 0;  // tangential net solves a friction law requested
   int tangential_reused = 0;  // of which answered by scaling the last solution
   // On soil: normal-force weighted mean sinkage of the contact elements below the

@@ -205,6 +205,7 @@ void BeamTyre::Tangential::solve(Dir dir, const TangentialMode* mode, const doub
     st = t.net_.solve(t.lay_.s[d], t.win_.now[d], spec, t.el_.u[d].data(), t.el_.f[d].data(),
                       t.p_.solve_tol_m, t.p_.max_sweeps);
   }
+  t.last_.res.clean_skipped += st.skipped;
   const bool keep_U = st.converged && U != 0.0 && std::abs(U) > 1e4 * t.p_.solve_tol_m;
   last_U_[d] = keep_U ? U : 0.0;
   if (!st.converged) {

@@ -158,6 +158,46 @@ TEST(EvaluationReuse, KinematicLawPullSameWithAndWithoutKeptWindows) {
   EXPECT_GT(kept, radial_max);
 }
 
+// The net solves' clean-step skip on a whole tyre: the kinematic-law pull (two evaluations
+// and a commit per step) gives the same bits with every sweep step relaxed, and skips.
+TEST(EvaluationReuse, KinematicLawPullSameWithAndWithoutCleanStepSkip) {
+  FrictionParams fp;
+  fp.radius = RollingRadius::fixed;
+  BeamTyreParams ps = thesis_pull_tyre(true), pn = thesis_pull_tyre(true);
+  pn.skip_clean_steps = false;
+  KinematicLaw law_s(fp, ps, false), law_n(fp, pn, false);
+  BeamTyre skip(ps), full(pn);
+  skip.set_tangential_law(&law_s);
+  full.set_tangential_law(&law_n);
+  const contact::PlaneGround level(Eigen::Vector3d::UnitZ(), 0.0);
+  const double dt = 0.001;
+  RimPose q;
+  q.v_W = Eigen::Vector3d(0.5, 0.0, 0.0);
+  long skipped = 0;
+  for (int k = 0; k < 200; ++k) {
+    q.p_W = Eigen::Vector3d(0.5 * dt * k, 0.0, 0.295 + 0.0005 * std::sin(0.05 * k));
+    q.omega_radps = 1.695 * (1.0 - std::exp(-k / 100.0));
+    q.phi_rad += q.omega_radps * dt;
+    for (double w : {1.001, 1.0}) {
+      RimPose t = q;
+      t.omega_radps *= w;
+      const BeamResult ra = skip.evaluate(t, level, dt);
+      const BeamResult rb = full.evaluate(t, level, dt);
+      expect_same(skip, full, ra, rb, static_cast<std::size_t>(k));
+      EXPECT_EQ(ra.sweeps, rb.sweeps) << k;
+      for (int e = 0; e < skip.size(); ++e)
+        ASSERT_EQ(skip.u_m(Dir::theta, e), full.u_m(Dir::theta, e)) << k << " " << e;
+      EXPECT_EQ(rb.clean_skipped, 0);
+      skipped += ra.clean_skipped;
+    }
+    skip.commit(q, level, dt);
+    full.commit(q, level, dt);
+  }
+  // The sweeps after the first of a solve find clean steps to skip: at least five per
+  // evaluation on average (about 17 here).
+  EXPECT_GT(skipped, 200 * 2 * 5);
+}
+
 // Outputs [dir][rho, transmit] of compute_both on a fresh object and on `kept`; `both`:
 // both directions asked for, else theta only.
 struct Response {
