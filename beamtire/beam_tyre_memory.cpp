@@ -9,6 +9,7 @@ namespace bt::beamtire {
 namespace {
 constexpr double kD = sizeof(double), kI = sizeof(int), kU32 = sizeof(std::uint32_t);
 constexpr double kNode = sizeof(NodeType), kFlag = sizeof(std::uint8_t);
+constexpr double kSoilRay = sizeof(SoilElementGeom) + sizeof(SoilRay);
 constexpr double kV3 = sizeof(Eigen::Vector3d), kV2 = sizeof(Eigen::Vector2d);
 }  // namespace
 
@@ -50,6 +51,9 @@ BeamMemoryEstimate beam_tyre_memory(const BeamMemoryOptions& opt) {
     // SoilContact's per-element arrays, BeamTyre's soil state and the soil Jacobian.
     e += 11 * kD + 2 * kV2 + 5 * kI + 2 * kFlag + 2 * kU32;
     e += sizeof(SoilContact::ElementState) + kSoilJacobianColumns * kD + 2 * kD + 6 * kD + kI;
+    // The soil ray batch's candidate geometry and hit kind per ray: the batch holds an
+    // eighth of the net (CandidateSet::reserve), at least 64 rays (fixed_B below).
+    e += kSoilRay / 8.0;
   }
   m.per_element_B = e;
   // Per column: window stamps (3), tangential commit columns (2), seeds (2), live columns,
@@ -60,6 +64,7 @@ BeamMemoryEstimate beam_tyre_memory(const BeamMemoryOptions& opt) {
   m.per_mode_B = kD;
   m.fixed_B = static_cast<double>(CandidateSet::kRayBatch) *
               (sizeof(contact::Ray) + sizeof(contact::RayHit) + 2 * kI);
+  if (opt.soil) m.fixed_B += 64.0 * kSoilRay;
   return m;
 }
 
