@@ -114,85 +114,72 @@ TEST(EvaluationReuse, RayWindowSameResultAsCullingEverySectorOnAnInclinedPlane) 
   run_both(contact::PlaneGround(Eigen::Vector3d(-0.08, 0.05, 1.0).normalized(), 0.002));
 }
 
+// The kinematic-law pull of two tyres side by side over `steps` steps of 1 ms (Newton's two
+// evaluations of a step, then the commit of the second), the hub bobbing by dz_m; `check`
+// sees each pair of evaluations, after expect_same and the tangential displacements.
+template <class Check>
+void pull_side_by_side(const BeamTyreParams& pa, const BeamTyreParams& pb, int steps, double dz_m,
+                       Check check) {
+  FrictionParams fp;
+  fp.radius = RollingRadius::fixed;
+  KinematicLaw law_a(fp, pa, false), law_b(fp, pb, false);
+  BeamTyre a(pa), b(pb);
+  a.set_tangential_law(&law_a);
+  b.set_tangential_law(&law_b);
+  const contact::PlaneGround level(Eigen::Vector3d::UnitZ(), 0.0);
+  const double dt = 0.001;
+  RimPose q;
+  q.v_W = Eigen::Vector3d(0.5, 0.0, 0.0);
+  for (int k = 0; k < steps; ++k) {
+    q.p_W = Eigen::Vector3d(0.5 * dt * k, 0.0, 0.295 + dz_m * std::sin(0.05 * k));
+    q.omega_radps = 1.695 * (1.0 - std::exp(-k / 100.0));
+    q.phi_rad += q.omega_radps * dt;
+    for (double w : {1.001, 1.0}) {
+      RimPose t = q;
+      t.omega_radps *= w;
+      const BeamResult ra = a.evaluate(t, level, dt);
+      const BeamResult rb = b.evaluate(t, level, dt);
+      expect_same(a, b, ra, rb, static_cast<std::size_t>(k));
+      for (int e = 0; e < a.size(); ++e)
+        ASSERT_EQ(a.u_m(Dir::theta, e), b.u_m(Dir::theta, e)) << k << " " << e;
+      check(ra, rb, k);
+    }
+    a.commit(q, level, dt);
+    b.commit(q, level, dt);
+  }
+}
+
 // The thesis pull's tyre with the kinematic law, towed at 0.5 m/s while its spin rises
 // from 0 to v / r, each pose committed: the tangential solves scale their last solution
 // while the contact set stays, and then keep its window too.
 TEST(EvaluationReuse, KinematicLawPullSameWithAndWithoutKeptWindows) {
-  FrictionParams fp;
-  fp.radius = RollingRadius::fixed;
-  const BeamTyreParams pk = thesis_pull_tyre(true), pf = thesis_pull_tyre(false);
-  KinematicLaw law_k(fp, pk, false), law_f(fp, pf, false);
-  BeamTyre on(pk), off(pf);
-  on.set_tangential_law(&law_k);
-  off.set_tangential_law(&law_f);
-  const contact::PlaneGround level(Eigen::Vector3d::UnitZ(), 0.0);
-  const double dt = 0.001;
-  RimPose q;
-  q.v_W = Eigen::Vector3d(0.5, 0.0, 0.0);
-  long kept = 0, reused = 0, radial_max = 0;
-  for (int k = 0; k < 300; ++k) {
-    q.p_W = Eigen::Vector3d(0.5 * dt * k, 0.0, 0.295);
-    q.omega_radps = 1.695 * (1.0 - std::exp(-k / 100.0));
-    q.phi_rad += q.omega_radps * dt;
-    // Newton's two evaluations of a step, then the commit of the second.
-    for (double w : {1.001, 1.0}) {
-      RimPose t = q;
-      t.omega_radps *= w;
-      const BeamResult ra = on.evaluate(t, level, dt);
-      const BeamResult rb = off.evaluate(t, level, dt);
-      expect_same(on, off, ra, rb, static_cast<std::size_t>(k));
-      for (int e = 0; e < on.size(); ++e)
-        ASSERT_EQ(on.u_m(Dir::theta, e), off.u_m(Dir::theta, e)) << k << " " << e;
-      EXPECT_EQ(rb.windows_kept, 0);
-      kept += ra.windows_kept;
-      reused += ra.tangential_reused;
-      radial_max += 1;
-    }
-    on.commit(q, level, dt);
-    off.commit(q, level, dt);
-  }
+  long kept = 0, reused = 0, evaluations = 0;
+  pull_side_by_side(thesis_pull_tyre(true), thesis_pull_tyre(false), 300, 0.0,
+                    [&](const BeamResult& ra, const BeamResult& rb, int) {
+                      EXPECT_EQ(rb.windows_kept, 0);
+                      kept += ra.windows_kept;
+                      reused += ra.tangential_reused;
+                      ++evaluations;
+                    });
   // Most tangential solves scaled the last solution; each of those kept its window, on top
   // of at most one radial window per evaluation.
-  EXPECT_GT(reused, radial_max / 2);
+  EXPECT_GT(reused, evaluations / 2);
   EXPECT_GE(kept, reused);
-  EXPECT_GT(kept, radial_max);
+  EXPECT_GT(kept, evaluations);
 }
 
-// The net solves' clean-step skip on a whole tyre: the kinematic-law pull (two evaluations
-// and a commit per step) gives the same bits with every sweep step relaxed, and skips.
+// The net solves' clean-step skip on a whole tyre: the kinematic-law pull gives the same
+// bits and sweep counts with every sweep step relaxed, and skips.
 TEST(EvaluationReuse, KinematicLawPullSameWithAndWithoutCleanStepSkip) {
-  FrictionParams fp;
-  fp.radius = RollingRadius::fixed;
-  BeamTyreParams ps = thesis_pull_tyre(true), pn = thesis_pull_tyre(true);
-  pn.skip_clean_steps = false;
-  KinematicLaw law_s(fp, ps, false), law_n(fp, pn, false);
-  BeamTyre skip(ps), full(pn);
-  skip.set_tangential_law(&law_s);
-  full.set_tangential_law(&law_n);
-  const contact::PlaneGround level(Eigen::Vector3d::UnitZ(), 0.0);
-  const double dt = 0.001;
-  RimPose q;
-  q.v_W = Eigen::Vector3d(0.5, 0.0, 0.0);
+  BeamTyreParams full = thesis_pull_tyre(true);
+  full.skip_clean_steps = false;
   long skipped = 0;
-  for (int k = 0; k < 200; ++k) {
-    q.p_W = Eigen::Vector3d(0.5 * dt * k, 0.0, 0.295 + 0.0005 * std::sin(0.05 * k));
-    q.omega_radps = 1.695 * (1.0 - std::exp(-k / 100.0));
-    q.phi_rad += q.omega_radps * dt;
-    for (double w : {1.001, 1.0}) {
-      RimPose t = q;
-      t.omega_radps *= w;
-      const BeamResult ra = skip.evaluate(t, level, dt);
-      const BeamResult rb = full.evaluate(t, level, dt);
-      expect_same(skip, full, ra, rb, static_cast<std::size_t>(k));
-      EXPECT_EQ(ra.sweeps, rb.sweeps) << k;
-      for (int e = 0; e < skip.size(); ++e)
-        ASSERT_EQ(skip.u_m(Dir::theta, e), full.u_m(Dir::theta, e)) << k << " " << e;
-      EXPECT_EQ(rb.clean_skipped, 0);
-      skipped += ra.clean_skipped;
-    }
-    skip.commit(q, level, dt);
-    full.commit(q, level, dt);
-  }
+  pull_side_by_side(thesis_pull_tyre(true), full, 200, 0.0005,
+                    [&](const BeamResult& ra, const BeamResult& rb, int k) {
+                      EXPECT_EQ(ra.sweeps, rb.sweeps) << k;
+                      EXPECT_EQ(rb.clean_skipped, 0);
+                      skipped += ra.clean_skipped;
+                    });
   // The sweeps after the first of a solve find clean steps to skip: at least five per
   // evaluation on average (about 17 here).
   EXPECT_GT(skipped, 200 * 2 * 5);
